@@ -1,0 +1,171 @@
+# The B21r navigation firmware: one Makefile for every target.
+#
+#   make            all binaries (build/bin/) and the link-time memory budget table
+#   make test       every test; the last line is "tests: N passed, N failed"
+#   make bench      the benchmarks
+#   make install    PREFIX (default /usr/local), DESTDIR
+#   make clean
+#
+# Every target that needs packages first runs tools/install-deps.sh, which
+# installs what is missing and is silent when nothing is.
+#
+# The HAL is chosen at link time: b21r-fw links hal/linux; the unit tests link
+# the doubles in tests/fakes and never hal/linux, so a HAL call nobody doubled
+# fails to link instead of touching /dev.
+
+CXX      ?= g++
+BUILD    := build
+PREFIX   ?= /usr/local
+DESTDIR  ?=
+
+# Quiet by default; `make V=1` shows the commands.
+ifeq ($(V),1)
+Q :=
+else
+Q := @
+endif
+
+# ---- flags ------------------------------------------------------------------
+WARNINGS := -Wall -Wextra -Werror -Wshadow -Wconversion -Wsign-conversion \
+            -Wcast-align -Wformat -Wformat-security -Wnull-dereference \
+            -Wdouble-promotion -Wundef -Wold-style-cast \
+            -Wduplicated-cond -Wlogical-op -Wredundant-decls
+INCLUDES := -Ihal/include -Idrivers -Iapp -Ifirmware -Ilinker -isystem /usr/include/eigen3
+BASEFLAGS := -std=c++17 -O2 -g -MMD -MP $(INCLUDES)
+# The firmware: no exceptions, no RTTI, and Eigen's run-time allocation check
+# armed (heap_lock() turns allocation off).
+FW_CXXFLAGS   := $(BASEFLAGS) $(WARNINGS) -fno-exceptions -fno-rtti -DEIGEN_RUNTIME_NO_MALLOC
+# Tests: CppUTest's leak detector on (its operator new is linked in); test
+# sources get the new-macros through TestNewOverrides.h. CppUTest's macros do
+# not pass the sign/old-style-cast checks, so test sources get a shorter list.
+TEST_WARNINGS := -Wall -Wextra -Werror -Wshadow
+TEST_PROD_CXXFLAGS := $(BASEFLAGS) $(WARNINGS) -DB21R_HOST_TEST
+TEST_CXXFLAGS := $(BASEFLAGS) $(TEST_WARNINGS) -DB21R_HOST_TEST -Itests -include tests/TestNewOverrides.h
+TEST_LIBS := -lCppUTestExt -lCppUTest -lpthread
+
+# The firmware's heap guard wraps the C allocators (see firmware/heap_guard.hpp).
+HEAP_WRAP := -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=aligned_alloc,--wrap=posix_memalign
+BUDGET_LD := $(BUILD)/linker/budget.ld
+
+# ---- sources ------------------------------------------------------------------
+find_cpp = $(shell find $(1) -name '*.cpp' 2>/dev/null | LC_ALL=C sort)
+
+HAL_COMMON_SRC := $(call find_cpp,hal/common)
+HAL_LINUX_SRC  := $(call find_cpp,hal/linux)
+DRIVERS_SRC    := $(call find_cpp,drivers)
+APP_SRC        := $(call find_cpp,app)
+FW_MAIN_SRC    := firmware/main.cpp
+FW_GUARD_SRC   := firmware/heap_guard.cpp
+FW_CORE_SRC    := $(filter-out $(FW_MAIN_SRC) $(FW_GUARD_SRC),$(call find_cpp,firmware))
+PORTABLE_SRC   := $(FW_CORE_SRC) $(DRIVERS_SRC) $(APP_SRC) $(HAL_COMMON_SRC)
+
+TEST_MAIN_SRC    := tests/AllTests.cpp
+TEST_SUPPORT_SRC := $(call find_cpp,tests/support)
+TEST_FAKES_SRC   := $(call find_cpp,tests/fakes)
+UNIT_TEST_SRC    := $(call find_cpp,tests/unit)
+HAL_TEST_SRC     := $(call find_cpp,tests/hal_linux)
+SYSTEM_TEST_SRC  := $(call find_cpp,tests/system)
+BENCH_SRC        := $(call find_cpp,tests/bench)
+
+fw_obj   = $(patsubst %.cpp,$(BUILD)/obj/fw/%.o,$(1))
+test_obj = $(patsubst %.cpp,$(BUILD)/obj/test/%.o,$(1))
+
+BIN := $(BUILD)/bin
+FIRMWARE := $(BIN)/b21r-fw
+UNIT_TESTS := $(BUILD)/test/unit_tests
+HAL_TESTS := $(BUILD)/test/hal_linux_tests
+SYSTEM_TESTS := $(BUILD)/test/system_tests
+HEAP_PROBE := $(BUILD)/test/heap_guard_probe
+BENCH := $(BUILD)/bench/b21r-bench
+TEST_BINARIES := $(UNIT_TESTS) $(HAL_TESTS) $(SYSTEM_TESTS)
+
+.PHONY: all test bench install clean deps check-budget-overflow
+.DEFAULT_GOAL := all
+
+all: $(FIRMWARE)
+
+deps:
+	@tools/install-deps.sh
+
+# ---- compiling ------------------------------------------------------------------
+$(BUILD)/obj/fw/%.o: %.cpp | deps
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  CXX     $<")
+	$(Q)$(CXX) $(FW_CXXFLAGS) -c $< -o $@
+
+# Production code compiled for the host tests: same warnings, but exceptions
+# stay on so a test double of hal::panic can throw back into the test.
+$(BUILD)/obj/test/%.o: %.cpp | deps
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  CXX     $< (host test)")
+	$(Q)$(CXX) $(if $(filter tests/%,$<),$(TEST_CXXFLAGS),$(TEST_PROD_CXXFLAGS)) -c $< -o $@
+
+# Host programs under tests/ built with the firmware's flags (the heap probe,
+# the benchmarks) also see the test support headers.
+$(BUILD)/obj/fw/tests/%.o: FW_CXXFLAGS += -Itests
+
+$(BUDGET_LD): linker/budget.ld.in linker/memory_budget.h
+	@mkdir -p $(@D)
+	$(Q)$(CXX) -E -P -x c -Ilinker $< -o $@
+
+# ---- the firmware ---------------------------------------------------------------
+FIRMWARE_OBJ := $(call fw_obj,$(FW_MAIN_SRC) $(FW_GUARD_SRC) $(PORTABLE_SRC) $(HAL_LINUX_SRC))
+
+$(FIRMWARE): $(FIRMWARE_OBJ) $(BUDGET_LD) tools/budget-report.sh
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  LINK    $@")
+	$(Q)$(CXX) -o $@ $(FIRMWARE_OBJ) -Wl,-T,$(BUDGET_LD) -Wl,-Map,$@.map $(HEAP_WRAP)
+	@tools/budget-report.sh $@
+
+# ---- tests ------------------------------------------------------------------------
+UNIT_OBJ := $(call test_obj,$(TEST_MAIN_SRC) $(TEST_SUPPORT_SRC) $(TEST_FAKES_SRC) $(UNIT_TEST_SRC) $(PORTABLE_SRC))
+HAL_OBJ := $(call test_obj,$(TEST_MAIN_SRC) $(TEST_SUPPORT_SRC) $(HAL_TEST_SRC) $(HAL_LINUX_SRC) $(HAL_COMMON_SRC))
+SYSTEM_OBJ := $(call test_obj,$(TEST_MAIN_SRC) $(TEST_SUPPORT_SRC) $(SYSTEM_TEST_SRC))
+HEAP_PROBE_OBJ := $(call fw_obj,tests/probes/heap_guard_probe.cpp $(FW_GUARD_SRC) hal/linux/panic_linux.cpp $(HAL_COMMON_SRC))
+
+$(UNIT_TESTS): $(UNIT_OBJ)
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  LINK    $@")
+	$(Q)$(CXX) -o $@ $^ $(TEST_LIBS)
+
+$(HAL_TESTS): $(HAL_OBJ)
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  LINK    $@")
+	$(Q)$(CXX) -o $@ $^ $(TEST_LIBS) -lutil
+
+$(SYSTEM_TESTS): $(SYSTEM_OBJ)
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  LINK    $@")
+	$(Q)$(CXX) -o $@ $^ $(TEST_LIBS) -lutil
+
+$(HEAP_PROBE): $(HEAP_PROBE_OBJ)
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  LINK    $@")
+	$(Q)$(CXX) -o $@ $^ $(HEAP_WRAP)
+
+# Every test binary and shell check, then one summary line. The system tests
+# run the real binaries, so those are built first.
+test: $(TEST_BINARIES) $(FIRMWARE) $(HEAP_PROBE) $(BUDGET_LD)
+	@CXX="$(CXX)" BUDGET_LD="$(BUDGET_LD)" B21R_BIN="$(BIN)" B21R_TEST_BIN="$(BUILD)/test" \
+	  tools/run-tests.sh $(TEST_BINARIES) -- $(sort $(wildcard tests/shell/*.sh))
+
+# ---- benchmarks ---------------------------------------------------------------------
+BENCH_OBJ := $(call fw_obj,$(BENCH_SRC) $(PORTABLE_SRC) tests/fakes/clock_fake.cpp hal/linux/panic_linux.cpp)
+
+$(BENCH): $(BENCH_OBJ)
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  LINK    $@")
+	$(Q)$(CXX) -o $@ $^
+
+bench: $(BENCH)
+	@$(BENCH)
+
+# ---- installing ---------------------------------------------------------------------
+install: $(FIRMWARE)
+	install -d $(DESTDIR)$(PREFIX)/bin
+	install -m 0755 $(FIRMWARE) $(DESTDIR)$(PREFIX)/bin/
+
+clean:
+	rm -rf $(BUILD)
+
+-include $(shell find $(BUILD)/obj -name '*.d' 2>/dev/null)

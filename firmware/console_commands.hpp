@@ -1,0 +1,29 @@
+//! \file console_commands.hpp
+//! The serial console's command interpreter (../shared/CONTRACTS.md section 5).
+//!
+//! Every command answers at least one line; a failed command answers one line
+//! beginning "error: " and changes nothing. The commands reach the rest of the
+//! firmware only through ConsoleTarget, so the interpreter is tested without
+//! any device.
+#pragma once
+
+#include <cstddef>
+
+namespace fw {
+
+//! What the console can see and do; the firmware's composition root fills it.
+struct ConsoleTarget {
+    //! Writes the one-line status ("key=value ...", without the line end).
+    size_t (*format_status)(void* context, char* out, size_t capacity);
+    //! Writes the superloop's per-task table.
+    size_t (*format_stats)(void* context, char* out, size_t capacity);
+    //! Asks the firmware to stop the robot, brake, and exit.
+    void (*request_quit)(void* context);
+    void* context;
+};
+
+//! Interprets one line; writes the reply (one or more '\n'-terminated lines)
+//! into `reply`. Returns the reply's length.
+size_t console_execute(const ConsoleTarget& target, const char* line, char* reply, size_t capacity);
+
+}  // namespace fw

@@ -1,0 +1,159 @@
+// The operator console on stdin/stdout or on a tty, never blocking.
+//
+// stdio: stdin and stdout are shared with the shell that started us, so their
+// O_NONBLOCK flags are left alone (setting them would leak into the shell
+// after exit); instead every transfer is guarded by a zero-timeout poll().
+// A tty path is opened like a serial port (raw, 115200 8N1), which is what
+// picocom, minicom and screen expect on a second serial port.
+#include "hal/console.hpp"
+#include "hal/serial.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <poll.h>
+#include <unistd.h>
+
+namespace hal {
+namespace {
+
+// Enough for the longest reply (the stats table, about 2 KiB) several times
+// over while a slow terminal catches up.
+constexpr size_t kOutputBuffer_bytes = 8192;
+
+struct Console {
+    bool open;
+    bool input_closed;
+    int read_fd;
+    int write_fd;
+    SerialPort tty;  // when the console is a tty opened through the serial HAL
+    char out[kOutputBuffer_bytes];
+    size_t out_head;  // next byte to send
+    size_t out_len;   // bytes waiting
+    uint32_t dropped_bytes;
+};
+
+Console g_console{false, false, -1, -1, kNoSerialPort, {}, 0, 0, 0};
+
+bool ready(int fd, short events) {
+    pollfd p{fd, events, 0};
+    const int n = ::poll(&p, 1, 0);
+    return n > 0 && (p.revents & (events | POLLHUP | POLLERR)) != 0;
+}
+
+// Sends as much buffered output as the device takes now.
+void drain() {
+    // Bounded: at most two contiguous runs of the ring per call.
+    for (int run = 0; run < 2 && g_console.out_len > 0; ++run) {
+        const size_t contiguous = kOutputBuffer_bytes - g_console.out_head;
+        const size_t chunk = g_console.out_len < contiguous ? g_console.out_len : contiguous;
+        size_t sent = 0;
+        if (g_console.tty.index >= 0) {
+            const IoResult r = serial_write(g_console.tty,
+                                            reinterpret_cast<const uint8_t*>(g_console.out + g_console.out_head), chunk);
+            if (r.status != Status::ok) {
+                return;
+            }
+            sent = r.bytes;
+        } else {
+            if (!ready(g_console.write_fd, POLLOUT)) {
+                return;
+            }
+            const ssize_t n = ::write(g_console.write_fd, g_console.out + g_console.out_head, chunk);
+            if (n <= 0) {
+                return;
+            }
+            sent = static_cast<size_t>(n);
+        }
+        g_console.out_head = (g_console.out_head + sent) % kOutputBuffer_bytes;
+        g_console.out_len -= sent;
+        if (sent < chunk) {
+            return;
+        }
+    }
+}
+
+}  // namespace
+
+OpenResult console_open(const char* spec) {
+    console_close();
+    g_console = Console{false, false, -1, -1, kNoSerialPort, {}, 0, 0, 0};
+    if (std::strcmp(spec, "stdio") == 0) {
+        g_console.read_fd = STDIN_FILENO;
+        g_console.write_fd = STDOUT_FILENO;
+    } else {
+        SerialConfig config;
+        config.baud_hz = 115200;
+        const OpenResult r = serial_open(spec, config, &g_console.tty);
+        if (r.status != Status::ok) {
+            return r;
+        }
+    }
+    g_console.open = true;
+    return {Status::ok, 0};
+}
+
+IoResult console_read(char* dst, size_t max_bytes) {
+    if (!g_console.open) {
+        return {Status::error, 0, EBADF};
+    }
+    if (g_console.input_closed) {
+        return {Status::hang_up, 0, 0};
+    }
+    if (g_console.tty.index >= 0) {
+        return serial_read(g_console.tty, reinterpret_cast<uint8_t*>(dst), max_bytes);
+    }
+    if (!ready(g_console.read_fd, POLLIN)) {
+        return {Status::would_block, 0, 0};
+    }
+    const ssize_t n = ::read(g_console.read_fd, dst, max_bytes);
+    if (n > 0) {
+        return {Status::ok, static_cast<size_t>(n), 0};
+    }
+    if (n == 0) {
+        g_console.input_closed = true;  // stdin at end of file: nothing more will come
+        return {Status::hang_up, 0, 0};
+    }
+    const int error_number = errno;
+    if (error_number == EAGAIN || error_number == EINTR) {
+        return {Status::would_block, 0, 0};
+    }
+    return {Status::error, 0, error_number};
+}
+
+size_t console_write(const char* src, size_t bytes) {
+    if (!g_console.open) {
+        return 0;
+    }
+    size_t accepted = 0;
+    while (accepted < bytes && g_console.out_len < kOutputBuffer_bytes) {
+        const size_t tail = (g_console.out_head + g_console.out_len) % kOutputBuffer_bytes;
+        g_console.out[tail] = src[accepted];
+        ++g_console.out_len;
+        ++accepted;
+    }
+    g_console.dropped_bytes += static_cast<uint32_t>(bytes - accepted);
+    drain();
+    return accepted;
+}
+
+void console_flush() {
+    if (g_console.open) {
+        drain();
+    }
+}
+
+uint32_t console_dropped_bytes() { return g_console.dropped_bytes; }
+
+void console_close() {
+    if (!g_console.open) {
+        return;
+    }
+    drain();
+    if (g_console.tty.index >= 0) {
+        serial_close(g_console.tty);
+        g_console.tty = kNoSerialPort;
+    }
+    g_console.open = false;
+}
+
+}  // namespace hal

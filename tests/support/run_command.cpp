@@ -1,0 +1,112 @@
+// Child processes for the system tests: fork, exec, pipes, poll, timeout.
+#include "support/run_command.hpp"
+
+#include <cerrno>
+#include <csignal>
+#include <cstdlib>
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+namespace support {
+namespace {
+
+long now_ms() {
+    timespec ts{};
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec * 1000L + ts.tv_nsec / 1000000L;
+}
+
+std::string env_or(const char* name, const char* fallback) {
+    const char* value = std::getenv(name);
+    return value != nullptr && value[0] != '\0' ? value : fallback;
+}
+
+}  // namespace
+
+std::string bin_path(const std::string& name) { return env_or("B21R_BIN", "build/bin") + "/" + name; }
+std::string test_bin_path(const std::string& name) { return env_or("B21R_TEST_BIN", "build/test") + "/" + name; }
+
+bool contains(const std::string& haystack, const std::string& needle) {
+    return haystack.find(needle) != std::string::npos;
+}
+
+CommandResult run_command(const std::vector<std::string>& argv, int timeout_ms, const std::string& input) {
+    CommandResult result{false, -1, 0, false, "", ""};
+    int out_pipe[2];
+    int err_pipe[2];
+    int in_pipe[2];
+    if (pipe(out_pipe) != 0 || pipe(err_pipe) != 0 || pipe(in_pipe) != 0) {
+        result.err = "run_command: pipe failed";
+        return result;
+    }
+    std::vector<char*> args;
+    for (const std::string& arg : argv) {
+        args.push_back(const_cast<char*>(arg.c_str()));
+    }
+    args.push_back(nullptr);
+    const pid_t pid = fork();
+    if (pid == 0) {
+        dup2(in_pipe[0], STDIN_FILENO);
+        dup2(out_pipe[1], STDOUT_FILENO);
+        dup2(err_pipe[1], STDERR_FILENO);
+        close(in_pipe[0]);
+        close(in_pipe[1]);
+        close(out_pipe[0]);
+        close(out_pipe[1]);
+        close(err_pipe[0]);
+        close(err_pipe[1]);
+        execv(args[0], args.data());
+        _exit(127);
+    }
+    close(in_pipe[0]);
+    close(out_pipe[1]);
+    close(err_pipe[1]);
+    if (!input.empty()) {
+        (void)!write(in_pipe[1], input.data(), input.size());
+    }
+    close(in_pipe[1]);
+    const long deadline = now_ms() + timeout_ms;
+    bool out_open = true;
+    bool err_open = true;
+    while (out_open || err_open) {
+        const long left = deadline - now_ms();
+        if (left <= 0) {
+            kill(pid, SIGKILL);
+            result.timed_out = true;
+            break;
+        }
+        pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
+        if (poll(fds, 2, static_cast<int>(left)) < 0 && errno != EINTR) {
+            break;
+        }
+        char buffer[4096];
+        for (int i = 0; i < 2; ++i) {
+            bool& open = i == 0 ? out_open : err_open;
+            if (!open || (fds[i].revents & (POLLIN | POLLHUP | POLLERR)) == 0) {
+                continue;
+            }
+            const ssize_t n = read(fds[i].fd, buffer, sizeof buffer);
+            if (n <= 0) {
+                open = false;
+            } else {
+                (i == 0 ? result.out : result.err).append(buffer, static_cast<size_t>(n));
+            }
+        }
+    }
+    close(out_pipe[0]);
+    close(err_pipe[0]);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (WIFEXITED(status)) {
+        result.exited = !result.timed_out;
+        result.exit_code = WEXITSTATUS(status);
+    } else if (WIFSIGNALED(status)) {
+        result.signal_number = WTERMSIG(status);
+    }
+    return result;
+}
+
+}  // namespace support

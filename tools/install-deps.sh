@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Installs the Debian packages the project needs, and only those that are
+# missing. Quiet and idempotent: every make target that needs packages runs it
+# first, so on a fresh Debian 12 machine (as root) `make test` and `make demo`
+# are the only commands a newcomer types.
+#
+# Usage: tools/install-deps.sh [--check]
+#   --check  only report what is missing; exit 1 if anything is.
+set -euo pipefail
+
+# What each package is for (keep this list and the README in step):
+#   g++, make, binutils      the toolchain (binutils: size, ld for the budget)
+#   pkg-config               flags for CppUTest and Eigen
+#   libcpputest-dev          unit tests (CppUTest 4, with CppUTestExt mocks)
+#   libeigen3-dev            fixed-size linear algebra in app/
+#   linux-libc-dev           the kernel's V4L2 and termios headers
+PACKAGES=(g++ make binutils pkg-config libcpputest-dev libeigen3-dev linux-libc-dev)
+
+missing=()
+for pkg in "${PACKAGES[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed"; then
+        missing+=("$pkg")
+    fi
+done
+
+if [ "${#missing[@]}" -eq 0 ]; then
+    exit 0
+fi
+
+if [ "${1:-}" = "--check" ]; then
+    echo "install-deps: missing: ${missing[*]}" >&2
+    exit 1
+fi
+
+if [ "$(id -u)" -ne 0 ]; then
+    SUDO=sudo
+    command -v sudo >/dev/null 2>&1 || {
+        echo "install-deps: need root to install: ${missing[*]}" >&2
+        exit 1
+    }
+else
+    SUDO=
+fi
+
+echo "install-deps: installing ${missing[*]}" >&2
+export DEBIAN_FRONTEND=noninteractive
+# The package lists may be absent on a fresh image: update once, quietly.
+$SUDO apt-get update -qq >/dev/null 2>&1 || true
+if ! $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/tmp/b21r-install-deps.log 2>&1; then
+    echo "install-deps: apt-get install failed; see /tmp/b21r-install-deps.log" >&2
+    tail -n 20 /tmp/b21r-install-deps.log >&2
+    exit 1
+fi
