@@ -52,18 +52,30 @@ find_cpp = $(shell find $(1) -name '*.cpp' 2>/dev/null | LC_ALL=C sort)
 
 HAL_COMMON_SRC := $(call find_cpp,hal/common)
 HAL_LINUX_SRC  := $(call find_cpp,hal/linux)
+# The Linux HAL's device side (the rFLEX serial port, the real clock) is what
+# the simulation HAL replaces; its host side (console, log, panic, signals)
+# serves the simulator as well.
+HAL_LINUX_DEVICE_SRC := hal/linux/serial_termios.cpp hal/linux/clock_posix.cpp
+HAL_LINUX_HOST_SRC := $(filter-out $(HAL_LINUX_DEVICE_SRC),$(HAL_LINUX_SRC))
+HAL_SIM_SRC    := $(call find_cpp,hal/sim)
 DRIVERS_SRC    := $(call find_cpp,drivers)
 APP_SRC        := $(call find_cpp,app)
 FW_MAIN_SRC    := firmware/main.cpp
 FW_GUARD_SRC   := firmware/heap_guard.cpp
 FW_CORE_SRC    := $(filter-out $(FW_MAIN_SRC) $(FW_GUARD_SRC),$(call find_cpp,firmware))
 PORTABLE_SRC   := $(FW_CORE_SRC) $(DRIVERS_SRC) $(APP_SRC) $(HAL_COMMON_SRC)
+# The simulated B21r (world, kinematics, sonar, the rFLEX device side): host
+# code in tools/sim, linked into b21r-robot, b21r-sim, the tests and benchmarks.
+SIM_SRC        := $(call find_cpp,tools/sim)
+RFLEX_DUMP_SRC := $(call find_cpp,tools/rflex_dump)
+ROBOT_SRC      := $(call find_cpp,tools/b21r_robot)
 
 TEST_MAIN_SRC    := tests/AllTests.cpp
 TEST_SUPPORT_SRC := $(call find_cpp,tests/support)
 TEST_FAKES_SRC   := $(call find_cpp,tests/fakes)
 UNIT_TEST_SRC    := $(call find_cpp,tests/unit)
 HAL_TEST_SRC     := $(call find_cpp,tests/hal_linux)
+INTEGRATION_TEST_SRC := $(call find_cpp,tests/integration)
 SYSTEM_TEST_SRC  := $(call find_cpp,tests/system)
 BENCH_SRC        := $(call find_cpp,tests/bench)
 
@@ -76,13 +88,18 @@ UNIT_TESTS := $(BUILD)/test/unit_tests
 HAL_TESTS := $(BUILD)/test/hal_linux_tests
 SYSTEM_TESTS := $(BUILD)/test/system_tests
 HEAP_PROBE := $(BUILD)/test/heap_guard_probe
+INTEGRATION_TESTS := $(BUILD)/test/integration_tests
 BENCH := $(BUILD)/bench/b21r-bench
-TEST_BINARIES := $(UNIT_TESTS) $(HAL_TESTS) $(SYSTEM_TESTS)
+RFLEX_DUMP := $(BIN)/rflex-dump
+ROBOT := $(BIN)/b21r-robot
+# A tool or test binary exists once its sources do.
+TOOLS := $(if $(RFLEX_DUMP_SRC),$(RFLEX_DUMP)) $(if $(ROBOT_SRC),$(ROBOT))
+TEST_BINARIES := $(UNIT_TESTS) $(HAL_TESTS) $(SYSTEM_TESTS) $(if $(INTEGRATION_TEST_SRC),$(INTEGRATION_TESTS))
 
 .PHONY: all test bench install clean deps check-budget-overflow
 .DEFAULT_GOAL := all
 
-all: $(FIRMWARE)
+all: $(FIRMWARE) $(TOOLS)
 
 deps:
 	@tools/install-deps.sh
@@ -117,8 +134,34 @@ $(FIRMWARE): $(FIRMWARE_OBJ) $(BUDGET_LD) tools/budget-report.sh
 	$(Q)$(CXX) -o $@ $(FIRMWARE_OBJ) -Wl,-T,$(BUDGET_LD) -Wl,-Map,$@.map $(HEAP_WRAP)
 	@tools/budget-report.sh $@
 
+# ---- tools ------------------------------------------------------------------------
+# Static archives, so a tool pulls in only the members it uses.
+LIB := $(BUILD)/lib
+$(LIB)/libdrivers.a: $(call fw_obj,$(DRIVERS_SRC))
+$(LIB)/libsim.a: $(call fw_obj,$(SIM_SRC))
+$(LIB)/libhal_common.a: $(call fw_obj,$(HAL_COMMON_SRC))
+$(LIB)/%.a:
+	@mkdir -p $(@D)
+	@rm -f $@
+	$(Q)ar rcs $@ $^
+
+TOOL_RUNTIME := $(call fw_obj,hal/linux/panic_linux.cpp) $(LIB)/libhal_common.a
+
+$(RFLEX_DUMP): $(call fw_obj,$(RFLEX_DUMP_SRC)) $(LIB)/libdrivers.a $(TOOL_RUNTIME)
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  LINK    $@")
+	$(Q)$(CXX) -o $@ $^
+
+$(ROBOT): $(call fw_obj,$(ROBOT_SRC)) $(LIB)/libsim.a $(TOOL_RUNTIME)
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  LINK    $@")
+	$(Q)$(CXX) -o $@ $^ -lutil
+
 # ---- tests ------------------------------------------------------------------------
-UNIT_OBJ := $(call test_obj,$(TEST_MAIN_SRC) $(TEST_SUPPORT_SRC) $(TEST_FAKES_SRC) $(UNIT_TEST_SRC) $(PORTABLE_SRC))
+UNIT_OBJ := $(call test_obj,$(TEST_MAIN_SRC) $(TEST_SUPPORT_SRC) $(TEST_FAKES_SRC) $(UNIT_TEST_SRC) $(PORTABLE_SRC) $(SIM_SRC))
+# The integration tests run the real drivers on the real Linux HAL against
+# the real tools (b21r-robot on a pty).
+INTEGRATION_OBJ := $(call test_obj,$(TEST_MAIN_SRC) $(TEST_SUPPORT_SRC) $(INTEGRATION_TEST_SRC) $(DRIVERS_SRC) $(HAL_LINUX_SRC) $(HAL_COMMON_SRC))
 HAL_OBJ := $(call test_obj,$(TEST_MAIN_SRC) $(TEST_SUPPORT_SRC) $(HAL_TEST_SRC) $(HAL_LINUX_SRC) $(HAL_COMMON_SRC))
 SYSTEM_OBJ := $(call test_obj,$(TEST_MAIN_SRC) $(TEST_SUPPORT_SRC) $(SYSTEM_TEST_SRC))
 HEAP_PROBE_OBJ := $(call fw_obj,tests/probes/heap_guard_probe.cpp $(FW_GUARD_SRC) hal/linux/panic_linux.cpp $(HAL_COMMON_SRC))
@@ -138,6 +181,11 @@ $(SYSTEM_TESTS): $(SYSTEM_OBJ)
 	@$(if $(Q),echo "  LINK    $@")
 	$(Q)$(CXX) -o $@ $^ $(TEST_LIBS) -lutil
 
+$(INTEGRATION_TESTS): $(INTEGRATION_OBJ)
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  LINK    $@")
+	$(Q)$(CXX) -o $@ $^ $(TEST_LIBS) -lutil
+
 $(HEAP_PROBE): $(HEAP_PROBE_OBJ)
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  LINK    $@")
@@ -145,12 +193,12 @@ $(HEAP_PROBE): $(HEAP_PROBE_OBJ)
 
 # Every test binary and shell check, then one summary line. The system tests
 # run the real binaries, so those are built first.
-test: $(TEST_BINARIES) $(FIRMWARE) $(HEAP_PROBE) $(BUDGET_LD)
+test: $(TEST_BINARIES) $(FIRMWARE) $(TOOLS) $(HEAP_PROBE) $(BUDGET_LD)
 	@CXX="$(CXX)" BUDGET_LD="$(BUDGET_LD)" B21R_BIN="$(BIN)" B21R_TEST_BIN="$(BUILD)/test" \
 	  tools/run-tests.sh $(TEST_BINARIES) -- $(sort $(wildcard tests/shell/*.sh))
 
 # ---- benchmarks ---------------------------------------------------------------------
-BENCH_OBJ := $(call fw_obj,$(BENCH_SRC) $(PORTABLE_SRC) tests/fakes/clock_fake.cpp hal/linux/panic_linux.cpp)
+BENCH_OBJ := $(call fw_obj,$(BENCH_SRC) $(PORTABLE_SRC) $(SIM_SRC) tests/fakes/clock_fake.cpp hal/linux/panic_linux.cpp)
 
 $(BENCH): $(BENCH_OBJ)
 	@mkdir -p $(@D)
@@ -161,7 +209,7 @@ bench: $(BENCH)
 	@$(BENCH)
 
 # ---- installing ---------------------------------------------------------------------
-install: $(FIRMWARE)
+install: $(FIRMWARE) $(TOOLS)
 	install -d $(DESTDIR)$(PREFIX)/bin
 	install -m 0755 $(FIRMWARE) $(DESTDIR)$(PREFIX)/bin/
 

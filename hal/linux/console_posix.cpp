@@ -3,10 +3,12 @@
 // stdio: stdin and stdout are shared with the shell that started us, so their
 // O_NONBLOCK flags are left alone (setting them would leak into the shell
 // after exit); instead every transfer is guarded by a zero-timeout poll().
-// A tty path is opened like a serial port (raw, 115200 8N1), which is what
-// picocom, minicom and screen expect on a second serial port.
+// A tty path is opened like a serial port (raw, 115200 8N1, tty_raw.cpp),
+// which is what picocom, minicom and screen expect on a second serial port.
+// It does not go through hal::serial_*, so a build whose serial port is
+// simulated (b21r-sim) still has a real console.
 #include "hal/console.hpp"
-#include "hal/serial.hpp"
+#include "tty_raw.hpp"
 
 #include <cerrno>
 #include <cstring>
@@ -25,14 +27,14 @@ struct Console {
     bool input_closed;
     int read_fd;
     int write_fd;
-    SerialPort tty;  // when the console is a tty opened through the serial HAL
+    bool is_tty;  // the descriptors are a tty we opened (and close)
     char out[kOutputBuffer_bytes];
     size_t out_head;  // next byte to send
     size_t out_len;   // bytes waiting
     uint32_t dropped_bytes;
 };
 
-Console g_console{false, false, -1, -1, kNoSerialPort, {}, 0, 0, 0};
+Console g_console{false, false, -1, -1, false, {}, 0, 0, 0};
 
 bool ready(int fd, short events) {
     pollfd p{fd, events, 0};
@@ -46,24 +48,14 @@ void drain() {
     for (int run = 0; run < 2 && g_console.out_len > 0; ++run) {
         const size_t contiguous = kOutputBuffer_bytes - g_console.out_head;
         const size_t chunk = g_console.out_len < contiguous ? g_console.out_len : contiguous;
-        size_t sent = 0;
-        if (g_console.tty.index >= 0) {
-            const IoResult r = serial_write(g_console.tty,
-                                            reinterpret_cast<const uint8_t*>(g_console.out + g_console.out_head), chunk);
-            if (r.status != Status::ok) {
-                return;
-            }
-            sent = r.bytes;
-        } else {
-            if (!ready(g_console.write_fd, POLLOUT)) {
-                return;
-            }
-            const ssize_t n = ::write(g_console.write_fd, g_console.out + g_console.out_head, chunk);
-            if (n <= 0) {
-                return;
-            }
-            sent = static_cast<size_t>(n);
+        if (!ready(g_console.write_fd, POLLOUT)) {
+            return;
         }
+        const ssize_t n = ::write(g_console.write_fd, g_console.out + g_console.out_head, chunk);
+        if (n <= 0) {
+            return;
+        }
+        const auto sent = static_cast<size_t>(n);
         g_console.out_head = (g_console.out_head + sent) % kOutputBuffer_bytes;
         g_console.out_len -= sent;
         if (sent < chunk) {
@@ -76,17 +68,20 @@ void drain() {
 
 OpenResult console_open(const char* spec) {
     console_close();
-    g_console = Console{false, false, -1, -1, kNoSerialPort, {}, 0, 0, 0};
+    g_console = Console{false, false, -1, -1, false, {}, 0, 0, 0};
     if (std::strcmp(spec, "stdio") == 0) {
         g_console.read_fd = STDIN_FILENO;
         g_console.write_fd = STDOUT_FILENO;
     } else {
-        SerialConfig config;
-        config.baud_hz = 115200;
-        const OpenResult r = serial_open(spec, config, &g_console.tty);
+        constexpr uint32_t kConsoleBaud_hz = 115200;  // what terminal programs default to
+        int fd = -1;
+        const OpenResult r = linux_tty::open_raw(spec, kConsoleBaud_hz, &fd);
         if (r.status != Status::ok) {
             return r;
         }
+        g_console.read_fd = fd;
+        g_console.write_fd = fd;
+        g_console.is_tty = true;
     }
     g_console.open = true;
     return {Status::ok, 0};
@@ -99,9 +94,6 @@ IoResult console_read(char* dst, size_t max_bytes) {
     if (g_console.input_closed) {
         return {Status::hang_up, 0, 0};
     }
-    if (g_console.tty.index >= 0) {
-        return serial_read(g_console.tty, reinterpret_cast<uint8_t*>(dst), max_bytes);
-    }
     if (!ready(g_console.read_fd, POLLIN)) {
         return {Status::would_block, 0, 0};
     }
@@ -109,13 +101,13 @@ IoResult console_read(char* dst, size_t max_bytes) {
     if (n > 0) {
         return {Status::ok, static_cast<size_t>(n), 0};
     }
-    if (n == 0) {
-        g_console.input_closed = true;  // stdin at end of file: nothing more will come
-        return {Status::hang_up, 0, 0};
-    }
-    const int error_number = errno;
-    if (error_number == EAGAIN || error_number == EINTR) {
+    const int error_number = n < 0 ? errno : 0;
+    if (n < 0 && (error_number == EAGAIN || error_number == EINTR)) {
         return {Status::would_block, 0, 0};
+    }
+    if (n == 0 || error_number == EIO) {
+        g_console.input_closed = true;  // end of input (stdin closed, the tty hung up): nothing more will come
+        return {Status::hang_up, 0, error_number};
     }
     return {Status::error, 0, error_number};
 }
@@ -149,9 +141,9 @@ void console_close() {
         return;
     }
     drain();
-    if (g_console.tty.index >= 0) {
-        serial_close(g_console.tty);
-        g_console.tty = kNoSerialPort;
+    if (g_console.is_tty) {
+        (void)::close(g_console.read_fd);
+        g_console.is_tty = false;
     }
     g_console.open = false;
 }

@@ -1,77 +1,79 @@
-// b21r-bench: the project's benchmarks (make bench). Each one reports the
-// median of repeated runs, since shared machines are noisy; nothing here is a
-// pass/fail test. Later issues add their benchmarks here (vision, VFH, the
-// simulator).
-//
-// Timing uses std::chrono's steady clock: this is a host tool. The code under
-// test runs on the fake clock (tests/fakes/clock_fake.cpp), so the superloop
-// never sleeps and only its own bookkeeping is measured.
-#include <algorithm>
-#include <chrono>
+// b21r-bench: runs every registered benchmark (tests/bench/*.cpp), prints a
+// table and ends with one JSON object of all results. Nothing here passes or
+// fails: the figures are for the closing notes and the README.
 #include <cstdio>
 #include <cstring>
 
-#include "fakes/fake_hal.hpp"
-#include "log/log.hpp"
-#include "superloop.hpp"
+#include "bench.hpp"
 
+namespace bench {
 namespace {
 
-constexpr int kRepeats = 15;
+constexpr int kMaxBenchmarks = 64;
+constexpr int kMaxResults = 128;
 
-double median(double* values, int count) {
-    std::sort(values, values + count);
-    return count % 2 == 1 ? values[count / 2] : 0.5 * (values[count / 2 - 1] + values[count / 2]);
-}
+struct Entry {
+    const char* name;
+    BenchFunction function;
+};
 
-template <typename Body>
-double median_ns_per_iteration(int iterations, Body body) {
-    double samples[kRepeats];
-    for (int r = 0; r < kRepeats; ++r) {
-        const auto start = std::chrono::steady_clock::now();
-        for (int i = 0; i < iterations; ++i) {
-            body();
-        }
-        const auto end = std::chrono::steady_clock::now();
-        samples[r] = std::chrono::duration<double, std::nano>(end - start).count() / iterations;
-    }
-    return median(samples, kRepeats);
-}
+struct Result {
+    char name[96];
+    double value;
+    char unit[16];
+};
 
-volatile unsigned g_work;
-void empty_task(void*) { g_work = g_work + 1; }
-
-double bench_superloop_cycle() {
-    fake::clock::reset();
-    static fw::Superloop loop(10000);
-    for (unsigned i = 0; i < 8; ++i) {
-        loop.add_task({"task", i % 2 == 0 ? 1u : 10u, 0, 1000, empty_task, nullptr});
-    }
-    loop.start();
-    return median_ns_per_iteration(100000, [] { loop.run_cycle(); });
-}
-
-double bench_log_line() {
-    drv::log_reset();
-    return median_ns_per_iteration(20000, [] {
-        drv::log_printf(drv::LogLevel::info, "health: link=%s load=%d permille", "ok", 42);
-        (void)drv::log_flush(drv::kLogRing_bytes);
-    });
-}
+Entry g_benchmarks[kMaxBenchmarks];
+int g_benchmark_count = 0;
+Result g_results[kMaxResults];
+int g_result_count = 0;
 
 }  // namespace
 
-// The bench links the fake clock but not the other fakes: the log needs a sink.
-namespace hal {
-IoResult log_sink_write(const char*, size_t bytes) { return {Status::ok, bytes, 0}; }
-}  // namespace hal
+bool register_benchmark(const char* name, BenchFunction function) {
+    if (g_benchmark_count >= kMaxBenchmarks) {
+        std::fprintf(stderr, "b21r-bench: too many benchmarks (raise kMaxBenchmarks)\n");
+        return false;
+    }
+    g_benchmarks[g_benchmark_count++] = Entry{name, function};
+    return true;
+}
 
-int main() {
-    const double cycle_ns = bench_superloop_cycle();
-    const double log_ns = bench_log_line();
-    std::printf("%-44s %12s\n", "benchmark (median of 15 runs)", "result");
-    std::printf("%-44s %9.1f ns\n", "superloop cycle, 8 tasks (4 due), no work", cycle_ns);
-    std::printf("%-44s %9.1f ns\n", "log line formatted, queued and flushed", log_ns);
-    std::printf("{\"superloop_cycle_ns\": %.1f, \"log_line_ns\": %.1f}\n", cycle_ns, log_ns);
+void report(const char* name, double value, const char* unit, double target, const char* note) {
+    char target_text[48] = "";
+    if (target >= 0.0) {
+        std::snprintf(target_text, sizeof target_text, "target %g %s: %s", target, unit,
+                      value <= target ? "met" : "NOT met");
+    }
+    std::printf("  %-52s %12.2f %-6s %s %s\n", name, value, unit, target_text, note);
+    if (g_result_count < kMaxResults) {
+        Result& r = g_results[g_result_count++];
+        std::snprintf(r.name, sizeof r.name, "%s", name);
+        r.value = value;
+        std::snprintf(r.unit, sizeof r.unit, "%s", unit);
+    }
+}
+
+}  // namespace bench
+
+int main(int argc, char** argv) {
+    const char* only = argc > 1 ? argv[1] : nullptr;  // a name prefix, to run one group
+    // Registration order depends on link order; sort by name for a stable table.
+    std::sort(bench::g_benchmarks, bench::g_benchmarks + bench::g_benchmark_count,
+              [](const bench::Entry& a, const bench::Entry& b) { return std::strcmp(a.name, b.name) < 0; });
+    for (int i = 0; i < bench::g_benchmark_count; ++i) {
+        const bench::Entry& entry = bench::g_benchmarks[i];
+        if (only != nullptr && std::strncmp(entry.name, only, std::strlen(only)) != 0) {
+            continue;
+        }
+        std::printf("%s\n", entry.name);
+        std::fflush(stdout);
+        entry.function();
+    }
+    std::printf("{");
+    for (int i = 0; i < bench::g_result_count; ++i) {
+        std::printf("%s\"%s\": %.3f", i == 0 ? "" : ", ", bench::g_results[i].name, bench::g_results[i].value);
+    }
+    std::printf("}\n");
     return 0;
 }
