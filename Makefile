@@ -73,7 +73,8 @@ ROBOT_SRC      := $(call find_cpp,tools/b21r_robot)
 TEST_MAIN_SRC    := tests/AllTests.cpp
 TEST_SUPPORT_SRC := $(call find_cpp,tests/support)
 TEST_FAKES_SRC   := $(call find_cpp,tests/fakes)
-UNIT_TEST_SRC    := $(call find_cpp,tests/unit)
+UNIT_TEST_SRC    := $(filter-out tests/unit/sim/%,$(call find_cpp,tests/unit))
+SIM_TEST_SRC     := $(call find_cpp,tests/unit/sim)
 HAL_TEST_SRC     := $(call find_cpp,tests/hal_linux)
 INTEGRATION_TEST_SRC := $(call find_cpp,tests/integration)
 SYSTEM_TEST_SRC  := $(call find_cpp,tests/system)
@@ -89,14 +90,16 @@ HAL_TESTS := $(BUILD)/test/hal_linux_tests
 SYSTEM_TESTS := $(BUILD)/test/system_tests
 HEAP_PROBE := $(BUILD)/test/heap_guard_probe
 INTEGRATION_TESTS := $(BUILD)/test/integration_tests
+SIM_TESTS := $(BUILD)/test/sim_tests
 BENCH := $(BUILD)/bench/b21r-bench
 RFLEX_DUMP := $(BIN)/rflex-dump
 ROBOT := $(BIN)/b21r-robot
 # A tool or test binary exists once its sources do.
 TOOLS := $(if $(RFLEX_DUMP_SRC),$(RFLEX_DUMP)) $(if $(ROBOT_SRC),$(ROBOT))
-TEST_BINARIES := $(UNIT_TESTS) $(HAL_TESTS) $(SYSTEM_TESTS) $(if $(INTEGRATION_TEST_SRC),$(INTEGRATION_TESTS))
+TEST_BINARIES := $(UNIT_TESTS) $(if $(SIM_TEST_SRC),$(SIM_TESTS)) $(HAL_TESTS) $(SYSTEM_TESTS) \
+                 $(if $(INTEGRATION_TEST_SRC),$(INTEGRATION_TESTS))
 
-.PHONY: all test bench install clean deps check-budget-overflow
+.PHONY: all test bench install clean deps
 .DEFAULT_GOAL := all
 
 all: $(FIRMWARE) $(TOOLS)
@@ -158,7 +161,10 @@ $(ROBOT): $(call fw_obj,$(ROBOT_SRC)) $(LIB)/libsim.a $(TOOL_RUNTIME)
 	$(Q)$(CXX) -o $@ $^ -lutil
 
 # ---- tests ------------------------------------------------------------------------
-UNIT_OBJ := $(call test_obj,$(TEST_MAIN_SRC) $(TEST_SUPPORT_SRC) $(TEST_FAKES_SRC) $(UNIT_TEST_SRC) $(PORTABLE_SRC) $(SIM_SRC))
+UNIT_OBJ := $(call test_obj,$(TEST_MAIN_SRC) $(TEST_SUPPORT_SRC) $(TEST_FAKES_SRC) $(UNIT_TEST_SRC) $(PORTABLE_SRC))
+# The simulator's own tests: tools/sim on the test doubles, nothing of the
+# firmware (the simulator must stand on its own, an independent witness).
+SIM_TEST_OBJ := $(call test_obj,$(TEST_MAIN_SRC) $(TEST_SUPPORT_SRC) $(TEST_FAKES_SRC) $(SIM_TEST_SRC) $(SIM_SRC) $(HAL_COMMON_SRC))
 # The integration tests run the real drivers on the real Linux HAL against
 # the real tools (b21r-robot on a pty).
 INTEGRATION_OBJ := $(call test_obj,$(TEST_MAIN_SRC) $(TEST_SUPPORT_SRC) $(INTEGRATION_TEST_SRC) $(DRIVERS_SRC) $(HAL_LINUX_SRC) $(HAL_COMMON_SRC))
@@ -180,6 +186,11 @@ $(SYSTEM_TESTS): $(SYSTEM_OBJ)
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  LINK    $@")
 	$(Q)$(CXX) -o $@ $^ $(TEST_LIBS) -lutil
+
+$(SIM_TESTS): $(SIM_TEST_OBJ)
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  LINK    $@")
+	$(Q)$(CXX) -o $@ $^ $(TEST_LIBS)
 
 $(INTEGRATION_TESTS): $(INTEGRATION_OBJ)
 	@mkdir -p $(@D)

@@ -17,7 +17,7 @@ for arg in "$@"; do
     if [ $seen_separator -eq 0 ]; then binaries+=("$arg"); else checks+=("$arg"); fi
 done
 
-log_dir=build/test/logs
+log_dir=${B21R_TEST_BIN:-build/test}/logs
 mkdir -p "$log_dir"
 
 for binary in "${binaries[@]}"; do
