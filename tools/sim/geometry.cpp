@@ -1,0 +1,431 @@
+// Obstacle geometry, broad phase and the exact cone tests: see geometry.hpp.
+#include "geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim_math.hpp"
+
+namespace sim {
+namespace {
+
+constexpr double kCell_m = 0.5;  // about two robot radii: a collision query touches 4 cells
+// Keeps the grid's memory bounded for huge rooms (1M cells = 4 MB of
+// offsets); the cells grow instead.
+constexpr long kMaxCells = 1L << 20;
+
+double hypot2(double x, double y) { return std::sqrt(x * x + y * y); }
+
+// Distance from (px, py) to segment a-b; nearest point in (qx, qy).
+double segment_distance(double px, double py, double ax, double ay, double bx, double by, double* qx, double* qy) {
+    const double dx = bx - ax;
+    const double dy = by - ay;
+    const double len2 = dx * dx + dy * dy;
+    double t = len2 > 0.0 ? ((px - ax) * dx + (py - ay) * dy) / len2 : 0.0;
+    t = std::min(1.0, std::max(0.0, t));
+    *qx = ax + t * dx;
+    *qy = ay + t * dy;
+    return hypot2(px - *qx, py - *qy);
+}
+
+}  // namespace
+
+void Geometry::add_primitive(const Primitive& p) { m_primitives.push_back(p); }
+
+void Geometry::init(const World& world) {
+    m_primitives.clear();
+    const Bounds& b = world.bounds;
+    // The room's four walls: open segments, tall and matte.
+    const double wx[5] = {b.xmin_m, b.xmax_m, b.xmax_m, b.xmin_m, b.xmin_m};
+    const double wy[5] = {b.ymin_m, b.ymin_m, b.ymax_m, b.ymax_m, b.ymin_m};
+    for (int i = 0; i < 4; ++i) {
+        Primitive p;
+        p.kind = Primitive::Kind::polygon;
+        p.vertex_count = 2;
+        p.vx[0] = wx[i];
+        p.vy[0] = wy[i];
+        p.vx[1] = wx[i + 1];
+        p.vy[1] = wy[i + 1];
+        p.height_m = kWallHeight_m;
+        add_primitive(p);
+    }
+    for (const Box& box : world.boxes) {
+        Primitive p;
+        p.kind = Primitive::Kind::polygon;
+        p.closed = true;
+        p.vertex_count = 4;
+        const double c = std::cos(box.yaw_rad);
+        const double s = std::sin(box.yaw_rad);
+        const double hx[4] = {-0.5, 0.5, 0.5, -0.5};  // counter-clockwise corners
+        const double hy[4] = {-0.5, -0.5, 0.5, 0.5};
+        for (int i = 0; i < 4; ++i) {
+            const double lx = hx[i] * box.sx_m;
+            const double ly = hy[i] * box.sy_m;
+            p.vx[i] = box.cx_m + c * lx - s * ly;
+            p.vy[i] = box.cy_m + s * lx + c * ly;
+        }
+        p.height_m = box.attributes.height_m;
+        p.smooth = box.attributes.surface != Surface::matte;
+        p.glass = box.attributes.surface == Surface::glass;
+        add_primitive(p);
+    }
+    for (const Circle& circle : world.circles) {
+        Primitive p;
+        p.kind = Primitive::Kind::circle;
+        p.cx = circle.cx_m;
+        p.cy = circle.cy_m;
+        p.radius = circle.radius_m;
+        p.height_m = circle.attributes.height_m;
+        p.smooth = circle.attributes.surface != Surface::matte;
+        p.glass = circle.attributes.surface == Surface::glass;
+        add_primitive(p);
+    }
+    // Bounding circles of the polygons, and the grid's extent.
+    double x0 = b.xmin_m, y0 = b.ymin_m, x1 = b.xmax_m, y1 = b.ymax_m;
+    for (Primitive& p : m_primitives) {
+        if (p.kind == Primitive::Kind::polygon) {
+            double sx = 0.0, sy = 0.0;
+            for (int i = 0; i < p.vertex_count; ++i) {
+                sx += p.vx[i];
+                sy += p.vy[i];
+            }
+            p.cx = sx / p.vertex_count;
+            p.cy = sy / p.vertex_count;
+            p.radius = 0.0;
+            for (int i = 0; i < p.vertex_count; ++i) {
+                p.radius = std::max(p.radius, hypot2(p.vx[i] - p.cx, p.vy[i] - p.cy));
+            }
+        }
+        x0 = std::min(x0, p.cx - p.radius);
+        y0 = std::min(y0, p.cy - p.radius);
+        x1 = std::max(x1, p.cx + p.radius);
+        y1 = std::max(y1, p.cy + p.radius);
+    }
+    m_cell_m = kCell_m;
+    for (;;) {
+        m_nx = static_cast<int>(std::ceil((x1 - x0) / m_cell_m)) + 2;
+        m_ny = static_cast<int>(std::ceil((y1 - y0) / m_cell_m)) + 2;
+        if (static_cast<long>(m_nx) * m_ny <= kMaxCells) {
+            break;
+        }
+        m_cell_m *= 2.0;
+    }
+    m_origin_x = x0 - m_cell_m;
+    m_origin_y = y0 - m_cell_m;
+    // Two passes over every primitive's covered cells: count, then fill.
+    const size_t cells = static_cast<size_t>(m_nx) * static_cast<size_t>(m_ny);
+    m_cell_start.assign(cells + 1, 0);
+    auto cover = [&](const Primitive& p, int* i0, int* j0, int* i1, int* j1) {
+        if (p.kind == Primitive::Kind::circle) {
+            cell_range(p.cx - p.radius, p.cy - p.radius, p.cx + p.radius, p.cy + p.radius, i0, j0, i1, j1);
+        } else {
+            double bx0 = p.vx[0], by0 = p.vy[0], bx1 = p.vx[0], by1 = p.vy[0];
+            for (int v = 1; v < p.vertex_count; ++v) {
+                bx0 = std::min(bx0, p.vx[v]);
+                by0 = std::min(by0, p.vy[v]);
+                bx1 = std::max(bx1, p.vx[v]);
+                by1 = std::max(by1, p.vy[v]);
+            }
+            cell_range(bx0, by0, bx1, by1, i0, j0, i1, j1);
+        }
+    };
+    for (const Primitive& p : m_primitives) {
+        int i0, j0, i1, j1;
+        cover(p, &i0, &j0, &i1, &j1);
+        for (int j = j0; j <= j1; ++j) {
+            for (int i = i0; i <= i1; ++i) {
+                ++m_cell_start[static_cast<size_t>(j * m_nx + i) + 1];
+            }
+        }
+    }
+    for (size_t c = 0; c < cells; ++c) {
+        m_cell_start[c + 1] += m_cell_start[c];
+    }
+    m_items.assign(m_cell_start[cells], 0);
+    std::vector<uint32_t> fill(m_cell_start.begin(), m_cell_start.end() - 1);
+    for (size_t k = 0; k < m_primitives.size(); ++k) {
+        int i0, j0, i1, j1;
+        cover(m_primitives[k], &i0, &j0, &i1, &j1);
+        for (int j = j0; j <= j1; ++j) {
+            for (int i = i0; i <= i1; ++i) {
+                m_items[fill[static_cast<size_t>(j * m_nx + i)]++] = static_cast<uint32_t>(k);
+            }
+        }
+    }
+    m_stamp.assign(m_primitives.size(), 0);
+    m_stamp_value = 0;
+    m_candidates.assign(m_primitives.size(), Candidate{0, 0.0, 0.0});
+    m_candidate_count = 0;
+}
+
+void Geometry::cell_range(double x0, double y0, double x1, double y1, int* i0, int* j0, int* i1, int* j1) const {
+    auto clamp_index = [](double v, int n) {
+        if (!(v > 0.0)) {
+            return 0;
+        }
+        if (v >= static_cast<double>(n - 1)) {
+            return n - 1;
+        }
+        return static_cast<int>(v);
+    };
+    *i0 = clamp_index((x0 - m_origin_x) / m_cell_m, m_nx);
+    *j0 = clamp_index((y0 - m_origin_y) / m_cell_m, m_ny);
+    *i1 = clamp_index((x1 - m_origin_x) / m_cell_m, m_nx);
+    *j1 = clamp_index((y1 - m_origin_y) / m_cell_m, m_ny);
+}
+
+double Geometry::primitive_distance(const Primitive& p, double x, double y, double* qx, double* qy) const {
+    if (p.kind == Primitive::Kind::circle) {
+        const double dx = x - p.cx;
+        const double dy = y - p.cy;
+        const double d = hypot2(dx, dy);
+        if (d > 0.0) {
+            *qx = p.cx + dx * p.radius / d;
+            *qy = p.cy + dy * p.radius / d;
+        } else {
+            *qx = p.cx + p.radius;
+            *qy = p.cy;
+        }
+        return d - p.radius;
+    }
+    double best = 1e300;
+    const int edges = p.closed ? p.vertex_count : p.vertex_count - 1;
+    bool inside = p.closed;
+    for (int e = 0; e < edges; ++e) {
+        const int f = (e + 1) % p.vertex_count;
+        double ex, ey;
+        const double d = segment_distance(x, y, p.vx[e], p.vy[e], p.vx[f], p.vy[f], &ex, &ey);
+        if (d < best) {
+            best = d;
+            *qx = ex;
+            *qy = ey;
+        }
+        // Counter-clockwise ring: inside is to the left of every edge.
+        const double cross = (p.vx[f] - p.vx[e]) * (y - p.vy[e]) - (p.vy[f] - p.vy[e]) * (x - p.vx[e]);
+        if (cross < 0.0) {
+            inside = false;
+        }
+    }
+    return inside ? -best : best;
+}
+
+Clearance Geometry::nearest(double x_m, double y_m, double cap_m) const {
+    Clearance result{cap_m, 0.0, 0.0, 0.0, false};
+    int ci, cj, unused_i, unused_j;
+    cell_range(x_m, y_m, x_m, y_m, &ci, &cj, &unused_i, &unused_j);
+    // If the point lies outside the grid, the ring bound must allow for it.
+    const double gx0 = m_origin_x, gy0 = m_origin_y;
+    const double gx1 = gx0 + m_nx * m_cell_m, gy1 = gy0 + m_ny * m_cell_m;
+    const double outside_x = std::max(0.0, std::max(gx0 - x_m, x_m - gx1));
+    const double outside_y = std::max(0.0, std::max(gy0 - y_m, y_m - gy1));
+    const double outside = hypot2(outside_x, outside_y);
+    double best = 1e300;
+    const int max_ring = std::max(m_nx, m_ny);
+    for (int k = 0; k <= max_ring; ++k) {
+        // Everything outside rings 0..k-1 is at least (k-1) cells away.
+        const double unsearched_m = static_cast<double>(k - 1) * m_cell_m - outside;
+        if (k > 0 && (best <= unsearched_m || unsearched_m > cap_m)) {
+            break;
+        }
+        for (int j = cj - k; j <= cj + k; ++j) {
+            if (j < 0 || j >= m_ny) {
+                continue;
+            }
+            const bool edge_row = j == cj - k || j == cj + k;
+            for (int i = ci - k; i <= ci + k; i += (edge_row || k == 0) ? 1 : 2 * k) {
+                if (i < 0 || i >= m_nx) {
+                    continue;
+                }
+                const size_t cell = static_cast<size_t>(j * m_nx + i);
+                for (uint32_t n = m_cell_start[cell]; n < m_cell_start[cell + 1]; ++n) {
+                    const Primitive& p = m_primitives[m_items[n]];
+                    double qx = 0.0, qy = 0.0;
+                    const double d = primitive_distance(p, x_m, y_m, &qx, &qy);
+                    if (d < best) {
+                        best = d;
+                        result.point_x_m = qx;
+                        result.point_y_m = qy;
+                        result.height_m = p.height_m;
+                    }
+                }
+            }
+        }
+    }
+    if (best <= cap_m) {
+        result.distance_m = best;
+        result.found = true;
+    }
+    return result;
+}
+
+void Geometry::gather(double x_m, double y_m, double reach_m) {
+    m_gather_x = x_m;
+    m_gather_y = y_m;
+    m_candidate_count = 0;
+    if (++m_stamp_value == 0) {  // wrapped: forget all stamps once every 4 billion gathers
+        std::fill(m_stamp.begin(), m_stamp.end(), 0u);
+        m_stamp_value = 1;
+    }
+    int i0, j0, i1, j1;
+    cell_range(x_m - reach_m, y_m - reach_m, x_m + reach_m, y_m + reach_m, &i0, &j0, &i1, &j1);
+    for (int j = j0; j <= j1; ++j) {
+        const size_t row = static_cast<size_t>(j * m_nx);
+        for (uint32_t n = m_cell_start[row + static_cast<size_t>(i0)];
+             n < m_cell_start[row + static_cast<size_t>(i1) + 1]; ++n) {
+            const uint32_t index = m_items[n];
+            if (m_stamp[index] == m_stamp_value) {
+                continue;
+            }
+            m_stamp[index] = m_stamp_value;
+            const Primitive& p = m_primitives[index];
+            const double dx = p.cx - x_m;
+            const double dy = p.cy - y_m;
+            const double d = hypot2(dx, dy);
+            if (d - p.radius > reach_m) {
+                continue;
+            }
+            Candidate& c = m_candidates[m_candidate_count++];
+            c.index = index;
+            if (d <= p.radius * 1.0001) {
+                c.bearing_rad = 0.0;
+                c.half_width_rad = 4.0;  // all around: more than pi
+            } else {
+                c.bearing_rad = std::atan2(dy, dx);
+                c.half_width_rad = std::asin(p.radius / d);
+            }
+        }
+    }
+}
+
+double Geometry::cast(const SensorMount& mount, double part_heading_rad, const ConeParams& cone) const {
+    const double phi = part_heading_rad + mount.angle_rad;
+    const double ux = std::cos(phi);
+    const double uy = std::sin(phi);
+    const double sx = m_gather_x + mount.radius_m * ux;
+    const double sy = m_gather_y + mount.radius_m * uy;
+    const double tan_a = std::tan(cone.half_angle_rad);
+    const double cos_a = std::cos(cone.half_angle_rad);
+    const double sin_a = std::sin(cone.half_angle_rad);
+    const double cos_incidence_min = std::cos(cone.smooth_max_incidence_rad);
+    const double phi_wrapped = wrap_angle_rad(phi);
+    double best = cone.max_range_m;
+    bool hit = false;
+    for (size_t k = 0; k < m_candidate_count; ++k) {
+        const Candidate& c = m_candidates[k];
+        if (c.half_width_rad < kPi) {
+            double diff = c.bearing_rad - phi_wrapped;
+            if (diff > kPi) {
+                diff -= kTwoPi;
+            } else if (diff < -kPi) {
+                diff += kTwoPi;
+            }
+            if (std::fabs(diff) > c.half_width_rad + cone.half_angle_rad) {
+                continue;
+            }
+        }
+        const Primitive& p = m_primitives[c.index];
+        if (p.height_m < mount.height_m || (cone.see_through_glass && p.glass)) {
+            continue;
+        }
+        // Sensor frame: x along the beam, y to its left.
+        const double lcx = (p.cx - sx) * ux + (p.cy - sy) * uy;
+        const double lcy = -(p.cx - sx) * uy + (p.cy - sy) * ux;
+        const double centre_d = hypot2(lcx, lcy);
+        if (centre_d - p.radius >= best) {
+            continue;  // cannot beat the nearest echo found so far
+        }
+        const bool specular = cone.specular_smooth && p.smooth;
+        if (p.kind == Primitive::Kind::circle) {
+            if (centre_d <= p.radius) {
+                best = 0.0;
+                hit = true;
+                continue;
+            }
+            if (lcx > 0.0 && std::fabs(lcy) <= lcx * tan_a) {
+                best = std::min(best, centre_d - p.radius);  // normal incidence: always an echo
+                hit = true;
+                continue;
+            }
+            for (int side = -1; side <= 1; side += 2) {
+                const double ex = cos_a;
+                const double ey = side * sin_a;
+                const double t = lcx * ex + lcy * ey;
+                const double perp2 = centre_d * centre_d - t * t;
+                const double r2 = p.radius * p.radius;
+                if (t <= 0.0 || perp2 > r2) {
+                    continue;
+                }
+                const double th = t - std::sqrt(r2 - perp2);
+                if (th >= best) {
+                    continue;
+                }
+                if (specular) {
+                    // cos(incidence) = |ray . normal|, normal = (P - C) / r.
+                    const double px = th * ex, py = th * ey;
+                    const double cos_inc = std::fabs((px - lcx) * ex + (py - lcy) * ey) / p.radius;
+                    if (cos_inc < cos_incidence_min) {
+                        continue;
+                    }
+                }
+                best = th;
+                hit = true;
+            }
+            continue;
+        }
+        const int edges = p.closed ? p.vertex_count : p.vertex_count - 1;
+        for (int e = 0; e < edges; ++e) {
+            const int f = (e + 1) % p.vertex_count;
+            const double ax = (p.vx[e] - sx) * ux + (p.vy[e] - sy) * uy;
+            const double ay = -(p.vx[e] - sx) * uy + (p.vy[e] - sy) * ux;
+            const double bx = (p.vx[f] - sx) * ux + (p.vy[f] - sy) * uy;
+            const double by = -(p.vx[f] - sx) * uy + (p.vy[f] - sy) * ux;
+            const double dx = bx - ax;
+            const double dy = by - ay;
+            if (p.closed && (dy * ax - dx * ay) > 0.0) {
+                // The outward normal of a counter-clockwise edge is (dy, -dx):
+                // facing away from the sensor, the box itself hides this edge.
+                continue;
+            }
+            // Clip the edge to the wedge: x tan(a) - y >= 0 and x tan(a) + y >= 0.
+            double t0 = 0.0, t1 = 1.0;
+            bool empty = false;
+            for (int side = -1; side <= 1 && !empty; side += 2) {
+                const double fa = ax * tan_a + side * ay;
+                const double fb = bx * tan_a + side * by;
+                if (fa < 0.0 && fb < 0.0) {
+                    empty = true;
+                } else if (fa < 0.0) {
+                    t0 = std::max(t0, fa / (fa - fb));
+                } else if (fb < 0.0) {
+                    t1 = std::min(t1, fa / (fa - fb));
+                }
+            }
+            if (empty || t0 > t1) {
+                continue;
+            }
+            const double len2 = dx * dx + dy * dy;
+            double t = len2 > 0.0 ? -(ax * dx + ay * dy) / len2 : t0;
+            t = std::min(t1, std::max(t0, t));
+            const double px = ax + t * dx;
+            const double py = ay + t * dy;
+            const double r = hypot2(px, py);
+            if (r >= best) {
+                continue;
+            }
+            if (specular && r > 0.0 && len2 > 0.0) {
+                const double cos_inc = std::fabs(px * dy - py * dx) / (r * std::sqrt(len2));
+                if (cos_inc < cos_incidence_min) {
+                    continue;
+                }
+            }
+            best = r;
+            hit = true;
+        }
+    }
+    if (!hit) {
+        return -1.0;
+    }
+    return std::max(best, cone.min_range_m);
+}
+
+}  // namespace sim

@@ -1,0 +1,127 @@
+//! \file geometry.hpp
+//! The world's obstacles as the simulator's sensors and collision test see
+//! them: precomputed primitives (circles; boxes and walls as polygons) in a
+//! uniform grid (the broad phase), with exact narrow-phase tests.
+//!
+//! Built once by init() (allocates); every query afterwards works in the
+//! buffers sized then, with no heap.
+//!
+//! Sonar/IR cone model (issue 3; a 2-D top view):
+//! * a sensor sits on its ring at radius R from the robot centre, points
+//!   radially outward, and sees a cone (wedge) of half-angle alpha;
+//! * the reading is the distance from the transducer to the nearest point of
+//!   any obstacle inside the wedge, among obstacles at least as tall as the
+//!   sensor's mounting height (a lower one passes under the beam);
+//! * a smooth (or glass) surface whose normal at that point is more than
+//!   `smooth_max_incidence_rad` from the ray returns no echo (specular
+//!   reflection sends the sound away); it does not occlude either, so what
+//!   lies behind it may answer instead: a real sonar "reads long" at a mirror;
+//! * no occlusion is traced inside the cone: a wide beam's nearest strong
+//!   reflector answers first, wherever it is in the beam.
+//! Broad phase: the grid gathers the obstacles within the sensors' reach once
+//! per firing (bounded by the grid cells in that square), each candidate gets
+//! its angular interval as seen from the robot centre, and a sensor tests
+//! only candidates whose interval overlaps its wedge (every point of a radial
+//! sensor's wedge lies within alpha of its bearing as seen from the centre).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "world.hpp"
+
+namespace sim {
+
+//! Walls of `bounds` are modelled this tall: "tall" per CONTRACTS 4, above
+//! every sensor.
+constexpr double kWallHeight_m = 3.0;
+
+struct Primitive {
+    enum class Kind : uint8_t { circle, polygon, };
+    Kind kind = Kind::circle;
+    bool closed = false;    //!< polygon: closed ring (a box) rather than an open chain (a wall)
+    bool smooth = false;    //!< sonar-specular: surface smooth or glass
+    bool glass = false;     //!< IR and camera see through it
+    uint8_t vertex_count = 0;
+    double vx[4] = {};      //!< polygon vertices, counter-clockwise for a box
+    double vy[4] = {};
+    double cx = 0.0, cy = 0.0, radius = 0.0;  //!< the circle itself, or a polygon's bounding circle
+    double height_m = 1.0;
+};
+
+//! A sensor's mounting, fixed to the part of the robot that carries it.
+struct SensorMount {
+    double radius_m;       //!< from the robot centre
+    double angle_rad;      //!< bearing relative to the carrying part's heading (CCW)
+    double height_m;       //!< above the floor
+};
+
+struct ConeParams {
+    double half_angle_rad;
+    double min_range_m;    //!< nearer echoes read as this (the transducer's ring-down blanking)
+    double max_range_m;    //!< nothing beyond: no echo
+    double smooth_max_incidence_rad;  //!< steeper than this off a smooth surface: no echo
+    bool see_through_glass;           //!< IR: glass is transparent
+    bool specular_smooth;             //!< sonar: apply the smooth-surface rule
+};
+
+//! Result of a clearance query: the body's distance to the nearest obstacle.
+struct Clearance {
+    double distance_m;     //!< from the robot centre to the nearest obstacle point (negative inside a box)
+    double point_x_m;      //!< that nearest point (valid when found)
+    double point_y_m;
+    double height_m;       //!< the touching obstacle's height
+    bool found;            //!< false: nothing within the query's cap
+};
+
+class Geometry {
+   public:
+    //! Converts the world (walls, boxes, circles) into primitives and bins
+    //! them. `reach_m` is the farthest any sensor can see from the robot
+    //! centre (sizes the candidate buffers). Allocates.
+    void init(const World& world);
+
+    size_t primitive_count() const { return m_primitives.size(); }
+    const Primitive& primitive(size_t i) const { return m_primitives[i]; }
+
+    //! Nearest obstacle to (x, y); exact when it is within `cap_m` of the
+    //! point, else found = false.
+    Clearance nearest(double x_m, double y_m, double cap_m) const;
+
+    //! Gathers the obstacles that may lie within `reach_m` of (x, y) for the
+    //! following cast() calls (the per-firing broad phase).
+    void gather(double x_m, double y_m, double reach_m);
+
+    //! One reading: the sensor on a part whose heading is `part_heading_rad`,
+    //! the robot centre at the last gather() point. Returns the range in
+    //! metres, or a negative number for "no echo".
+    double cast(const SensorMount& mount, double part_heading_rad, const ConeParams& cone) const;
+
+    size_t candidate_count() const { return m_candidate_count; }
+
+   private:
+    struct Candidate {
+        uint32_t index;
+        double bearing_rad;     //!< of the bounding circle's centre, seen from the robot centre
+        double half_width_rad;  //!< its angular half-width (>= pi: all around)
+    };
+    void add_primitive(const Primitive& p);
+    void cell_range(double x0, double y0, double x1, double y1, int* i0, int* j0, int* i1, int* j1) const;
+    double primitive_distance(const Primitive& p, double x, double y, double* qx, double* qy) const;
+
+    std::vector<Primitive> m_primitives;
+    // Uniform grid, compressed rows: cell c holds m_items[m_cell_start[c] .. m_cell_start[c+1]).
+    double m_origin_x = 0.0, m_origin_y = 0.0, m_cell_m = 0.5;
+    int m_nx = 1, m_ny = 1;
+    std::vector<uint32_t> m_cell_start;
+    std::vector<uint32_t> m_items;
+    // Broad-phase scratch, sized at init.
+    mutable std::vector<uint32_t> m_stamp;
+    mutable uint32_t m_stamp_value = 0;
+    std::vector<Candidate> m_candidates;
+    size_t m_candidate_count = 0;
+    double m_gather_x = 0.0, m_gather_y = 0.0;
+};
+
+}  // namespace sim
