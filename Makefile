@@ -30,7 +30,7 @@ WARNINGS := -Wall -Wextra -Werror -Wshadow -Wconversion -Wsign-conversion \
             -Wcast-align -Wformat -Wformat-security -Wnull-dereference \
             -Wdouble-promotion -Wundef -Wold-style-cast \
             -Wduplicated-cond -Wlogical-op -Wredundant-decls
-INCLUDES := -Ihal/include -Idrivers -Iapp -Ifirmware -Ilinker -isystem /usr/include/eigen3
+INCLUDES := -Ihal/include -Idrivers -Iapp -Ifirmware -Ilinker -Itools -isystem /usr/include/eigen3
 BASEFLAGS := -std=c++17 -O2 -g -MMD -MP $(INCLUDES)
 # The firmware: no exceptions, no RTTI, and Eigen's run-time allocation check
 # armed (heap_lock() turns allocation off).
@@ -61,8 +61,9 @@ HAL_SIM_SRC    := $(call find_cpp,hal/sim)
 DRIVERS_SRC    := $(call find_cpp,drivers)
 APP_SRC        := $(call find_cpp,app)
 FW_MAIN_SRC    := firmware/main.cpp
+SIM_MAIN_SRC   := firmware/main_sim.cpp
 FW_GUARD_SRC   := firmware/heap_guard.cpp
-FW_CORE_SRC    := $(filter-out $(FW_MAIN_SRC) $(FW_GUARD_SRC),$(call find_cpp,firmware))
+FW_CORE_SRC    := $(filter-out $(FW_MAIN_SRC) $(SIM_MAIN_SRC) $(FW_GUARD_SRC),$(call find_cpp,firmware))
 PORTABLE_SRC   := $(FW_CORE_SRC) $(DRIVERS_SRC) $(APP_SRC) $(HAL_COMMON_SRC)
 # The simulated B21r (world, kinematics, sonar, the rFLEX device side): host
 # code in tools/sim, linked into b21r-robot, b21r-sim, the tests and benchmarks.
@@ -85,6 +86,7 @@ test_obj = $(patsubst %.cpp,$(BUILD)/obj/test/%.o,$(1))
 
 BIN := $(BUILD)/bin
 FIRMWARE := $(BIN)/b21r-fw
+SIMULATOR := $(BIN)/b21r-sim
 UNIT_TESTS := $(BUILD)/test/unit_tests
 HAL_TESTS := $(BUILD)/test/hal_linux_tests
 SYSTEM_TESTS := $(BUILD)/test/system_tests
@@ -95,7 +97,7 @@ BENCH := $(BUILD)/bench/b21r-bench
 RFLEX_DUMP := $(BIN)/rflex-dump
 ROBOT := $(BIN)/b21r-robot
 # A tool or test binary exists once its sources do.
-TOOLS := $(if $(RFLEX_DUMP_SRC),$(RFLEX_DUMP)) $(if $(ROBOT_SRC),$(ROBOT))
+TOOLS := $(if $(RFLEX_DUMP_SRC),$(RFLEX_DUMP)) $(if $(ROBOT_SRC),$(ROBOT)) $(SIMULATOR)
 TEST_BINARIES := $(UNIT_TESTS) $(if $(SIM_TEST_SRC),$(SIM_TESTS)) $(HAL_TESTS) $(SYSTEM_TESTS) \
                  $(if $(INTEGRATION_TEST_SRC),$(INTEGRATION_TESTS))
 
@@ -136,6 +138,18 @@ $(FIRMWARE): $(FIRMWARE_OBJ) $(BUDGET_LD) tools/budget-report.sh
 	@$(if $(Q),echo "  LINK    $@")
 	$(Q)$(CXX) -o $@ $(FIRMWARE_OBJ) -Wl,-T,$(BUDGET_LD) -Wl,-Map,$@.map $(HEAP_WRAP)
 	@tools/budget-report.sh $@
+
+# ---- the simulator: the same firmware on the simulation HAL ----------------------
+# hal/sim replaces the serial port and the clock; the console, log, panic and
+# signals stay the Linux ones. The simulated robot (tools/sim) is linked in.
+SIMULATOR_OBJ := $(call fw_obj,$(SIM_MAIN_SRC) $(FW_GUARD_SRC) $(PORTABLE_SRC) $(HAL_SIM_SRC) $(HAL_LINUX_HOST_SRC) $(SIM_SRC))
+
+$(BUILD)/obj/fw/firmware/main_sim.o: FW_CXXFLAGS += -Ihal/sim
+
+$(SIMULATOR): $(SIMULATOR_OBJ) $(BUDGET_LD)
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  LINK    $@")
+	$(Q)$(CXX) -o $@ $(SIMULATOR_OBJ) -Wl,-T,$(BUDGET_LD) -Wl,-Map,$@.map $(HEAP_WRAP)
 
 # ---- tools ------------------------------------------------------------------------
 # Static archives, so a tool pulls in only the members it uses.
@@ -209,7 +223,10 @@ test: $(TEST_BINARIES) $(FIRMWARE) $(TOOLS) $(HEAP_PROBE) $(BUDGET_LD)
 	  tools/run-tests.sh $(TEST_BINARIES) -- $(sort $(wildcard tests/shell/*.sh))
 
 # ---- benchmarks ---------------------------------------------------------------------
-BENCH_OBJ := $(call fw_obj,$(BENCH_SRC) $(PORTABLE_SRC) $(SIM_SRC) tests/fakes/clock_fake.cpp hal/linux/panic_linux.cpp)
+# The benchmarks link archives, so each pulls in only what it measures (no
+# device HAL): the fake clock stands in for time.
+BENCH_OBJ := $(call fw_obj,$(BENCH_SRC) firmware/superloop.cpp tests/fakes/clock_fake.cpp hal/linux/panic_linux.cpp) \
+             $(LIB)/libsim.a $(LIB)/libdrivers.a $(LIB)/libhal_common.a
 
 $(BENCH): $(BENCH_OBJ)
 	@mkdir -p $(@D)

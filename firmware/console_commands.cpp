@@ -1,7 +1,9 @@
 // The console's commands: see console_commands.hpp.
 #include "console_commands.hpp"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include "hal/assert.hpp"
@@ -21,8 +23,35 @@ struct Command {
 constexpr Command kCommands[] = {
     {"help", "the commands, one a line"},
     {"status", "one line of key=value pairs"},
+    {"drive", "drive V OMEGA: manual drive (m/s, rad/s); stale link, bumps and stop end it"},
+    {"stop", "stop"},
+    {"estop", "stop and set the brake, latched until release"},
+    {"release", "clear a latched estop and release the brake"},
     {"stats", "the superloop's per-task table"},
     {"quit", "stop, brake, shut the rFLEX down, exit 0"},
+};
+
+constexpr size_t kMaxWhy_chars = 96;
+
+// Parses one number word from `text`; returns a pointer past it, or null.
+const char* parse_number(const char* text, double* value) {
+    char* end = nullptr;
+    errno = 0;
+    *value = std::strtod(text, &end);
+    if (end == text || errno != 0 || (*end != ' ' && *end != '\0')) {
+        return nullptr;
+    }
+    while (*end == ' ') {
+        ++end;
+    }
+    return end;
+}
+
+// Commands that take no arguments: the simple ones.
+struct PlainCommand {
+    const char* name;
+    void (*ConsoleTarget::*action)(void*);
+    const char* reply;
 };
 
 // The first word of `line` into `word`; returns a pointer past it.
@@ -82,6 +111,32 @@ size_t console_execute(const ConsoleTarget& target, const char* line, char* repl
     if (std::strcmp(word, "quit") == 0 && !has_arguments) {
         target.request_quit(target.context);
         return finish(std::snprintf(reply, capacity, "ok: stopping\n"), capacity);
+    }
+    const PlainCommand kPlain[] = {
+        {"stop", &ConsoleTarget::stop, "ok: stopped\n"},
+        {"estop", &ConsoleTarget::estop, "ok: emergency stop, brake set\n"},
+        {"release", &ConsoleTarget::release, "ok: emergency stop released\n"},
+    };
+    for (const PlainCommand& plain : kPlain) {
+        if (std::strcmp(word, plain.name) == 0 && !has_arguments) {
+            (target.*plain.action)(target.context);
+            return finish(std::snprintf(reply, capacity, "%s", plain.reply), capacity);
+        }
+    }
+    if (std::strcmp(word, "drive") == 0) {
+        double v_mps = 0.0;
+        double omega_radps = 0.0;
+        const char* after_v = parse_number(rest, &v_mps);
+        const char* after_omega = after_v != nullptr ? parse_number(after_v, &omega_radps) : nullptr;
+        if (after_omega == nullptr || *after_omega != '\0') {
+            return finish(std::snprintf(reply, capacity, "error: usage: drive V OMEGA (m/s, rad/s)\n"), capacity);
+        }
+        char why[kMaxWhy_chars] = {};
+        if (!target.drive(target.context, v_mps, omega_radps, why, sizeof why)) {
+            return finish(std::snprintf(reply, capacity, "error: drive refused: %s\n", why), capacity);
+        }
+        return finish(std::snprintf(reply, capacity, "ok: driving v=%.3f omega=%.3f\n", v_mps, omega_radps),
+                      capacity);
     }
     for (const Command& command : kCommands) {
         if (std::strcmp(word, command.name) == 0) {

@@ -19,6 +19,11 @@ struct ConsoleTarget {
     size_t (*format_stats)(void* context, char* out, size_t capacity);
     //! Asks the firmware to stop the robot, brake, and exit.
     void (*request_quit)(void* context);
+    //! Manual drive; false with the reason in `why` when refused.
+    bool (*drive)(void* context, double v_mps, double omega_radps, char* why, size_t why_capacity);
+    void (*stop)(void* context);
+    void (*estop)(void* context);
+    void (*release)(void* context);
     void* context;
 };
 

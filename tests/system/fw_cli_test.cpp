@@ -96,12 +96,15 @@ TEST(FirmwareCommandLine, AnUncreatableLogFileExitsOneNamingIt) {
     STRCMP_CONTAINS("/nonexistent/fw.log", r.err.c_str());
 }
 
+// Nobody speaks rFLEX on this pty, so the link stays initializing (reported
+// as stale): the firmware runs, answers its console and quits regardless.
 TEST(FirmwareCommandLine, RunsWithCameraNoneOnAPtyAndQuitsFromTheConsole) {
     Pty link;
     const support::CommandResult r = fw({"--serial", link.path, "--camera", "none"}, "status\nstats\nquit\n");
     CHECK_TRUE_TEXT(r.exited, r.err.c_str());
     LONGS_EQUAL(0, r.exit_code);
-    STRCMP_CONTAINS("state=idle link=ok", r.out.c_str());
+    STRCMP_CONTAINS("state=idle", r.out.c_str());
+    STRCMP_CONTAINS("link=stale link_state=initializing", r.out.c_str());
     STRCMP_CONTAINS("loop: period_us=10000", r.out.c_str());
     STRCMP_CONTAINS("ok: stopping", r.out.c_str());
     STRCMP_CONTAINS("camera: none", r.err.c_str());

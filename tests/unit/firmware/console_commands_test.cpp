@@ -11,6 +11,12 @@ namespace {
 
 struct FakeFirmware {
     int quit_requests = 0;
+    int stops = 0;
+    int estops = 0;
+    int releases = 0;
+    double v_mps = 0.0;
+    double omega_radps = 0.0;
+    bool refuse_drive = false;
     static size_t status(void*, char* out, size_t capacity) {
         return static_cast<size_t>(snprintf(out, capacity, "state=idle link=ok"));
     }
@@ -18,13 +24,27 @@ struct FakeFirmware {
         return static_cast<size_t>(snprintf(out, capacity, "task rows\n"));
     }
     static void quit(void* context) { ++static_cast<FakeFirmware*>(context)->quit_requests; }
+    static bool drive(void* context, double v, double omega, char* why, size_t capacity) {
+        auto& self = *static_cast<FakeFirmware*>(context);
+        if (self.refuse_drive) {
+            snprintf(why, capacity, "link is stale");
+            return false;
+        }
+        self.v_mps = v;
+        self.omega_radps = omega;
+        return true;
+    }
+    static void stop(void* context) { ++static_cast<FakeFirmware*>(context)->stops; }
+    static void estop(void* context) { ++static_cast<FakeFirmware*>(context)->estops; }
+    static void release(void* context) { ++static_cast<FakeFirmware*>(context)->releases; }
 };
 
 }  // namespace
 
 TEST_GROUP(ConsoleCommands) {
     FakeFirmware firmware;
-    fw::ConsoleTarget target{FakeFirmware::status, FakeFirmware::stats, FakeFirmware::quit, &firmware};
+    fw::ConsoleTarget target{FakeFirmware::status, FakeFirmware::stats, FakeFirmware::quit,    FakeFirmware::drive,
+                             FakeFirmware::stop,   FakeFirmware::estop, FakeFirmware::release, &firmware};
     char reply[512];
     std::string run(const char* line) {
         const size_t length = fw::console_execute(target, line, reply, sizeof reply);
@@ -61,3 +81,38 @@ TEST(ConsoleCommands, ArgumentsToACommandThatTakesNoneAreAnErrorAndChangeNothing
 }
 
 TEST(ConsoleCommands, AnEmptyLineAnswersNothing) { STRCMP_EQUAL("", run("").c_str()); }
+
+TEST(ConsoleCommands, DriveHandsTheSpeedsToTheFirmware) {
+    STRCMP_EQUAL("ok: driving v=0.200 omega=-0.100\n", run("drive 0.2 -0.1").c_str());
+    DOUBLES_EQUAL(0.2, firmware.v_mps, 1e-12);
+    DOUBLES_EQUAL(-0.1, firmware.omega_radps, 1e-12);
+}
+
+TEST(ConsoleCommands, DriveWithoutTwoNumbersIsAnErrorAndChangesNothing) {
+    STRCMP_CONTAINS("error: usage: drive V OMEGA", run("drive 0.2").c_str());
+    STRCMP_CONTAINS("error: usage: drive V OMEGA", run("drive fast 0").c_str());
+    STRCMP_CONTAINS("error: usage: drive V OMEGA", run("drive 0.2 0 9").c_str());
+    STRCMP_CONTAINS("error: usage: drive V OMEGA", run("drive 0.2x 0").c_str());
+    DOUBLES_EQUAL(0.0, firmware.v_mps, 0.0);
+}
+
+TEST(ConsoleCommands, ARefusedDriveAnswersTheFirmwaresReason) {
+    firmware.refuse_drive = true;
+    STRCMP_EQUAL("error: drive refused: link is stale\n", run("drive 0.2 0").c_str());
+}
+
+TEST(ConsoleCommands, StopEstopAndReleaseReachTheFirmware) {
+    STRCMP_EQUAL("ok: stopped\n", run("stop").c_str());
+    STRCMP_EQUAL("ok: emergency stop, brake set\n", run("estop").c_str());
+    STRCMP_EQUAL("ok: emergency stop released\n", run("release").c_str());
+    LONGS_EQUAL(1, firmware.stops);
+    LONGS_EQUAL(1, firmware.estops);
+    LONGS_EQUAL(1, firmware.releases);
+}
+
+TEST(ConsoleCommands, HelpListsTheDriveCommands) {
+    const std::string text = run("help");
+    CHECK(text.find("\ndrive") != std::string::npos);
+    CHECK(text.find("\nestop") != std::string::npos);
+    CHECK(text.find("\nrelease") != std::string::npos);
+}

@@ -1,0 +1,330 @@
+// The firmware: see firmware.hpp.
+#include "firmware.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "console_commands.hpp"
+#include "firmware_config.hpp"
+#include "hal/clock.hpp"
+#include "hal/console.hpp"
+#include "hal/static_memory.hpp"
+#include "hal/system.hpp"
+#include "log/log.hpp"
+
+namespace fw {
+namespace {
+
+using drv::rflex::Health;
+
+FW_STATIC char g_console_reply[kConsoleReply_bytes];
+
+// Shut-down: the rFLEX sequence is 8 frames at one per 10 ms tick; 1.5 s
+// covers it with the link's own 1 s timeout inside.
+constexpr uint32_t kShutdownTicks = 150;
+
+// Manual drive limits (the console's `drive`): the B21r's drive tops out
+// around 1 m/s; the rotation limit is the link's (a quarter turn a second).
+constexpr double kMaxDriveV_mps = 1.0;
+constexpr double kMaxDriveOmega_radps = 1.5707963267948966;
+
+constexpr double kRadToDeg = 57.29577951308232;
+
+void set_text(char* dst, size_t capacity, const char* text) { (void)std::snprintf(dst, capacity, "%s", text); }
+
+// `link` in status is "ok" or "stale" (CONTRACTS section 5); anything not ok
+// counts as stale to an operator: the robot will not move.
+const char* contract_link_word(Health health) { return health == Health::ok ? "ok" : "stale"; }
+
+}  // namespace
+
+const char* mission_state_name(MissionState state) {
+    switch (state) {
+        case MissionState::idle: return "idle";
+        case MissionState::driving: return "driving";
+        case MissionState::stopped: return "stopped";
+    }
+    return "unknown";
+}
+
+Firmware::Firmware()
+    : m_setup{},
+      m_loop(kBasePeriod_us),
+      m_link(drv::rflex::LinkConfig{}),
+      m_port(hal::kNoSerialPort),
+      m_console_open(false),
+      m_console_input_closed(false),
+      m_quit_requested(false),
+      m_console_lines(),
+      m_state(MissionState::idle),
+      m_reason{'-', '\0'},
+      m_drive_v_mps(0.0),
+      m_drive_omega_radps(0.0),
+      m_last_health(Health::initializing),
+      m_reopen_countdown_ticks(0) {}
+
+bool Firmware::start(const FirmwareSetup& setup) {
+    m_setup = setup;
+    const hal::OpenResult link_opened = hal::serial_open(setup.serial_path, hal::SerialConfig{}, &m_port);
+    if (link_opened.status != hal::Status::ok) {
+        std::fprintf(stderr, "b21r-fw: cannot open serial device %s: %s\n", setup.serial_path,
+                     hal::os_error_text(link_opened.os_error));
+        return false;
+    }
+    if (setup.console != nullptr) {
+        const hal::OpenResult console_opened = hal::console_open(setup.console);
+        if (console_opened.status != hal::Status::ok) {
+            std::fprintf(stderr, "b21r-fw: cannot open console %s: %s\n", setup.console,
+                         hal::os_error_text(console_opened.os_error));
+            hal::serial_close(m_port);
+            return false;
+        }
+        m_console_open = true;
+    }
+    m_link.begin(m_port, hal::clock_now_us());
+
+    // Budgets: what each task may take on the robot's PC before it is worth
+    // an operator's attention; the 10 ms tick leaves room for all of them.
+    m_loop.add_task({"link", 1, 0, 500, task_link, this});
+    m_loop.add_task({"control", kTicksPerSecond / 10, 0, 2000, task_control, this});
+    m_loop.add_task({"console", 1, 0, 500, task_console, this});
+    m_loop.add_task({"log", 1, 0, 200, task_log, this});
+    // Phase 5: the 1 Hz report falls between control cycles.
+    m_loop.add_task({"health", kTicksPerSecond, 5, 200, task_health, this});
+    return true;
+}
+
+void Firmware::run(bool (*extra_stop)(void* context), void* context) {
+    struct StopCheck {
+        Firmware* firmware;
+        bool (*extra_stop)(void*);
+        void* context;
+        static bool should_stop(void* self) {
+            const auto& check = *static_cast<StopCheck*>(self);
+            return check.firmware->m_quit_requested || hal::stop_requested() ||
+                   (check.extra_stop != nullptr && check.extra_stop(check.context));
+        }
+    } check{this, extra_stop, context};
+    m_loop.run(StopCheck::should_stop, &check);
+}
+
+void Firmware::shut_down() {
+    stop(m_quit_requested ? "quit" : "shutdown");
+    m_link.estop();
+    uint64_t deadline_us = hal::clock_now_us();
+    m_link.begin_shutdown(deadline_us);
+    for (uint32_t tick = 0; tick < kShutdownTicks && !m_link.shutdown_done(); ++tick) {
+        deadline_us += kBasePeriod_us;
+        hal::clock_sleep_until_us(deadline_us);
+        m_link.poll(hal::clock_now_us());
+    }
+    if (!m_link.shutdown_done()) {
+        drv::log_printf(drv::LogLevel::warning, "link: shut-down sequence not confirmed on the wire");
+    }
+    hal::serial_close(m_port);
+    m_port = hal::kNoSerialPort;
+    if (m_console_open) {
+        hal::console_flush();
+        hal::console_close();
+        m_console_open = false;
+    }
+}
+
+bool Firmware::drive(double v_mps, double omega_radps, char* why, size_t why_capacity) {
+    if (!std::isfinite(v_mps) || std::fabs(v_mps) > kMaxDriveV_mps) {
+        (void)std::snprintf(why, why_capacity, "v %g m/s is outside -%g..%g", v_mps, kMaxDriveV_mps, kMaxDriveV_mps);
+        return false;
+    }
+    if (!std::isfinite(omega_radps) || std::fabs(omega_radps) > kMaxDriveOmega_radps) {
+        (void)std::snprintf(why, why_capacity, "omega %g rad/s is outside -%.2f..%.2f", omega_radps,
+                            kMaxDriveOmega_radps, kMaxDriveOmega_radps);
+        return false;
+    }
+    if (m_link.health() != Health::ok) {
+        (void)std::snprintf(why, why_capacity, "link is %s", drv::rflex::health_name(m_link.health()));
+        return false;
+    }
+    if (m_link.estopped()) {
+        set_text(why, why_capacity, "emergency stop is latched (clear it with 'release')");
+        return false;
+    }
+    if (m_link.bumped() && v_mps > 0.0) {
+        (void)std::snprintf(why, why_capacity, "bumper pressed (%s): only backing away is allowed",
+                            m_link.stop_reason());
+        return false;
+    }
+    m_drive_v_mps = v_mps;
+    m_drive_omega_radps = omega_radps;
+    m_state = MissionState::driving;
+    set_text(m_reason, sizeof m_reason, "-");
+    m_link.command_velocity(v_mps, omega_radps);
+    return true;
+}
+
+void Firmware::stop(const char* reason) {
+    m_drive_v_mps = 0.0;
+    m_drive_omega_radps = 0.0;
+    m_link.stop();
+    m_state = MissionState::stopped;
+    set_text(m_reason, sizeof m_reason, reason);
+}
+
+void Firmware::release() {
+    m_link.clear_estop();
+    m_state = MissionState::idle;
+    set_text(m_reason, sizeof m_reason, "-");
+}
+
+void Firmware::estop(const char* reason) {
+    m_drive_v_mps = 0.0;
+    m_drive_omega_radps = 0.0;
+    m_link.estop();
+    m_state = MissionState::stopped;
+    set_text(m_reason, sizeof m_reason, reason);
+}
+
+// A manual drive ends for good on a stale link or a bump: when the link
+// recovers or the bumper is released, the robot stays still until told again.
+void Firmware::enforce_safety() {
+    const Health health = m_link.health();
+    if (health != m_last_health) {
+        drv::log_printf(health == Health::ok ? drv::LogLevel::info : drv::LogLevel::warning, "link: %s -> %s",
+                        drv::rflex::health_name(m_last_health), drv::rflex::health_name(health));
+        m_last_health = health;
+    }
+    if (m_state != MissionState::driving) {
+        return;
+    }
+    if (health != Health::ok) {
+        char reason[sizeof m_reason];
+        (void)std::snprintf(reason, sizeof reason, "link %s", drv::rflex::health_name(health));
+        stop(reason);
+        drv::log_printf(drv::LogLevel::warning, "drive ended: %s", reason);
+    } else if (m_link.bumped() && m_drive_v_mps > 0.0) {
+        char reason[sizeof m_reason];
+        (void)std::snprintf(reason, sizeof reason, "bump: %s", m_link.stop_reason());
+        stop(reason);
+        drv::log_printf(drv::LogLevel::warning, "drive ended: %s", reason);
+    }
+}
+
+void Firmware::task_link(void* self) {
+    auto& firmware = *static_cast<Firmware*>(self);
+    if (firmware.m_link.health() == Health::down) {
+        // The device vanished (an unplugged adapter, a closed pty): reopen
+        // once a second, then run the start-up sequence again.
+        if (firmware.m_reopen_countdown_ticks > 0) {
+            --firmware.m_reopen_countdown_ticks;
+            return;
+        }
+        firmware.m_reopen_countdown_ticks = kReopenInterval_ticks;
+        hal::serial_close(firmware.m_port);
+        const hal::OpenResult reopened =
+            hal::serial_open(firmware.m_setup.serial_path, hal::SerialConfig{}, &firmware.m_port);
+        if (reopened.status != hal::Status::ok) {
+            return;
+        }
+        drv::log_printf(drv::LogLevel::info, "link: %s reopened", firmware.m_setup.serial_path);
+        firmware.m_link.begin(firmware.m_port, hal::clock_now_us());
+    }
+    firmware.m_link.poll(hal::clock_now_us());
+    firmware.enforce_safety();
+}
+
+void Firmware::task_control(void* self) {
+    auto& firmware = *static_cast<Firmware*>(self);
+    if (firmware.m_state == MissionState::driving) {
+        // Re-asserted every control cycle: the link streams the latest wish.
+        firmware.m_link.command_velocity(firmware.m_drive_v_mps, firmware.m_drive_omega_radps);
+    }
+}
+
+size_t Firmware::format_status(char* out, size_t capacity) const {
+    const drv::rflex::Odometry& odometry = m_link.odometry();
+    const Health health = m_link.health();
+    const int n = std::snprintf(
+        out, capacity,
+        "state=%s x=%.3f y=%.3f theta=%.2f goal_x=- goal_y=- v=%.3f omega=%.3f controller=none battery_v=%.2f "
+        "link=%s link_state=%s brake=%s reason=%s",
+        mission_state_name(m_state), odometry.x_m, odometry.y_m, odometry.theta_rad * kRadToDeg,
+        m_link.commanded_v_mps(), m_link.commanded_omega_radps(), m_link.battery_v(), contract_link_word(health),
+        drv::rflex::health_name(health), m_link.brake_engaged() ? "on" : "off", m_reason);
+    if (n < 0) {
+        out[0] = '\0';
+        return 0;
+    }
+    return static_cast<size_t>(n) < capacity ? static_cast<size_t>(n) : capacity - 1;
+}
+
+void Firmware::handle_console_line(const char* line) {
+    struct Target {
+        static size_t status(void* self, char* out, size_t capacity) {
+            return static_cast<const Firmware*>(self)->format_status(out, capacity);
+        }
+        static size_t stats(void* self, char* out, size_t capacity) {
+            return static_cast<const Firmware*>(self)->m_loop.format_stats(out, capacity);
+        }
+        static void quit(void* self) { static_cast<Firmware*>(self)->m_quit_requested = true; }
+        static bool drive(void* self, double v, double omega, char* why, size_t capacity) {
+            return static_cast<Firmware*>(self)->drive(v, omega, why, capacity);
+        }
+        static void stop(void* self) { static_cast<Firmware*>(self)->stop("stop command"); }
+        static void estop(void* self) { static_cast<Firmware*>(self)->estop("estop command"); }
+        static void release(void* self) { static_cast<Firmware*>(self)->release(); }
+    };
+    const ConsoleTarget target{Target::status, Target::stats, Target::quit,    Target::drive,
+                               Target::stop,   Target::estop, Target::release, this};
+    const size_t length = console_execute(target, line, g_console_reply, sizeof g_console_reply);
+    (void)hal::console_write(g_console_reply, length);
+}
+
+void Firmware::task_console(void* self) {
+    auto& firmware = *static_cast<Firmware*>(self);
+    if (!firmware.m_console_open) {
+        return;
+    }
+    hal::console_flush();
+    if (firmware.m_console_input_closed) {
+        return;
+    }
+    char input[kConsoleReadChunk_bytes];
+    const hal::IoResult r = hal::console_read(input, sizeof input);
+    if (r.status == hal::Status::hang_up) {
+        firmware.m_console_input_closed = true;  // stdin ended: the robot carries on without a console
+        drv::log_printf(drv::LogLevel::info, "console: input closed");
+        return;
+    }
+    if (r.status != hal::Status::ok) {
+        return;
+    }
+    for (size_t i = 0; i < r.bytes; ++i) {
+        const drv::LineReader::Event event = firmware.m_console_lines.feed(input[i]);
+        if (event == drv::LineReader::Event::line) {
+            firmware.handle_console_line(firmware.m_console_lines.line());
+        } else if (event == drv::LineReader::Event::overflow) {
+            static const char kTooLong[] = "error: line too long (over 160 characters), ignored\n";
+            (void)hal::console_write(kTooLong, sizeof kTooLong - 1);
+        }
+    }
+}
+
+void Firmware::task_log(void*) { (void)drv::log_flush(kLogFlushPerTick_bytes); }
+
+void Firmware::task_health(void* self) {
+    auto& firmware = *static_cast<Firmware*>(self);
+    const LoopStats& stats = firmware.m_loop.loop_stats();
+    const drv::rflex::LinkCounters counters = firmware.m_link.counters();
+    drv::log_printf(drv::LogLevel::debug,
+                    "health: link=%s rx=%lu tx=%lu crc=%lu garbage=%llu battery=%.2fV load=%lu permille "
+                    "max_cycle_us=%lu overruns=%lu missed=%llu",
+                    drv::rflex::health_name(firmware.m_link.health()), static_cast<unsigned long>(counters.frames_rx),
+                    static_cast<unsigned long>(counters.frames_tx), static_cast<unsigned long>(counters.checksum_errors),
+                    static_cast<unsigned long long>(counters.garbage_bytes), firmware.m_link.battery_v(),
+                    static_cast<unsigned long>(stats.mean_load_permille(firmware.m_loop.period_us())),
+                    static_cast<unsigned long>(stats.max_cycle_us), static_cast<unsigned long>(stats.overruns),
+                    static_cast<unsigned long long>(stats.missed_ticks));
+    firmware.m_loop.reset_maxima();
+}
+
+}  // namespace fw

@@ -1,0 +1,101 @@
+//! \file firmware.hpp
+//! The firmware itself, independent of which HAL it is linked with: the
+//! rFLEX link, the console, the log and health reporting, their task table,
+//! and the safety rules for motion. b21r-fw (firmware/main.cpp, Linux HAL)
+//! and b21r-sim (firmware/main_sim.cpp, simulation HAL) both run it.
+//!
+//! One static instance; every buffer inside it or in FW_STATIC pools.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "console/line_reader.hpp"
+#include "fw_options.hpp"
+#include "hal/serial.hpp"
+#include "rflex/rflex_link.hpp"
+#include "superloop.hpp"
+
+namespace fw {
+
+//! What the firmware is doing, as `status` reports it.
+enum class MissionState : unsigned char {
+    idle,      //!< waiting for a command
+    driving,   //!< manual drive (console `drive V OMEGA`)
+    stopped,   //!< stopped by a command, a bump, a stale link or a fault; `reason` says which
+};
+
+const char* mission_state_name(MissionState state);
+
+struct FirmwareSetup {
+    const char* serial_path;  //!< the rFLEX link
+    const char* console;      //!< "stdio", a tty path, or nullptr for no console
+    CameraKind camera_kind;
+    const char* camera_path;
+};
+
+class Firmware {
+public:
+    Firmware();
+
+    //! Opens the link and the console and builds the task table. On failure
+    //! prints "b21r-fw: ..." naming the device and the system's reason and
+    //! returns false (exit status 1).
+    bool start(const FirmwareSetup& setup);
+
+    //! Runs the superloop until `quit`, a stop signal, or `extra_stop`.
+    void run(bool (*extra_stop)(void* context), void* context);
+
+    //! Stops the robot, brakes, runs the rFLEX shut-down sequence (bounded
+    //! time) and closes the devices.
+    void shut_down();
+
+    const Superloop& loop() const { return m_loop; }
+    //! Runs of the 10 Hz control task: the "cycles" of a simulated run.
+    uint64_t control_cycles() const { return m_loop.task_stats(kControlTask).runs; }
+    const drv::rflex::RflexLink& link() const { return m_link; }
+    MissionState state() const { return m_state; }
+    const char* stop_reason() const { return m_reason; }
+    bool quit_requested() const { return m_quit_requested; }
+
+    //! The manual-drive command (the console's `drive`): refused with a reason
+    //! (written into `why`) when the link is not ok or the robot is stopped by
+    //! a bump. Returns true when accepted.
+    bool drive(double v_mps, double omega_radps, char* why, size_t why_capacity);
+    void stop(const char* reason);
+    //! Zero velocity and the brake, latched until release().
+    void estop(const char* reason);
+    //! Clears a latched emergency stop and releases the brake.
+    void release();
+
+    //! The console's status line (key=value pairs, no newline).
+    size_t format_status(char* out, size_t capacity) const;
+
+private:
+    static constexpr size_t kControlTask = 1;  //!< its row in the task table (start())
+    static void task_link(void* self);
+    static void task_control(void* self);
+    static void task_console(void* self);
+    static void task_log(void* self);
+    static void task_health(void* self);
+
+    void handle_console_line(const char* line);
+    void enforce_safety();
+
+    FirmwareSetup m_setup;
+    Superloop m_loop;
+    drv::rflex::RflexLink m_link;
+    hal::SerialPort m_port;
+    bool m_console_open;
+    bool m_console_input_closed;
+    bool m_quit_requested;
+    drv::LineReader m_console_lines;
+    MissionState m_state;
+    char m_reason[96];  // room for "bump: " and the link's 64-character stop reason
+    double m_drive_v_mps;
+    double m_drive_omega_radps;
+    drv::rflex::Health m_last_health;
+    uint32_t m_reopen_countdown_ticks;
+};
+
+}  // namespace fw

@@ -1,0 +1,202 @@
+// b21r-sim: the firmware linked with the simulation HAL. The simulated B21r
+// (tools/sim) sits behind the serial port in-process, and the clock is
+// virtual: the unchanged drivers and app run as fast as the CPU allows
+// (../shared/CONTRACTS.md section 2). The last line of stdout is one JSON
+// object with the result.
+//
+// What runs today: the rFLEX link to the simulated robot, the console, the
+// superloop. The mission (self-localization, navigation) grows with the
+// next issues; until then a run with --known-start idles until --max-time
+// and ends as a timeout, and one without it reports localization_failed.
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+
+#include "config_loader.hpp"
+#include "firmware.hpp"
+#include "hal/clock.hpp"
+#include "hal/log_sink.hpp"
+#include "hal/system.hpp"
+#include "heap_guard.hpp"
+#include "log/log.hpp"
+#include "sim/robot_sim.hpp"
+#include "sim/world.hpp"
+#include "sim_device.hpp"
+#include "sim_options.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitDeviceError = 1;
+constexpr int kExitUsageError = 2;
+
+constexpr uint64_t kMicrosPerSecond = 1000000;
+
+// The simulated robot behind the serial port, and the truth the result
+// line reports (path length, clearance).
+class SimulatedB21r final : public hal::sim::SimDevice {
+public:
+    bool init(const sim::World& world, const sim::SimConfig& config, char* error, size_t capacity) {
+        if (!m_robot.init(world, config, error, capacity)) {
+            return false;
+        }
+        m_last = m_robot.true_pose();
+        return true;
+    }
+    void set_origin(uint64_t origin_us) { m_origin_us = origin_us; }
+    void set_realtime(bool realtime) { m_realtime = realtime; }
+
+    void host_to_device(const uint8_t* bytes, size_t length) override { m_robot.host_to_robot(bytes, length); }
+    size_t device_to_host(uint8_t* dst, size_t max_bytes) override { return m_robot.robot_to_host(dst, max_bytes); }
+    void advance_to(uint64_t now_us) override {
+        const uint64_t sim_us = now_us > m_origin_us ? now_us - m_origin_us : 0;
+        m_robot.advance_to(sim_us);
+        const sim::Pose pose = m_robot.true_pose();
+        m_path_m += std::hypot(pose.x_m - m_last.x_m, pose.y_m - m_last.y_m);
+        m_last = pose;
+        m_sim_us = sim_us;
+        if (m_realtime) {
+            pace_to_wall_clock();
+        }
+    }
+
+    double time_s() const { return static_cast<double>(m_sim_us) / static_cast<double>(kMicrosPerSecond); }
+    double path_m() const { return m_path_m; }
+    const sim::RobotSim& robot() const { return m_robot; }
+
+private:
+    // With an operator at the console, virtual time follows the wall clock.
+    void pace_to_wall_clock() {
+        timespec now{};
+        clock_gettime(CLOCK_MONOTONIC, &now);
+        const uint64_t wall_us = static_cast<uint64_t>(now.tv_sec) * kMicrosPerSecond +
+                                 static_cast<uint64_t>(now.tv_nsec) / 1000u;
+        if (m_wall_origin_us == 0) {
+            m_wall_origin_us = wall_us - m_sim_us;
+        }
+        const uint64_t target_us = m_wall_origin_us + m_sim_us;
+        if (target_us > wall_us) {
+            const uint64_t wait_us = target_us - wall_us;
+            const timespec wait{static_cast<time_t>(wait_us / kMicrosPerSecond),
+                                static_cast<long>((wait_us % kMicrosPerSecond) * 1000u)};
+            nanosleep(&wait, nullptr);
+        }
+    }
+
+    sim::RobotSim m_robot;
+    sim::Pose m_last{};
+    uint64_t m_origin_us = 0;
+    uint64_t m_sim_us = 0;
+    uint64_t m_wall_origin_us = 0;
+    double m_path_m = 0.0;
+    bool m_realtime = false;
+};
+
+sim::World g_world;
+SimulatedB21r g_robot;
+fw::Firmware g_firmware;
+
+struct RunLimit {
+    uint64_t end_us;
+    static bool reached(void* self) { return hal::clock_now_us() >= static_cast<RunLimit*>(self)->end_us; }
+};
+
+const char* base_name(const char* path) {
+    const char* slash = std::strrchr(path, '/');
+    return slash != nullptr ? slash + 1 : path;
+}
+
+// JSON strings here are file names and fixed words; escape the two
+// characters that could break the line.
+void print_json_string(const char* text) {
+    std::putchar('"');
+    for (const char* c = text; *c != '\0'; ++c) {
+        if (*c == '"' || *c == '\\') {
+            std::putchar('\\');
+        }
+        std::putchar(*c);
+    }
+    std::putchar('"');
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    fw::SimOptions options;
+    const fw::ParseResult parsed = fw::parse_sim_options(argc, argv, &options);
+    if (parsed.outcome == fw::ParseOutcome::help) {
+        std::fputs(fw::sim_usage(), stdout);
+        return kExitOk;
+    }
+    if (parsed.outcome == fw::ParseOutcome::usage_error) {
+        std::fprintf(stderr, "b21r-sim: %s\n", parsed.message);
+        return kExitUsageError;
+    }
+    if (options.config_path != nullptr && !fw::load_config_file("b21r-sim", options.config_path)) {
+        return kExitUsageError;
+    }
+    sim::WorldError world_error{};
+    if (!sim::load_world_file(options.world_path, &g_world, &world_error)) {
+        std::fprintf(stderr, "b21r-sim: %s\n", world_error.message);
+        return kExitUsageError;
+    }
+    sim::SimConfig config;
+    config.seed = options.seed;
+    char error[256] = {};
+    if (!g_robot.init(g_world, config, error, sizeof error)) {
+        std::fprintf(stderr, "b21r-sim: %s: %s\n", options.world_path, error);
+        return kExitUsageError;
+    }
+
+    hal::system_init();
+    drv::log_reset();
+    // The simulator's stderr carries warnings and errors; its stdout the result.
+    drv::log_set_level(drv::LogLevel::warning);
+    (void)hal::log_sink_open(nullptr, true);
+
+    g_robot.set_origin(hal::clock_now_us());
+    g_robot.set_realtime(options.console_stdio);
+    hal::sim::attach_device(&g_robot);
+    hal::sim::attach_clock_device(&g_robot);
+
+    const fw::FirmwareSetup setup{"sim:rflex", options.console_stdio ? "stdio" : nullptr, fw::CameraKind::none,
+                                  nullptr};
+    if (!g_firmware.start(setup)) {
+        return kExitDeviceError;
+    }
+    RunLimit limit{hal::clock_now_us() + static_cast<uint64_t>(options.max_time_s * 1e6)};
+
+    // Count, do not abort: the zero-allocation claim is measured, not assumed.
+    fw::heap_lock(fw::HeapLockMode::count_allocations);
+    g_firmware.run(RunLimit::reached, &limit);
+    const uint64_t allocations_after_init = fw::heap_stats().allocations_after_lock;
+    fw::heap_unlock();
+    const bool stopped_by_operator = g_firmware.quit_requested() || hal::stop_requested();
+    const double time_s = g_robot.time_s();
+    g_firmware.shut_down();
+    for (int attempt = 0; attempt < 100 && drv::log_pending_bytes() > 0; ++attempt) {
+        (void)drv::log_flush(drv::kLogRing_bytes);
+    }
+
+    const sim::RobotSim& robot = g_robot.robot();
+    const char* result = options.known_start ? "timeout" : "localization_failed";
+    const char* note = options.known_start ? "navigation is not in this build yet"
+                                           : "self-localization is not in this build yet";
+    if (stopped_by_operator) {
+        note = "stopped by the operator";
+    }
+    const fw::LoopStats& stats = g_firmware.loop().loop_stats();
+    std::printf("{\"world\": ");
+    print_json_string(base_name(options.world_path));
+    std::printf(", \"result\": \"%s\", \"time_s\": %.2f, \"path_m\": %.3f, \"min_clearance_m\": %.3f, "
+                "\"collisions\": %lu, \"cycles\": %llu, \"overruns\": %lu, \"localization\": null, "
+                "\"heap_allocations_after_init\": %llu, \"note\": ",
+                result, time_s, g_robot.path_m(), robot.min_clearance_m(),
+                static_cast<unsigned long>(robot.collisions()), static_cast<unsigned long long>(g_firmware.control_cycles()),
+                static_cast<unsigned long>(stats.overruns), static_cast<unsigned long long>(allocations_after_init));
+    print_json_string(note);
+    std::printf("}\n");
+    hal::log_sink_close();
+    return kExitOk;
+}
