@@ -16,6 +16,7 @@ namespace {
 constexpr size_t kConfigFileMax_bytes = 64 * 1024;
 
 FW_STATIC char g_config_text[kConfigFileMax_bytes + 1];
+static_assert(sizeof g_config_text <= hal::kPoolBudget_bytes / 16, "the config buffer is meant to be a small share of the pools");
 
 }  // namespace
 

@@ -177,11 +177,23 @@ void Firmware::release() {
 }
 
 void Firmware::estop(const char* reason) {
-    m_drive_v_mps = 0.0;
-    m_drive_omega_radps = 0.0;
+    stop(reason);
     m_link.estop();
-    m_state = MissionState::stopped;
-    set_text(m_reason, sizeof m_reason, reason);
+}
+
+void Firmware::panic_stop() {
+    // After a panic there is no next poll: write the zero pair and the brake
+    // straight to the port, best effort (a full line drops them; the rFLEX's
+    // own watchdog is the last line of defence).
+    const drv::rflex::B21rModel& model = m_link.config().model;
+    const drv::rflex::CommandFrame frames[] = {
+        drv::rflex::encode_translation_velocity(model, 0.0, m_link.config().trans_accel_mps2),
+        drv::rflex::encode_rotation_velocity(model, 0.0),
+        drv::rflex::encode_brake_set(),
+    };
+    for (const drv::rflex::CommandFrame& frame : frames) {
+        (void)hal::serial_write(m_port, frame.bytes, frame.length);
+    }
 }
 
 // A manual drive ends for good on a stale link or a bump: when the link

@@ -67,6 +67,9 @@ public:
     void estop(const char* reason);
     //! Clears a latched emergency stop and releases the brake.
     void release();
+    //! For the panic hook: zero velocity and the brake written to the port
+    //! at once, bypassing the link's pacing. Allocates nothing.
+    void panic_stop();
 
     //! The console's status line (key=value pairs, no newline).
     size_t format_status(char* out, size_t capacity) const;

@@ -23,9 +23,8 @@ constexpr int kExitUsageError = 2;
 
 fw::Firmware g_firmware;
 
-// On a panic the robot is told to stop and brake: the velocity frames and
-// BRAKE_SET go straight into the link's transmit path.
-void emergency_stop() { g_firmware.estop("panic"); }
+// On a panic the robot is told to stop and brake, straight on the wire.
+void emergency_stop() { g_firmware.panic_stop(); }
 
 }  // namespace
 

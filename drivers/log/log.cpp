@@ -21,6 +21,7 @@ struct LogRing {
 };
 
 FW_STATIC LogRing g_ring;
+static_assert(sizeof(LogRing) <= hal::kPoolBudget_bytes / 64, "the log ring is meant to be a small share of the pools");
 
 constexpr uint64_t kMicrosecondsPerSecond = 1000000;
 

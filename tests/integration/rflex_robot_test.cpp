@@ -62,6 +62,8 @@ struct Session {
     drv::rflex::RflexLink link{drv::rflex::LinkConfig{}};
     uint64_t next_tick_us = 0;
 
+    std::string pty;
+
     explicit Session(const std::vector<std::string>& extra_flags) {
         char truth[] = "/tmp/b21r-truth-XXXXXX";
         close(mkstemp(truth));
@@ -71,7 +73,6 @@ struct Session {
                                          truth_path, "--capture", capture_prefix};
         argv.insert(argv.end(), extra_flags.begin(), extra_flags.end());
         CHECK_TRUE(robot.start(argv, truth_path + ".stderr"));
-        std::string pty;
         CHECK_TRUE_TEXT(robot.read_line(&pty, 5000), "b21r-robot printed no pty path");
         CHECK_TRUE(hal::serial_open(pty.c_str(), hal::SerialConfig{}, &port).status == hal::Status::ok);
         next_tick_us = hal::clock_now_us();
@@ -228,4 +229,24 @@ TEST(RflexAgainstSimulatedRobot, RflexDumpDecodesACapturedSessionWithoutChecksum
         const std::string all_but_last_line = r.out.substr(0, r.out.rfind('\n', r.out.size() - 2) + 1);
         CHECK_FALSE_TEXT(support::contains(all_but_last_line, "\"garbage\""), direction);
     }
+}
+
+TEST(RflexAgainstSimulatedRobot, GoesDownWhenTheRobotHangsUpAndComesBackThroughTheLinkPath) {
+    char link_path[] = "/tmp/b21r-link-XXXXXX";
+    close(mkstemp(link_path));  // b21r-robot replaces it with its symbolic link
+    Session session({"--link", link_path, "--hang-up-after", "1.5", "--reconnect-after", "0.5"});
+    CHECK_TRUE(session.wait_ok(3.0));
+    CHECK_TRUE_TEXT(session.run_until(3.0, [&] { return session.link.health() == Health::down; }),
+                    "the hang-up was not seen");
+    // The new pty appears behind the same path; the firmware reopens it as
+    // its link task does (once a second) and starts the link again.
+    std::string new_pty;
+    CHECK_TRUE_TEXT(session.robot.read_line(&new_pty, 3000), "b21r-robot did not reconnect");
+    CHECK_TRUE(new_pty != session.pty);
+    hal::serial_close(session.port);
+    CHECK_TRUE(hal::serial_open(link_path, hal::SerialConfig{}, &session.port).status == hal::Status::ok);
+    session.link.begin(session.port, hal::clock_now_us());
+    CHECK_TRUE_TEXT(session.wait_ok(3.0), "the link did not come back");
+    session.robot.stop(SIGTERM, 3000);
+    unlink(link_path);
 }

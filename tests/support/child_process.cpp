@@ -1,5 +1,6 @@
 // Programs beside a test: see child_process.hpp.
 #include "support/child_process.hpp"
+#include "support/run_command.hpp"
 
 #include <cerrno>
 #include <csignal>
@@ -11,12 +12,6 @@
 
 namespace support {
 namespace {
-
-long now_ms() {
-    timespec ts{};
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec * 1000L + ts.tv_nsec / 1000000L;
-}
 
 int decode_status(int status) {
     if (WIFEXITED(status)) return WEXITSTATUS(status);
@@ -59,7 +54,7 @@ bool ChildProcess::start(const std::vector<std::string>& argv, const std::string
 }
 
 bool ChildProcess::read_line(std::string* line, int timeout_ms) {
-    const long deadline = now_ms() + timeout_ms;
+    const long deadline = monotonic_ms() + timeout_ms;
     for (;;) {
         const size_t newline = m_pending.find('\n');
         if (newline != std::string::npos) {
@@ -67,7 +62,7 @@ bool ChildProcess::read_line(std::string* line, int timeout_ms) {
             m_pending.erase(0, newline + 1);
             return true;
         }
-        const long left = deadline - now_ms();
+        const long left = deadline - monotonic_ms();
         if (left <= 0 || m_stdout < 0) return false;
         pollfd p{m_stdout, POLLIN, 0};
         if (poll(&p, 1, static_cast<int>(left)) <= 0) continue;
@@ -93,8 +88,8 @@ bool ChildProcess::running() {
 int ChildProcess::stop(int signal_number, int timeout_ms) {
     if (m_pid <= 0) return m_exit_code;
     kill(m_pid, signal_number);
-    const long deadline = now_ms() + timeout_ms;
-    while (now_ms() < deadline) {
+    const long deadline = monotonic_ms() + timeout_ms;
+    while (monotonic_ms() < deadline) {
         int status = 0;
         const pid_t r = waitpid(m_pid, &status, WNOHANG);
         if (r == m_pid) {

@@ -13,12 +13,6 @@
 namespace support {
 namespace {
 
-long now_ms() {
-    timespec ts{};
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec * 1000L + ts.tv_nsec / 1000000L;
-}
-
 std::string env_or(const char* name, const char* fallback) {
     const char* value = std::getenv(name);
     return value != nullptr && value[0] != '\0' ? value : fallback;
@@ -28,6 +22,12 @@ std::string env_or(const char* name, const char* fallback) {
 
 std::string bin_path(const std::string& name) { return env_or("B21R_BIN", "build/bin") + "/" + name; }
 std::string test_bin_path(const std::string& name) { return env_or("B21R_TEST_BIN", "build/test") + "/" + name; }
+
+long monotonic_ms() {
+    timespec ts{};
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec * 1000L + ts.tv_nsec / 1000000L;
+}
 
 bool contains(const std::string& haystack, const std::string& needle) {
     return haystack.find(needle) != std::string::npos;
@@ -68,11 +68,11 @@ CommandResult run_command(const std::vector<std::string>& argv, int timeout_ms, 
         (void)!write(in_pipe[1], input.data(), input.size());
     }
     close(in_pipe[1]);
-    const long deadline = now_ms() + timeout_ms;
+    const long deadline = monotonic_ms() + timeout_ms;
     bool out_open = true;
     bool err_open = true;
     while (out_open || err_open) {
-        const long left = deadline - now_ms();
+        const long left = deadline - monotonic_ms();
         if (left <= 0) {
             kill(pid, SIGKILL);
             result.timed_out = true;

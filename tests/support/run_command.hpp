@@ -29,4 +29,7 @@ std::string test_bin_path(const std::string& name);
 
 bool contains(const std::string& haystack, const std::string& needle);
 
+//! The host's monotonic clock in milliseconds, for test time limits.
+long monotonic_ms();
+
 }  // namespace support

@@ -1,0 +1,163 @@
+// The firmware's own rules on the fakes: the console's manual drive and
+// its refusals, a stale link ending a drive for good, and the panic stop's
+// bytes on the wire.
+#include <CppUTest/TestHarness.h>
+
+#include <cerrno>
+#include <string>
+
+#include "fakes/fake_hal.hpp"
+#include "firmware.hpp"
+#include "hal/clock.hpp"
+#include "log/log.hpp"
+#include "unit/drivers/rflex_test_bytes.hpp"
+
+using rflex_test::Bytes;
+using rflex_test::hex;
+using rflex_test::ReportBuilder;
+using rflex_test::to_hex;
+using rflex_test::operator+;
+
+namespace {
+
+// Fact sheet section 6: BRAKE_SET; the zero pair with PL's 0.5 m/s^2.
+const char* const kBrakeOn = "1B 02 02 00 0B 00 09 1B 03";
+const char* const kTransZero = "1B 02 02 00 07 0E 00 00 00 00 00 00 00 C9 2C 00 00 75 30 01 AA 1B 03";
+const char* const kRotZero = "1B 02 02 00 07 0E 01 00 00 00 00 00 01 86 A0 00 00 88 B8 01 1C 1B 03";
+
+Bytes mot(uint8_t axis, int32_t position) {
+    ReportBuilder b(2, 0x21);
+    b.u32(0).u32(0).u8(axis).s32(position).s32(0).u32(0).u32(0);
+    return b.wire();
+}
+
+Bytes sonar_report() {
+    ReportBuilder b(4, 2);
+    b.u32(0).u32(0).u8(0x11).u16(1476);
+    return b.wire();
+}
+
+// Plays the robot: every 100 ms an odometry pair and a sonar report, while
+// `alive`; stops the loop after `cycles` base ticks.
+struct Robot {
+    bool alive = true;
+    uint64_t next_report_us = 0;
+    int cycles_left = 0;
+    static bool step(void* self) {
+        auto& robot = *static_cast<Robot*>(self);
+        if (robot.alive && hal::clock_now_us() >= robot.next_report_us) {
+            const Bytes reports = mot(0, 0) + mot(1, 0) + sonar_report();
+            fake::serial::inject_rx(reports.data(), reports.size());
+            robot.next_report_us = hal::clock_now_us() + 100000;
+        }
+        return robot.cycles_left-- <= 0;
+    }
+};
+
+}  // namespace
+
+TEST_GROUP(Firmware) {
+    fw::Firmware* firmware = nullptr;
+    Robot robot;
+    char why[128] = {};
+
+    void setup() override {
+        fake::clock::reset();
+        fake::serial::reset();
+        fake::console::reset();
+        fake::system::reset();
+        fake::log_sink::reset();
+        drv::log_reset();
+        firmware = new fw::Firmware();
+        CHECK_TRUE(firmware->start(fw::FirmwareSetup{"/dev/ttyR0", nullptr, fw::CameraKind::none, nullptr}));
+    }
+    void teardown() override {
+        delete firmware;
+        drv::log_reset();
+        fake::log_sink::reset();
+        fake::serial::reset();
+        fake::console::reset();
+        fake::clock::reset();
+    }
+    void run_ticks(int ticks) {
+        robot.cycles_left = ticks;
+        firmware->run(Robot::step, &robot);
+    }
+    std::string written() { return to_hex(fake::serial::written()); }
+};
+
+TEST(Firmware, RefusesToDriveBeforeTheLinkIsUp) {
+    CHECK_FALSE(firmware->drive(0.2, 0.0, why, sizeof why));
+    STRCMP_EQUAL("link is initializing", why);
+}
+
+TEST(Firmware, DrivesOnceTheLinkIsOk) {
+    run_ticks(30);
+    CHECK_TRUE_TEXT(firmware->drive(0.2, 0.1, why, sizeof why), why);
+    STRCMP_EQUAL("driving", fw::mission_state_name(firmware->state()));
+    run_ticks(20);
+    DOUBLES_EQUAL(0.2, firmware->link().commanded_v_mps(), 1e-9);
+}
+
+TEST(Firmware, RefusesASpeedBeyondTheRobotsLimitsNamingIt) {
+    run_ticks(30);
+    CHECK_FALSE(firmware->drive(1.5, 0.0, why, sizeof why));
+    STRCMP_CONTAINS("v 1.5 m/s", why);
+    CHECK_FALSE(firmware->drive(0.1, 3.0, why, sizeof why));
+    STRCMP_CONTAINS("omega 3 rad/s", why);
+    STRCMP_EQUAL("idle", fw::mission_state_name(firmware->state()));
+}
+
+TEST(Firmware, AStaleLinkEndsADriveForGood) {
+    run_ticks(30);
+    CHECK_TRUE(firmware->drive(0.2, 0.0, why, sizeof why));
+    robot.alive = false;
+    run_ticks(40);
+    STRCMP_EQUAL("stopped", fw::mission_state_name(firmware->state()));
+    STRCMP_EQUAL("link stale", firmware->stop_reason());
+    robot.alive = true;  // the robot comes back: the link recovers, the robot stays still
+    run_ticks(300);
+    STRCMP_EQUAL("ok", drv::rflex::health_name(firmware->link().health()));
+    STRCMP_EQUAL("stopped", fw::mission_state_name(firmware->state()));
+    DOUBLES_EQUAL(0.0, firmware->link().commanded_v_mps(), 0.0);
+}
+
+TEST(Firmware, EstopLatchesUntilReleased) {
+    run_ticks(30);
+    firmware->estop("estop command");
+    CHECK_FALSE(firmware->drive(0.2, 0.0, why, sizeof why));
+    STRCMP_CONTAINS("latched", why);
+    firmware->release();
+    CHECK_TRUE_TEXT(firmware->drive(0.2, 0.0, why, sizeof why), why);
+}
+
+TEST(Firmware, PanicStopWritesTheZeroPairAndTheBrakeAtOnce) {
+    run_ticks(30);
+    fake::serial::clear_written();
+    firmware->panic_stop();  // no tick follows
+    STRCMP_EQUAL((to_hex(hex(kTransZero)) + " " + to_hex(hex(kRotZero)) + " " + to_hex(hex(kBrakeOn))).c_str(),
+                 written().c_str());
+}
+
+TEST(Firmware, StatusReportsTheContractKeys) {
+    run_ticks(30);
+    char line[512];
+    firmware->format_status(line, sizeof line);
+    for (const char* key : {"state=", " x=", " y=", " theta=", " goal_x=", " goal_y=", " v=", " omega=",
+                            " controller=", " battery_v=", " link=ok", " reason="}) {
+        STRCMP_CONTAINS(key, line);
+    }
+}
+
+TEST(Firmware, ReopensAVanishedLinkOnceASecondAndStartsItAgain) {
+    run_ticks(30);
+    fake::serial::hang_up();
+    fake::serial::fail_next_open(ENODEV);  // the first reopen, at once, finds no device
+    run_ticks(5);
+    STRCMP_EQUAL("down", drv::rflex::health_name(firmware->link().health()));
+    run_ticks(90);  // no second attempt within the second
+    STRCMP_EQUAL("down", drv::rflex::health_name(firmware->link().health()));
+    run_ticks(100);  // the attempt a second later opens it; begin() runs, reports flow
+    STRCMP_EQUAL("ok", drv::rflex::health_name(firmware->link().health()));
+    CHECK_TRUE(firmware->link().counters().reinits >= 2);
+}
