@@ -42,6 +42,10 @@ TEST_WARNINGS := -Wall -Wextra -Werror -Wshadow
 TEST_PROD_CXXFLAGS := $(BASEFLAGS) $(WARNINGS) -DB21R_HOST_TEST
 TEST_CXXFLAGS := $(BASEFLAGS) $(TEST_WARNINGS) -DB21R_HOST_TEST -Itests -include tests/TestNewOverrides.h
 TEST_LIBS := -lCppUTestExt -lCppUTest -lpthread
+# OpenCV: a test and benchmark dependency only (differential tests of the
+# vision operators, and the composition the benchmarks compare against).
+OPENCV_INCLUDES := -isystem /usr/include/opencv4
+OPENCV_LIBS := -lopencv_ximgproc -lopencv_imgproc -lopencv_core
 
 # The firmware's heap guard wraps the C allocators (see firmware/heap_guard.hpp).
 HEAP_WRAP := -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=aligned_alloc,--wrap=posix_memalign
@@ -78,6 +82,8 @@ UNIT_TEST_SRC    := $(filter-out tests/unit/sim/%,$(call find_cpp,tests/unit))
 SIM_TEST_SRC     := $(call find_cpp,tests/unit/sim)
 HAL_TEST_SRC     := $(call find_cpp,tests/hal_linux)
 INTEGRATION_TEST_SRC := $(call find_cpp,tests/integration)
+OPENCV_TEST_SRC  := $(call find_cpp,tests/opencv)
+VISION_TOOL_SRC  := $(call find_cpp,tools/vision)
 SYSTEM_TEST_SRC  := $(call find_cpp,tests/system)
 BENCH_SRC        := $(call find_cpp,tests/bench)
 
@@ -93,13 +99,16 @@ SYSTEM_TESTS := $(BUILD)/test/system_tests
 HEAP_PROBE := $(BUILD)/test/heap_guard_probe
 INTEGRATION_TESTS := $(BUILD)/test/integration_tests
 SIM_TESTS := $(BUILD)/test/sim_tests
+OPENCV_TESTS := $(BUILD)/test/opencv_tests
+VISION_TOOL := $(BIN)/b21r-vision
 BENCH := $(BUILD)/bench/b21r-bench
 RFLEX_DUMP := $(BIN)/rflex-dump
 ROBOT := $(BIN)/b21r-robot
 # A tool or test binary exists once its sources do.
-TOOLS := $(if $(RFLEX_DUMP_SRC),$(RFLEX_DUMP)) $(if $(ROBOT_SRC),$(ROBOT)) $(SIMULATOR)
+TOOLS := $(if $(RFLEX_DUMP_SRC),$(RFLEX_DUMP)) $(if $(ROBOT_SRC),$(ROBOT)) $(SIMULATOR) \
+         $(if $(VISION_TOOL_SRC),$(VISION_TOOL))
 TEST_BINARIES := $(UNIT_TESTS) $(if $(SIM_TEST_SRC),$(SIM_TESTS)) $(HAL_TESTS) $(SYSTEM_TESTS) \
-                 $(if $(INTEGRATION_TEST_SRC),$(INTEGRATION_TESTS))
+                 $(if $(INTEGRATION_TEST_SRC),$(INTEGRATION_TESTS)) $(if $(OPENCV_TEST_SRC),$(OPENCV_TESTS))
 
 .PHONY: all test bench install clean deps
 .DEFAULT_GOAL := all
@@ -155,6 +164,7 @@ $(SIMULATOR): $(SIMULATOR_OBJ) $(BUDGET_LD)
 # Static archives, so a tool pulls in only the members it uses.
 LIB := $(BUILD)/lib
 $(LIB)/libdrivers.a: $(call fw_obj,$(DRIVERS_SRC))
+$(LIB)/libapp.a: $(call fw_obj,$(APP_SRC))
 $(LIB)/libsim.a: $(call fw_obj,$(SIM_SRC))
 $(LIB)/libhal_common.a: $(call fw_obj,$(HAL_COMMON_SRC))
 $(LIB)/%.a:
@@ -169,7 +179,16 @@ $(RFLEX_DUMP): $(call fw_obj,$(RFLEX_DUMP_SRC)) $(LIB)/libdrivers.a $(TOOL_RUNTI
 	@$(if $(Q),echo "  LINK    $@")
 	$(Q)$(CXX) -o $@ $^
 
-$(ROBOT): $(call fw_obj,$(ROBOT_SRC)) $(LIB)/libsim.a $(TOOL_RUNTIME)
+# b21r-vision: the vision pipeline on image files, and the firmware's own
+# capture path on a device (hal/linux's camera).
+$(VISION_TOOL): $(call fw_obj,$(VISION_TOOL_SRC)) $(LIB)/libapp.a $(LIB)/libdrivers.a $(LIB)/libhal_linux.a $(TOOL_RUNTIME)
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  LINK    $@")
+	$(Q)$(CXX) -o $@ $^
+
+$(LIB)/libhal_linux.a: $(call fw_obj,$(filter-out hal/linux/panic_linux.cpp,$(HAL_LINUX_SRC)))
+
+$(ROBOT): $(call fw_obj,$(ROBOT_SRC)) $(LIB)/libsim.a $(LIB)/libapp.a $(TOOL_RUNTIME)
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  LINK    $@")
 	$(Q)$(CXX) -o $@ $^ -lutil
@@ -201,6 +220,15 @@ $(SYSTEM_TESTS): $(SYSTEM_OBJ)
 	@$(if $(Q),echo "  LINK    $@")
 	$(Q)$(CXX) -o $@ $^ $(TEST_LIBS) -lutil
 
+# The OpenCV differential tests: the project's operators beside OpenCV's.
+OPENCV_TEST_OBJ := $(call test_obj,$(TEST_MAIN_SRC) $(TEST_SUPPORT_SRC) $(TEST_FAKES_SRC) $(OPENCV_TEST_SRC) $(APP_SRC) $(DRIVERS_SRC) $(HAL_COMMON_SRC))
+$(BUILD)/obj/test/tests/opencv/%.o: TEST_CXXFLAGS += $(OPENCV_INCLUDES)
+
+$(OPENCV_TESTS): $(OPENCV_TEST_OBJ)
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  LINK    $@")
+	$(Q)$(CXX) -o $@ $^ $(OPENCV_LIBS) $(TEST_LIBS)
+
 $(SIM_TESTS): $(SIM_TEST_OBJ)
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  LINK    $@")
@@ -226,12 +254,14 @@ test: $(TEST_BINARIES) $(FIRMWARE) $(TOOLS) $(HEAP_PROBE) $(BUDGET_LD)
 # The benchmarks link archives, so each pulls in only what it measures (no
 # device HAL): the fake clock stands in for time.
 BENCH_OBJ := $(call fw_obj,$(BENCH_SRC) firmware/superloop.cpp tests/fakes/clock_fake.cpp hal/linux/panic_linux.cpp) \
-             $(LIB)/libsim.a $(LIB)/libdrivers.a $(LIB)/libhal_common.a
+             $(LIB)/libsim.a $(LIB)/libapp.a $(LIB)/libdrivers.a $(LIB)/libhal_common.a
+# The benchmarks compare the vision pipeline with an OpenCV composition.
+$(BUILD)/obj/fw/tests/bench/%.o: FW_CXXFLAGS += $(OPENCV_INCLUDES) -fexceptions -frtti
 
 $(BENCH): $(BENCH_OBJ)
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  LINK    $@")
-	$(Q)$(CXX) -o $@ $^
+	$(Q)$(CXX) -o $@ $^ $(OPENCV_LIBS)
 
 bench: $(BENCH)
 	@$(BENCH)

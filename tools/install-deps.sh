@@ -14,7 +14,13 @@ set -euo pipefail
 #   libcpputest-dev          unit tests (CppUTest 4, with CppUTestExt mocks)
 #   libeigen3-dev            fixed-size linear algebra in app/
 #   linux-libc-dev           the kernel's V4L2 and termios headers
-PACKAGES=(g++ make binutils pkg-config libcpputest-dev libeigen3-dev linux-libc-dev)
+#   libopencv-dev, libopencv-contrib-dev
+#                            tests and benchmarks only: the vision operators are
+#                            compared with OpenCV's (HoughLines, ximgproc's
+#                            Zhang-Suen and Guo-Hall thinning); never linked
+#                            into the firmware
+PACKAGES=(g++ make binutils pkg-config libcpputest-dev libeigen3-dev linux-libc-dev
+          libopencv-dev libopencv-contrib-dev)
 
 missing=()
 for pkg in "${PACKAGES[@]}"; do
