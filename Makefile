@@ -196,8 +196,10 @@ $(ROBOT): $(call fw_obj,$(ROBOT_SRC)) $(LIB)/libsim.a $(LIB)/libapp.a $(TOOL_RUN
 # ---- tests ------------------------------------------------------------------------
 UNIT_OBJ := $(call test_obj,$(TEST_MAIN_SRC) $(TEST_SUPPORT_SRC) $(TEST_FAKES_SRC) $(UNIT_TEST_SRC) $(PORTABLE_SRC))
 # The simulator's own tests: tools/sim on the test doubles, nothing of the
-# firmware (the simulator must stand on its own, an independent witness).
-SIM_TEST_OBJ := $(call test_obj,$(TEST_MAIN_SRC) $(TEST_SUPPORT_SRC) $(TEST_FAKES_SRC) $(SIM_TEST_SRC) $(SIM_SRC) $(HAL_COMMON_SRC))
+# firmware's drivers (the simulator must stand on its own, an independent
+# witness of the rFLEX protocol); app/ for the camera model the simulated
+# camera renders through, as the issue asks.
+SIM_TEST_OBJ := $(call test_obj,$(TEST_MAIN_SRC) $(TEST_SUPPORT_SRC) $(TEST_FAKES_SRC) $(SIM_TEST_SRC) $(SIM_SRC) $(APP_SRC) $(HAL_COMMON_SRC))
 # The integration tests run the real drivers on the real Linux HAL against
 # the real tools (b21r-robot on a pty).
 INTEGRATION_OBJ := $(call test_obj,$(TEST_MAIN_SRC) $(TEST_SUPPORT_SRC) $(INTEGRATION_TEST_SRC) $(DRIVERS_SRC) $(HAL_LINUX_SRC) $(HAL_COMMON_SRC))

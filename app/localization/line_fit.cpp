@@ -1,0 +1,79 @@
+// Total-least-squares line refinement: see line_fit.hpp.
+#include "localization/line_fit.hpp"
+
+#include <cmath>
+
+namespace app {
+namespace localization {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double distance_to(const Line& line, const Point2& p) {
+    return p.x_m * std::cos(line.theta_rad) + p.y_m * std::sin(line.theta_rad) - line.rho_m;
+}
+
+}  // namespace
+
+LineFit refine_line(const Point2* points, size_t count, const Line& initial, double band_m, size_t min_points) {
+    LineFit fit{initial, 0, 0.0, false};
+    // First pass: the centroid of the points in the band.
+    double sum_x = 0.0;
+    double sum_y = 0.0;
+    size_t used = 0;
+    for (size_t k = 0; k < count; ++k) {
+        if (std::fabs(distance_to(initial, points[k])) <= band_m) {
+            sum_x += points[k].x_m;
+            sum_y += points[k].y_m;
+            ++used;
+        }
+    }
+    if (used < min_points || used < 2) {
+        fit.used_points = used;
+        return fit;
+    }
+    const double mean_x = sum_x / static_cast<double>(used);
+    const double mean_y = sum_y / static_cast<double>(used);
+    // Second pass: the scatter about the centroid.
+    double sxx = 0.0;
+    double syy = 0.0;
+    double sxy = 0.0;
+    for (size_t k = 0; k < count; ++k) {
+        if (std::fabs(distance_to(initial, points[k])) <= band_m) {
+            const double dx = points[k].x_m - mean_x;
+            const double dy = points[k].y_m - mean_y;
+            sxx += dx * dx;
+            syy += dy * dy;
+            sxy += dx * dy;
+        }
+    }
+    // The normal is the eigenvector of the smaller eigenvalue: its angle is
+    // half the angle of (sxx - syy, 2 sxy), turned by 90 degrees.
+    if (std::fabs(sxx - syy) < 1e-18 && std::fabs(sxy) < 1e-18) {
+        fit.used_points = used;
+        return fit;  // a blob, not a line: no direction to fit
+    }
+    const double direction = 0.5 * std::atan2(2.0 * sxy, sxx - syy);
+    double normal = direction + kPi / 2.0;
+    double rho = mean_x * std::cos(normal) + mean_y * std::sin(normal);
+    if (rho < 0.0) {
+        normal += kPi;
+        rho = -rho;
+    }
+    normal = std::fmod(normal, 2.0 * kPi);
+    if (normal < 0.0) {
+        normal += 2.0 * kPi;
+    }
+    fit.line = Line{normal, rho};
+    // Residual: the smaller eigenvalue is the mean squared perpendicular distance.
+    const double half_trace = 0.5 * (sxx + syy);
+    const double half_gap = std::sqrt(0.25 * (sxx - syy) * (sxx - syy) + sxy * sxy);
+    const double smaller = half_trace - half_gap;
+    fit.rms_m = std::sqrt((smaller > 0.0 ? smaller : 0.0) / static_cast<double>(used));
+    fit.used_points = used;
+    fit.ok = true;
+    return fit;
+}
+
+}  // namespace localization
+}  // namespace app
