@@ -56,7 +56,8 @@ using ConstGrayView = ImageView<const uint8_t>;
 //! firmware. Its size can be smaller than the capacity (set_size).
 template <typename T, int MaxWidth, int MaxHeight>
 struct StaticImage {
-    T pixels[MaxWidth * MaxHeight];
+    static_assert(MaxWidth > 0 && MaxHeight > 0, "an image has pixels");
+    T pixels[static_cast<size_t>(MaxWidth) * static_cast<size_t>(MaxHeight)];
     int width = MaxWidth;
     int height = MaxHeight;
 
