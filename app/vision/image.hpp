@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include "hal/assert.hpp"
 
@@ -43,6 +44,12 @@ struct ImageView {
     T* row_pointer(int row) const { return pixels + static_cast<ptrdiff_t>(row) * stride; }
     bool contains(int row, int col) const { return row >= 0 && row < height && col >= 0 && col < width; }
     bool same_size(int other_width, int other_height) const { return width == other_width && height == other_height; }
+
+    //! A view of T converts to a view of const T, as T* converts to const T*.
+    template <typename U = T, typename = std::enable_if_t<!std::is_const<U>::value>>
+    operator ImageView<const U>() const {
+        return ImageView<const U>{pixels, width, height, stride};
+    }
 };
 
 using RgbView = ImageView<Rgb>;
