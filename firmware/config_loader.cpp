@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <cstring>
 
-#include "config_file.hpp"
 #include "hal/static_memory.hpp"
 
 namespace fw {
@@ -20,7 +19,7 @@ static_assert(sizeof g_config_text <= hal::kPoolBudget_bytes / 16, "the config b
 
 }  // namespace
 
-bool load_config_file(const char* program, const char* path) {
+bool load_config_file(const char* program, const char* path, Parameters* parameters) {
     std::FILE* file = std::fopen(path, "rb");
     if (file == nullptr) {
         std::fprintf(stderr, "%s: --config %s: cannot open: %s\n", program, path, std::strerror(errno));
@@ -38,7 +37,7 @@ bool load_config_file(const char* program, const char* path) {
                      static_cast<unsigned long>(kConfigFileMax_bytes));
         return false;
     }
-    const ConfigError error = parse_config_text(path, g_config_text, length);
+    const ConfigLoadError error = apply_config_text(parameters, path, g_config_text, length);
     if (error.failed) {
         std::fprintf(stderr, "%s: %s\n", program, error.message);
         return false;

@@ -27,6 +27,9 @@ constexpr Command kCommands[] = {
     {"stop", "stop"},
     {"estop", "stop and set the brake, latched until release"},
     {"release", "clear a latched estop and release the brake"},
+    {"get", "get KEY: a parameter's value"},
+    {"set", "set KEY VALUE: change a live parameter (range-checked)"},
+    {"params", "every parameter: value, range, what it is"},
     {"stats", "the superloop's per-task table"},
     {"quit", "stop, brake, shut the rFLEX down, exit 0"},
 };
@@ -122,6 +125,44 @@ size_t console_execute(const ConsoleTarget& target, const char* line, char* repl
             (target.*plain.action)(target.context);
             return finish(std::snprintf(reply, capacity, "%s", plain.reply), capacity);
         }
+    }
+    if (std::strcmp(word, "get") == 0 || std::strcmp(word, "set") == 0) {
+        char key[kMaxWord_chars + 1];
+        const char* value = first_word(rest, key);
+        const bool is_set = word[0] == 's';
+        if (key[0] == '\0' || (is_set ? value[0] == '\0' : value[0] != '\0')) {
+            return finish(std::snprintf(reply, capacity, "error: usage: %s\n", is_set ? "set KEY VALUE" : "get KEY"),
+                          capacity);
+        }
+        const ParamSpec* spec = find_parameter(key);
+        if (spec == nullptr) {
+            return finish(std::snprintf(reply, capacity, "error: unknown parameter '%s' (try 'params')\n", key),
+                          capacity);
+        }
+        if (is_set) {
+            char why[kMaxWhy_chars] = {};
+            if (!target.set(target.context, key, value, why, sizeof why)) {
+                return finish(std::snprintf(reply, capacity, "error: %s\n", why), capacity);
+            }
+        }
+        size_t used = is_set ? finish(std::snprintf(reply, capacity, "ok: "), capacity) : 0;
+        used += format_parameter(target.parameters(target.context), *spec, reply + used, capacity - used - 1);
+        reply[used++] = '\n';
+        reply[used] = '\0';
+        return used;
+    }
+    if (std::strcmp(word, "params") == 0 && !has_arguments) {
+        size_t count = 0;
+        const ParamSpec* table = parameter_table(&count);
+        size_t used = 0;
+        for (size_t k = 0; k < count && used + 1 < capacity; ++k) {
+            char entry[160];
+            (void)format_parameter(target.parameters(target.context), table[k], entry, sizeof entry);
+            used += finish(std::snprintf(reply + used, capacity - used, "%-42s [%g..%g]%s  %s\n", entry, table[k].min,
+                                         table[k].max, table[k].live ? "" : " (start-up)", table[k].help),
+                           capacity - used);
+        }
+        return used;
     }
     if (std::strcmp(word, "drive") == 0) {
         double v_mps = 0.0;

@@ -9,6 +9,8 @@
 
 #include <cstddef>
 
+#include "parameters.hpp"
+
 namespace fw {
 
 //! What the console can see and do; the firmware's composition root fills it.
@@ -24,6 +26,10 @@ struct ConsoleTarget {
     void (*stop)(void* context);
     void (*estop)(void* context);
     void (*release)(void* context);
+    //! The console's `set`; false with the reason when refused.
+    bool (*set)(void* context, const char* key, const char* value, char* why, size_t why_capacity);
+    //! The parameters as they are, for `get` and `params`.
+    const Parameters& (*parameters)(void* context);
     void* context;
 };
 

@@ -50,6 +50,7 @@ const char* mission_state_name(MissionState state) {
 
 Firmware::Firmware()
     : m_setup{},
+      m_parameters{},
       m_loop(kBasePeriod_us),
       m_link(drv::rflex::LinkConfig{}),
       m_port(hal::kNoSerialPort),
@@ -64,8 +65,10 @@ Firmware::Firmware()
       m_last_health(Health::initializing),
       m_reopen_countdown_ticks(0) {}
 
-bool Firmware::start(const FirmwareSetup& setup) {
+bool Firmware::start(const FirmwareSetup& setup, const Parameters& parameters) {
     m_setup = setup;
+    m_parameters = parameters;
+    m_link = drv::rflex::RflexLink(parameters.rflex);
     const hal::OpenResult link_opened = hal::serial_open(setup.serial_path, hal::SerialConfig{}, &m_port);
     if (link_opened.status != hal::Status::ok) {
         std::fprintf(stderr, "b21r-fw: cannot open serial device %s: %s\n", setup.serial_path,
@@ -269,6 +272,19 @@ size_t Firmware::format_status(char* out, size_t capacity) const {
     return static_cast<size_t>(n) < capacity ? static_cast<size_t>(n) : capacity - 1;
 }
 
+bool Firmware::set_parameter(const char* key, const char* value, char* why, size_t why_capacity) {
+    const ParamSpec* spec = find_parameter(key);
+    if (spec == nullptr) {
+        (void)std::snprintf(why, why_capacity, "unknown parameter '%s' (try 'params')", key);
+        return false;
+    }
+    if (!spec->live) {
+        (void)std::snprintf(why, why_capacity, "%s is read at start-up only: put it in the --config file", key);
+        return false;
+    }
+    return fw::set_parameter(&m_parameters, *spec, value, why, why_capacity);
+}
+
 void Firmware::handle_console_line(const char* line) {
     struct Target {
         static size_t status(void* self, char* out, size_t capacity) {
@@ -284,9 +300,13 @@ void Firmware::handle_console_line(const char* line) {
         static void stop(void* self) { static_cast<Firmware*>(self)->stop("stop command"); }
         static void estop(void* self) { static_cast<Firmware*>(self)->estop("estop command"); }
         static void release(void* self) { static_cast<Firmware*>(self)->release(); }
+        static bool set(void* self, const char* key, const char* value, char* why, size_t capacity) {
+            return static_cast<Firmware*>(self)->set_parameter(key, value, why, capacity);
+        }
+        static const Parameters& parameters(void* self) { return static_cast<const Firmware*>(self)->m_parameters; }
     };
-    const ConsoleTarget target{Target::status, Target::stats, Target::quit,    Target::drive,
-                               Target::stop,   Target::estop, Target::release, this};
+    const ConsoleTarget target{Target::status, Target::stats,   Target::quit, Target::drive,      Target::stop,
+                               Target::estop,  Target::release, Target::set,  Target::parameters, this};
     const size_t length = console_execute(target, line, g_console_reply, sizeof g_console_reply);
     (void)hal::console_write(g_console_reply, length);
 }

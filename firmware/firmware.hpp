@@ -13,6 +13,7 @@
 #include "console/line_reader.hpp"
 #include "fw_options.hpp"
 #include "hal/serial.hpp"
+#include "parameters.hpp"
 #include "rflex/rflex_link.hpp"
 #include "superloop.hpp"
 
@@ -38,10 +39,11 @@ class Firmware {
 public:
     Firmware();
 
-    //! Opens the link and the console and builds the task table. On failure
-    //! prints "b21r-fw: ..." naming the device and the system's reason and
-    //! returns false (exit status 1).
-    bool start(const FirmwareSetup& setup);
+    //! Opens the link and the console and builds the task table, with the
+    //! given parameters (defaults, or a --config file applied to them). On
+    //! failure prints "b21r-fw: ..." naming the device and the system's
+    //! reason and returns false (exit status 1).
+    bool start(const FirmwareSetup& setup, const Parameters& parameters);
 
     //! Runs the superloop until `quit`, a stop signal, or `extra_stop`.
     void run(bool (*extra_stop)(void* context), void* context);
@@ -74,6 +76,10 @@ public:
     //! The console's status line (key=value pairs, no newline).
     size_t format_status(char* out, size_t capacity) const;
 
+    const Parameters& parameters() const { return m_parameters; }
+    //! The console's `set`: live parameters only, range-checked.
+    bool set_parameter(const char* key, const char* value, char* why, size_t why_capacity);
+
 private:
     static constexpr size_t kControlTask = 1;  //!< its row in the task table (start())
     static void task_link(void* self);
@@ -86,6 +92,7 @@ private:
     void enforce_safety();
 
     FirmwareSetup m_setup;
+    Parameters m_parameters;
     Superloop m_loop;
     drv::rflex::RflexLink m_link;
     hal::SerialPort m_port;

@@ -21,8 +21,8 @@ constexpr size_t kLinkReadChunk_bytes = 256;
 constexpr size_t kConsoleReadChunk_bytes = 128;
 //! Log text handed to the sink per tick; the ring holds the rest.
 constexpr size_t kLogFlushPerTick_bytes = 1024;
-//! Largest console reply (the stats table).
-constexpr size_t kConsoleReply_bytes = 2048;
+//! Largest console reply: `params` (about 30 lines of 120 characters).
+constexpr size_t kConsoleReply_bytes = 6144;
 
 //! Re-open attempts of a vanished serial device: once a second.
 constexpr uint32_t kReopenInterval_ticks = kTicksPerSecond;

@@ -22,6 +22,7 @@ constexpr int kExitDeviceError = 1;
 constexpr int kExitUsageError = 2;
 
 fw::Firmware g_firmware;
+fw::Parameters g_parameters;  // the thesis' defaults, then the --config file
 
 // On a panic the robot is told to stop and brake, straight on the wire.
 void emergency_stop() { g_firmware.panic_stop(); }
@@ -39,7 +40,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "b21r-fw: %s\n", parsed.message);
         return kExitUsageError;
     }
-    if (options.config_path != nullptr && !fw::load_config_file("b21r-fw", options.config_path)) {
+    if (options.config_path != nullptr && !fw::load_config_file("b21r-fw", options.config_path, &g_parameters)) {
         return kExitUsageError;
     }
 
@@ -55,7 +56,7 @@ int main(int argc, char** argv) {
     }
 
     const fw::FirmwareSetup setup{options.serial_path, options.console, options.camera_kind, options.camera_path};
-    if (!g_firmware.start(setup)) {
+    if (!g_firmware.start(setup, g_parameters)) {
         return kExitDeviceError;
     }
     switch (options.camera_kind) {

@@ -96,6 +96,7 @@ private:
 sim::World g_world;
 SimulatedB21r g_robot;
 fw::Firmware g_firmware;
+fw::Parameters g_parameters;  // the thesis' defaults, then the --config file
 
 struct RunLimit {
     uint64_t end_us;
@@ -133,7 +134,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "b21r-sim: %s\n", parsed.message);
         return kExitUsageError;
     }
-    if (options.config_path != nullptr && !fw::load_config_file("b21r-sim", options.config_path)) {
+    if (options.config_path != nullptr && !fw::load_config_file("b21r-sim", options.config_path, &g_parameters)) {
         return kExitUsageError;
     }
     sim::WorldError world_error{};
@@ -162,7 +163,7 @@ int main(int argc, char** argv) {
 
     const fw::FirmwareSetup setup{"sim:rflex", options.console_stdio ? "stdio" : nullptr, fw::CameraKind::none,
                                   nullptr};
-    if (!g_firmware.start(setup)) {
+    if (!g_firmware.start(setup, g_parameters)) {
         return kExitDeviceError;
     }
     RunLimit limit{hal::clock_now_us() + static_cast<uint64_t>(options.max_time_s * 1e6)};

@@ -18,9 +18,9 @@
 namespace hal {
 namespace {
 
-// Enough for the longest reply (the stats table, about 2 KiB) several times
-// over while a slow terminal catches up.
-constexpr size_t kOutputBuffer_bytes = 8192;
+// Enough for the longest reply (`params`, about 4 KiB) several times over
+// while a slow terminal catches up.
+constexpr size_t kOutputBuffer_bytes = 16384;
 
 struct Console {
     bool open;

@@ -2,6 +2,7 @@
 // answers, failures begin "error: " and change nothing.
 #include <CppUTest/TestHarness.h>
 
+#include <algorithm>
 #include <cstring>
 #include <string>
 
@@ -37,14 +38,23 @@ struct FakeFirmware {
     static void stop(void* context) { ++static_cast<FakeFirmware*>(context)->stops; }
     static void estop(void* context) { ++static_cast<FakeFirmware*>(context)->estops; }
     static void release(void* context) { ++static_cast<FakeFirmware*>(context)->releases; }
+    fw::Parameters parameters;
+    static bool set(void* context, const char* key, const char* value, char* why, size_t capacity) {
+        auto& self = *static_cast<FakeFirmware*>(context);
+        return fw::set_parameter(&self.parameters, *fw::find_parameter(key), value, why, capacity);
+    }
+    static const fw::Parameters& get_parameters(void* context) { return static_cast<FakeFirmware*>(context)->parameters; }
 };
 
 }  // namespace
 
 TEST_GROUP(ConsoleCommands) {
     FakeFirmware firmware;
-    fw::ConsoleTarget target{FakeFirmware::status, FakeFirmware::stats, FakeFirmware::quit,    FakeFirmware::drive,
-                             FakeFirmware::stop,   FakeFirmware::estop, FakeFirmware::release, &firmware};
+    fw::ConsoleTarget target{FakeFirmware::status,  FakeFirmware::stats, FakeFirmware::quit,
+                             FakeFirmware::drive,   FakeFirmware::stop,  FakeFirmware::estop,
+                             FakeFirmware::release, FakeFirmware::set,   FakeFirmware::get_parameters,
+                             &firmware};
+    char big_reply[8192];
     char reply[512];
     std::string run(const char* line) {
         const size_t length = fw::console_execute(target, line, reply, sizeof reply);
@@ -115,4 +125,38 @@ TEST(ConsoleCommands, HelpListsTheDriveCommands) {
     CHECK(text.find("\ndrive") != std::string::npos);
     CHECK(text.find("\nestop") != std::string::npos);
     CHECK(text.find("\nrelease") != std::string::npos);
+}
+
+TEST(ConsoleCommands, GetAnswersAParametersValueWithItsUnit) {
+    STRCMP_EQUAL("camera.theta_deg = 40 deg\n", run("get camera.theta_deg").c_str());
+}
+
+TEST(ConsoleCommands, SetChangesAParameterAndAnswersTheNewValue) {
+    STRCMP_EQUAL("ok: localize.red_threshold = 250 pixels\n", run("set localize.red_threshold 250").c_str());
+    LONGS_EQUAL(250, firmware.parameters.localization.red_threshold_pixels);
+}
+
+TEST(ConsoleCommands, SetOutOfRangeIsAnErrorAndChangesNothing) {
+    STRCMP_CONTAINS("error: localize.red_threshold = 0 is outside 1..19200 pixels", run("set localize.red_threshold 0").c_str());
+    LONGS_EQUAL(200, firmware.parameters.localization.red_threshold_pixels);
+}
+
+TEST(ConsoleCommands, GetOrSetOfAnUnknownParameterIsAnErrorNamingIt) {
+    STRCMP_EQUAL("error: unknown parameter 'vfh.nope' (try 'params')\n", run("get vfh.nope").c_str());
+    STRCMP_EQUAL("error: unknown parameter 'vfh.nope' (try 'params')\n", run("set vfh.nope 1").c_str());
+}
+
+TEST(ConsoleCommands, GetAndSetWithTheWrongNumberOfWordsAreUsageErrors) {
+    STRCMP_EQUAL("error: usage: get KEY\n", run("get").c_str());
+    STRCMP_EQUAL("error: usage: set KEY VALUE\n", run("set camera.theta_deg").c_str());
+}
+
+TEST(ConsoleCommands, ParamsListsEveryParameterWithItsRange) {
+    const size_t length = fw::console_execute(target, "params", big_reply, sizeof big_reply);
+    const std::string text(big_reply, length);
+    size_t count = 0;
+    fw::parameter_table(&count);
+    LONGS_EQUAL(count, static_cast<size_t>(std::count(text.begin(), text.end(), '\n')));
+    CHECK(text.find("camera.theta_deg = 40 deg") != std::string::npos);
+    CHECK(text.find("[1..89] (start-up)") != std::string::npos);
 }

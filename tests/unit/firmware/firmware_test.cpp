@@ -69,7 +69,8 @@ TEST_GROUP(Firmware) {
         fake::log_sink::reset();
         drv::log_reset();
         firmware = new fw::Firmware();
-        CHECK_TRUE(firmware->start(fw::FirmwareSetup{"/dev/ttyR0", nullptr, fw::CameraKind::none, nullptr}));
+        CHECK_TRUE(firmware->start(fw::FirmwareSetup{"/dev/ttyR0", nullptr, fw::CameraKind::none, nullptr},
+                                   fw::Parameters{}));
     }
     void teardown() override {
         delete firmware;
@@ -160,4 +161,20 @@ TEST(Firmware, ReopensAVanishedLinkOnceASecondAndStartsItAgain) {
     run_ticks(100);  // the attempt a second later opens it; begin() runs, reports flow
     STRCMP_EQUAL("ok", drv::rflex::health_name(firmware->link().health()));
     CHECK_TRUE(firmware->link().counters().reinits >= 2);
+}
+
+TEST(Firmware, RefusesToSetAStartUpParameterAtRunTime) {
+    char why_text[160];
+    CHECK_FALSE(firmware->set_parameter("camera.theta_deg", "30", why_text, sizeof why_text));
+    STRCMP_EQUAL("camera.theta_deg is read at start-up only: put it in the --config file", why_text);
+    DOUBLES_EQUAL(40.0, firmware->parameters().camera.theta_deg, 0.0);
+}
+
+TEST(Firmware, BuildsTheLinkFromItsParameters) {
+    fw::Parameters parameters;
+    parameters.rflex.max_v_mps = 0.5;
+    fw::Firmware other;
+    fake::serial::reset();
+    CHECK_TRUE(other.start(fw::FirmwareSetup{"/dev/ttyR1", nullptr, fw::CameraKind::none, nullptr}, parameters));
+    DOUBLES_EQUAL(0.5, other.link().config().max_v_mps, 0.0);
 }
