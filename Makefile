@@ -56,10 +56,10 @@ find_cpp = $(shell find $(1) -name '*.cpp' 2>/dev/null | LC_ALL=C sort)
 
 HAL_COMMON_SRC := $(call find_cpp,hal/common)
 HAL_LINUX_SRC  := $(call find_cpp,hal/linux)
-# The Linux HAL's device side (the rFLEX serial port, the real clock) is what
-# the simulation HAL replaces; its host side (console, log, panic, signals)
+# The Linux HAL's device side (the rFLEX serial port, the real clock, the
+# camera) is what the simulation HAL replaces; its host side (console, log, panic, signals)
 # serves the simulator as well.
-HAL_LINUX_DEVICE_SRC := hal/linux/serial_termios.cpp hal/linux/clock_posix.cpp
+HAL_LINUX_DEVICE_SRC := hal/linux/serial_termios.cpp hal/linux/clock_posix.cpp $(wildcard hal/linux/camera_*.cpp)
 HAL_LINUX_HOST_SRC := $(filter-out $(HAL_LINUX_DEVICE_SRC),$(HAL_LINUX_SRC))
 HAL_SIM_SRC    := $(call find_cpp,hal/sim)
 DRIVERS_SRC    := $(call find_cpp,drivers)
@@ -83,6 +83,7 @@ SIM_TEST_SRC     := $(call find_cpp,tests/unit/sim)
 HAL_TEST_SRC     := $(call find_cpp,tests/hal_linux)
 INTEGRATION_TEST_SRC := $(call find_cpp,tests/integration)
 OPENCV_TEST_SRC  := $(call find_cpp,tests/opencv)
+SIM_HAL_TEST_SRC := $(call find_cpp,tests/sim_hal)
 VISION_TOOL_SRC  := $(call find_cpp,tools/vision)
 SYSTEM_TEST_SRC  := $(call find_cpp,tests/system)
 BENCH_SRC        := $(call find_cpp,tests/bench)
@@ -100,6 +101,7 @@ HEAP_PROBE := $(BUILD)/test/heap_guard_probe
 INTEGRATION_TESTS := $(BUILD)/test/integration_tests
 SIM_TESTS := $(BUILD)/test/sim_tests
 OPENCV_TESTS := $(BUILD)/test/opencv_tests
+SIM_HAL_TESTS := $(BUILD)/test/sim_hal_tests
 VISION_TOOL := $(BIN)/b21r-vision
 BENCH := $(BUILD)/bench/b21r-bench
 RFLEX_DUMP := $(BIN)/rflex-dump
@@ -108,7 +110,8 @@ ROBOT := $(BIN)/b21r-robot
 TOOLS := $(if $(RFLEX_DUMP_SRC),$(RFLEX_DUMP)) $(if $(ROBOT_SRC),$(ROBOT)) $(SIMULATOR) \
          $(if $(VISION_TOOL_SRC),$(VISION_TOOL))
 TEST_BINARIES := $(UNIT_TESTS) $(if $(SIM_TEST_SRC),$(SIM_TESTS)) $(HAL_TESTS) $(SYSTEM_TESTS) \
-                 $(if $(INTEGRATION_TEST_SRC),$(INTEGRATION_TESTS)) $(if $(OPENCV_TEST_SRC),$(OPENCV_TESTS))
+                 $(if $(INTEGRATION_TEST_SRC),$(INTEGRATION_TESTS)) $(if $(OPENCV_TEST_SRC),$(OPENCV_TESTS)) \
+                 $(if $(SIM_HAL_TEST_SRC),$(SIM_HAL_TESTS))
 
 .PHONY: all test bench install clean deps
 .DEFAULT_GOAL := all
@@ -230,6 +233,16 @@ $(OPENCV_TESTS): $(OPENCV_TEST_OBJ)
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  LINK    $@")
 	$(Q)$(CXX) -o $@ $^ $(OPENCV_LIBS) $(TEST_LIBS)
+
+# The simulation HAL's camera on the fake clock and the other fakes (the
+# camera fake would clash with it, so it is left out).
+SIM_HAL_TEST_OBJ := $(call test_obj,$(TEST_MAIN_SRC) $(TEST_SUPPORT_SRC) $(SIM_HAL_TEST_SRC) hal/sim/camera_sim.cpp \
+                    $(filter-out tests/fakes/camera_fake.cpp,$(TEST_FAKES_SRC)) $(HAL_COMMON_SRC))
+
+$(SIM_HAL_TESTS): $(SIM_HAL_TEST_OBJ)
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  LINK    $@")
+	$(Q)$(CXX) -o $@ $^ $(TEST_LIBS)
 
 $(SIM_TESTS): $(SIM_TEST_OBJ)
 	@mkdir -p $(@D)

@@ -40,6 +40,9 @@ struct CameraConfig {
     int input = -1;                      //!< framegrabber input to select; -1 keeps the current one
     VideoStandard standard = VideoStandard::keep;
     uint32_t buffer_count = 4;           //!< streaming buffers asked for (the HAL caps it)
+    //! ppm:DIR only: deliver every file once, in name order (replay of a
+    //! recording at the caller's pace) instead of draining to the newest.
+    bool ppm_every_file = false;
 };
 
 //! What the device delivers.
@@ -62,7 +65,8 @@ struct FrameRef {
 struct CameraCounters {
     uint32_t frames;           //!< frames handed out
     uint32_t dropped;          //!< older frames skipped to reach the newest
-    uint32_t error_flagged;    //!< frames the device marked as damaged, skipped
+    uint32_t error_flagged;    //!< frames the device marked as damaged (V4L2_BUF_FLAG_ERROR,
+                               //!< short frames; ppm:DIR: unreadable files), skipped
     uint32_t sequence_gaps;    //!< frames the device's counter says never reached us
     uint32_t restarts;         //!< streaming restarted after EIO
 };
@@ -73,6 +77,11 @@ void camera_release(const FrameRef& frame);
 //! After EIO: stop and start streaming again (buffers kept).
 OpenResult camera_restart();
 void camera_close();
+//! Counters since the last camera_open.
 CameraCounters camera_counters();
+//! The last failure in words ("/dev/video0 is not a video capture device",
+//! "frame-000012.ppm: truncated pixel data: ..."), "" when there was none;
+//! never null. For the console and the log; valid until the next camera call.
+const char* camera_error_text();
 
 }  // namespace hal
