@@ -44,5 +44,51 @@ void set_time_us(uint64_t now_us);
 //! The device hangs up: reads and writes report hang_up until reattached.
 void hang_up();
 
+// ---- the simulated camera (hal/sim/camera_sim.cpp) ---------------------------
+//
+// hal/sim implements hal::camera_* in-process too: frames come from a
+// SimCamera (tools/sim/sim_camera_source.hpp renders the simulated robot's
+// view), in virtual time. Frame k (k = 1, 2, ...) is due kSimCameraDefaultFps
+// (or set_camera_fps) times a second after camera_open; a camera_try_dequeue
+// at or after its due time renders it, at that call's virtual time, which is
+// also its timestamp (hal::clock_now_us()); its sequence number is k. Due
+// frames nobody dequeued in time are skipped and counted as dropped (the
+// newest-first rule of hal/include/hal/camera.hpp). The frames are always
+// rgb24, kSimCameraWidth x kSimCameraHeight, rows top to bottom, no padding,
+// whatever size the firmware asked for (the device answers with its own).
+
+constexpr uint32_t kSimCameraWidth = 160;   //!< the thesis' frames (section 4.1.1)
+constexpr uint32_t kSimCameraHeight = 120;
+constexpr size_t kSimCameraFrameBytes = size_t{kSimCameraWidth} * kSimCameraHeight * 3u;
+constexpr uint32_t kSimCameraDefaultFps = 30;  //!< the thesis' camera: NTSC-rate frames
+
+//! The far end of the simulated camera.
+class SimCamera {
+public:
+    //! Fills `rgb` (`bytes` = kSimCameraFrameBytes) with the frame seen at
+    //! virtual time now_us. False: this capture failed; the HAL skips it and
+    //! counts it as error_flagged.
+    virtual bool render(uint64_t now_us, uint8_t* rgb, size_t bytes) = 0;
+
+protected:
+    ~SimCamera() = default;
+};
+
+//! Wires the camera to `camera` (nullptr detaches: camera_open then fails
+//! with ENODEV, and an open camera reports hang_up).
+void attach_camera(SimCamera* camera);
+
+//! The frame rate in virtual time (1..1000; default 30). Takes effect at the
+//! next camera_open.
+void set_camera_fps(uint32_t frames_per_s);
+
+//! The camera goes away: camera_try_dequeue reports hang_up (ENODEV) until
+//! attach_camera is called again.
+void camera_hang_up();
+
+//! The next camera_try_dequeue that has a frame due fails with EIO (the
+//! firmware then restarts streaming).
+void camera_inject_io_error();
+
 }  // namespace sim
 }  // namespace hal

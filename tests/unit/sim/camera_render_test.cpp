@@ -1,0 +1,485 @@
+// The simulated camera's renderer (tools/sim/camera_render.hpp): it draws
+// through the thesis' camera model, so a floor point renders where the model
+// says; the tapes and blue bases fall in the thesis' colour classes (eqs. 4.1,
+// 4.2, 5.12) at every light in the issue's ranges; glass is invisible, plain
+// bases are not blue; the light's parameters act as specified; edges are
+// anti-aliased; a seed fixes the frames.
+#include <CppUTest/TestHarness.h>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "sim/camera_render.hpp"
+#include "sim/sim_math.hpp"
+#include "sim/world.hpp"
+#include "vision/image.hpp"
+
+namespace {
+
+using app::vision::Rgb;
+
+bool is_red(const Rgb& p) { return p.r > 1.8 * p.g && p.r > 1.7 * p.b; }                // eq. 4.1
+bool is_green(const Rgb& p) { return p.g > 1.3 * p.r && p.g > 1.3 * p.b; }              // eq. 4.2
+bool is_blue(const Rgb& p) { return p.b > 80 && p.b > 1.28 * p.r && p.b > 1.10 * p.g; }  // eq. 5.12
+
+bool scene_red(const sim::SceneColour& c) { return c.r > 1.8 * c.g && c.r > 1.7 * c.b; }
+bool scene_green(const sim::SceneColour& c) { return c.g > 1.3 * c.r && c.g > 1.3 * c.b; }
+bool scene_blue(const sim::SceneColour& c) { return c.b > 80 && c.b > 1.28 * c.r && c.b > 1.10 * c.g; }
+
+// A 10 x 6 m room with the lab's tape corner at (0.5, 0.5), a blue-based
+// box, a plain box, a glass box over a tape and a blue circle.
+sim::World lab_world() {
+    sim::World w;
+    w.bounds = sim::Bounds{0.0, 0.0, 10.0, 6.0};  // x > 6: bare floor
+    sim::Tape green;
+    green.colour = sim::TapeColour::green;
+    green.x1_m = 0.5;
+    green.y1_m = 0.5;
+    green.x2_m = 3.5;
+    green.y2_m = 0.5;
+    sim::Tape red;
+    red.colour = sim::TapeColour::red;
+    red.x1_m = 0.5;
+    red.y1_m = 0.5;
+    red.x2_m = 0.5;
+    red.y2_m = 3.5;
+    w.tapes = {green, red};
+    sim::Box blue_box;
+    blue_box.cx_m = 3.0;
+    blue_box.cy_m = 2.6;
+    blue_box.sx_m = 1.2;
+    blue_box.sy_m = 0.6;
+    blue_box.yaw_rad = 20.0 * sim::kRadiansPerDegree;
+    blue_box.attributes.base = sim::BaseColour::blue;
+    sim::Box plain_box;
+    plain_box.cx_m = 1.5;
+    plain_box.cy_m = 5.0;
+    plain_box.sx_m = 0.4;
+    plain_box.sy_m = 0.4;
+    sim::Box glass;
+    glass.cx_m = 2.5;
+    glass.cy_m = 0.5;  // lies over the green tape
+    glass.sx_m = 0.6;
+    glass.sy_m = 0.3;
+    glass.attributes.base = sim::BaseColour::blue;
+    glass.attributes.surface = sim::Surface::glass;
+    w.boxes = {blue_box, plain_box, glass};
+    sim::Circle bin;
+    bin.cx_m = 4.0;
+    bin.cy_m = 4.0;
+    bin.radius_m = 0.2;
+    bin.attributes.base = sim::BaseColour::blue;
+    w.circles = {bin};
+    w.start = sim::WorldPose{1.2, 1.2, 0.0};
+    return w;
+}
+
+sim::CameraRenderConfig clean_config() {
+    sim::CameraRenderConfig config;
+    config.floor_texture_levels = 0.0;
+    config.light = sim::nominal_illumination();
+    return config;
+}
+
+struct Frame {
+    app::vision::FrameImage image;
+    const Rgb& at(int i, int j) const { return image.pixels[(i - 1) * app::vision::kFrameWidth + (j - 1)]; }
+};
+
+// The pixel nearest to where a world point appears, thesis-style (1-based).
+bool pixel_of(const sim::CameraRenderer& r, double wx, double wy, double x, double y, double h, int* i, int* j) {
+    double fi = 0.0;
+    double fj = 0.0;
+    if (!r.world_to_pixel(wx, wy, x, y, h, &fi, &fj)) {
+        return false;
+    }
+    *i = static_cast<int>(std::lround(fi));
+    *j = static_cast<int>(std::lround(fj));
+    return *i >= 1 && *i <= 120 && *j >= 1 && *j <= 160;
+}
+
+}  // namespace
+
+TEST_GROUP(CameraRender) {
+    sim::World world = lab_world();
+    sim::CameraRenderer renderer;
+    Frame frame;
+    char error[128] = {};
+
+    void setup() override { CHECK_TRUE(renderer.init(world, clean_config(), error, sizeof error)); }
+    void render(double x, double y, double heading_deg) {
+        renderer.render(x, y, heading_deg * sim::kRadiansPerDegree, frame.image.view());
+    }
+};
+
+TEST(CameraRender, RejectsAnInvalidConfig) {
+    sim::CameraRenderer r;
+    sim::CameraRenderConfig config;
+    config.samples_per_axis = 0;
+    CHECK_FALSE(r.init(world, config, error, sizeof error));
+    STRCMP_CONTAINS("samples_per_axis", error);
+    config = sim::CameraRenderConfig{};
+    config.camera.rows = 240;
+    CHECK_FALSE(r.init(world, config, error, sizeof error));
+    config = sim::CameraRenderConfig{};
+    config.floor_texture_levels = 50.0;
+    CHECK_FALSE(r.init(world, config, error, sizeof error));
+}
+
+TEST(CameraRender, NominalColoursFallInTheThesisClassesWithMargin) {
+    const sim::SceneColour red = sim::material_colour(sim::Material::red_tape);
+    const sim::SceneColour green = sim::material_colour(sim::Material::green_tape);
+    const sim::SceneColour blue = sim::material_colour(sim::Material::blue_base);
+    // Eq. 4.1 with a factor of 2 to spare, eq. 4.2 and 5.12 with 1.5.
+    CHECK(red.r > 2.0 * 1.8 * red.g && red.r > 2.0 * 1.7 * red.b);
+    CHECK(green.g > 1.5 * 1.3 * green.r && green.g > 1.5 * 1.3 * green.b);
+    CHECK(blue.b > 2.0 * 80 && blue.b > 1.5 * 1.28 * blue.r && blue.b > 1.5 * 1.10 * blue.g);
+    // And no colour falls in another's class.
+    for (int m = 0; m < sim::kMaterialCount; ++m) {
+        const sim::SceneColour c = sim::material_colour(static_cast<sim::Material>(m));
+        CHECK_EQUAL(m == static_cast<int>(sim::Material::red_tape), scene_red(c));
+        CHECK_EQUAL(m == static_cast<int>(sim::Material::green_tape), scene_green(c));
+        CHECK_EQUAL(m == static_cast<int>(sim::Material::blue_base), scene_blue(c));
+    }
+}
+
+TEST(CameraRender, RoundTripAFloorPointOnTheTapeRendersTapeColoured) {
+    // Looking along -y at the green tape: robot at (2.0, 1.9) heading
+    // -90 deg, so the tape (y = 0.5) is 1.4 m ahead, at the image centre
+    // (row 60 is 1.13 m beyond C_P, which is 0.27 m ahead of the centre).
+    const double x = 2.0, y = 1.9, h = -90.0;
+    render(x, y, h);
+    for (const double wx : {1.7, 2.0, 2.3}) {
+        int i = 0;
+        int j = 0;
+        CHECK_TRUE(pixel_of(renderer, wx, 0.5, x, y, h * sim::kRadiansPerDegree, &i, &j));
+        CHECK_TRUE(is_green(frame.at(i, j)));
+        CHECK_FALSE(is_red(frame.at(i, j)));
+        CHECK_FALSE(is_blue(frame.at(i, j)));
+    }
+    // And the red tape's centre line from a pose looking along -x at it.
+    render(1.9, 2.0, 180.0);
+    int i = 0;
+    int j = 0;
+    CHECK_TRUE(pixel_of(renderer, 0.5, 2.0, 1.9, 2.0, sim::kPi, &i, &j));
+    CHECK_EQUAL(60, i);
+    CHECK_EQUAL(80, j);
+    CHECK_TRUE(is_red(frame.at(i, j)));
+    CHECK_FALSE(is_green(frame.at(i, j)));
+}
+
+TEST(CameraRender, EveryPixelShowsWhatLiesAtItsFloorPoint) {
+    // Pixels wholly inside one region render that region's colour exactly
+    // (no texture, nominal light); the pixel centre's world point comes from
+    // the camera model, independently of the renderer's tables.
+    const double x = 1.2, y = 1.2, h = -135.0;  // facing the tape corner
+    render(x, y, h);
+    int checked = 0;
+    for (int i = 1; i <= 120; ++i) {
+        for (int j = 1; j <= 160; ++j) {
+            double wx = 0.0;
+            double wy = 0.0;
+            renderer.pixel_to_world(i, j, x, y, h * sim::kRadiansPerDegree, &wx, &wy);
+            const sim::Material m = renderer.material_at(wx, wy);
+            // Is the whole footprint that material? Check its corners.
+            bool uniform = true;
+            for (const double di : {-0.5, 0.5}) {
+                for (const double dj : {-0.5, 0.5}) {
+                    double cx = 0.0;
+                    double cy = 0.0;
+                    renderer.pixel_to_world(i + di, j + dj, x, y, h * sim::kRadiansPerDegree, &cx, &cy);
+                    uniform = uniform && renderer.material_at(cx, cy) == m;
+                }
+            }
+            if (!uniform) {
+                continue;
+            }
+            const sim::SceneColour c = sim::material_colour(m);
+            const Rgb& p = frame.at(i, j);
+            CHECK_EQUAL(static_cast<int>(std::lround(c.r)), p.r);
+            CHECK_EQUAL(static_cast<int>(std::lround(c.g)), p.g);
+            CHECK_EQUAL(static_cast<int>(std::lround(c.b)), p.b);
+            ++checked;
+        }
+    }
+    CHECK(checked > 15000);
+}
+
+TEST(CameraRender, PutsTheTapeCornerWhereTheCameraModelSays) {
+    // Facing the corner at (0.5, 0.5) from (1.5, 1.5): heading -135 deg, the
+    // corner 1.414 m ahead, i.e. near the image centre. The red tape (x =
+    // 0.5, y > 0.5) runs to the image's right (the robot's right when facing
+    // south-west is north-west), the green one to the left.
+    const double x = 1.5, y = 1.5, h = -135.0;
+    render(x, y, h);
+    int ci = 0;
+    int cj = 0;
+    CHECK_TRUE(pixel_of(renderer, 0.5, 0.5, x, y, h * sim::kRadiansPerDegree, &ci, &cj));
+    CHECK(std::abs(ci - 60) <= 3 && std::abs(cj - 80) <= 3);
+    // The corner square is covered by both tapes; the red one is later in
+    // the file, so it lies on top.
+    CHECK_TRUE(is_red(frame.at(ci, cj)));
+    // Along each tape, away from the corner: the colour the model predicts.
+    int i = 0;
+    int j = 0;
+    CHECK_TRUE(pixel_of(renderer, 0.5, 1.0, x, y, h * sim::kRadiansPerDegree, &i, &j));
+    CHECK(j > cj);
+    CHECK_TRUE(is_red(frame.at(i, j)));
+    CHECK_TRUE(pixel_of(renderer, 1.0, 0.5, x, y, h * sim::kRadiansPerDegree, &i, &j));
+    CHECK(j < cj);
+    CHECK_TRUE(is_green(frame.at(i, j)));
+    // Outside the corner (beyond both tapes): floor, then wall beyond x < 0.
+    CHECK_TRUE(pixel_of(renderer, 0.3, 0.3, x, y, h * sim::kRadiansPerDegree, &i, &j));
+    CHECK_FALSE(is_red(frame.at(i, j)) || is_green(frame.at(i, j)) || is_blue(frame.at(i, j)));
+    // The corner's pixel changes colour within a pixel of the model's
+    // prediction: the green tape's outer edge (y = 0.475) along x = 1.0.
+    double fi = 0.0;
+    double fj = 0.0;
+    CHECK_TRUE(renderer.world_to_pixel(1.0, 0.5 - 0.025 - 0.01, x, y, h * sim::kRadiansPerDegree, &fi, &fj));
+    const Rgb outside = frame.at(static_cast<int>(std::lround(fi)), static_cast<int>(std::lround(fj)));
+    CHECK_FALSE(is_green(outside));
+}
+
+TEST(CameraRender, SeesBlueBasesBlueAndPlainBasesNotBlue) {
+    // The blue box's centre, 1.4 m ahead.
+    const double h = 0.0;
+    render(3.0 - 1.4, 2.6, h);
+    int i = 0;
+    int j = 0;
+    CHECK_TRUE(pixel_of(renderer, 3.0, 2.6, 3.0 - 1.4, 2.6, 0.0, &i, &j));
+    CHECK_TRUE(is_blue(frame.at(i, j)));
+    // The blue circle.
+    render(4.0, 4.0 - 1.4, 90.0);
+    CHECK_TRUE(pixel_of(renderer, 4.0, 4.0, 4.0, 4.0 - 1.4, sim::kPi / 2, &i, &j));
+    CHECK_TRUE(is_blue(frame.at(i, j)));
+    // The plain box: drawn, dark, not blue, not a tape.
+    render(1.5, 5.0 - 1.4, 90.0);
+    CHECK_TRUE(pixel_of(renderer, 1.5, 5.0, 1.5, 5.0 - 1.4, sim::kPi / 2, &i, &j));
+    const Rgb plain = frame.at(i, j);
+    CHECK_FALSE(is_blue(plain) || is_red(plain) || is_green(plain));
+    CHECK(plain.r < 100 && plain.g < 100 && plain.b < 100);
+    int blue_pixels = 0;
+    for (const Rgb& p : frame.image.pixels) {
+        blue_pixels += is_blue(p) ? 1 : 0;
+    }
+    CHECK_EQUAL(0, blue_pixels);
+}
+
+TEST(CameraRender, GlassIsInvisible) {
+    // The glass box lies over the green tape at x = 2.2 .. 2.8: the tape
+    // shows through, and nothing is blue although its base is.
+    const double x = 2.5, y = 1.9, h = -90.0;
+    render(x, y, h);
+    int i = 0;
+    int j = 0;
+    CHECK_TRUE(pixel_of(renderer, 2.5, 0.5, x, y, h * sim::kRadiansPerDegree, &i, &j));
+    CHECK_TRUE(is_green(frame.at(i, j)));
+    CHECK_TRUE(pixel_of(renderer, 2.5, 0.6, x, y, h * sim::kRadiansPerDegree, &i, &j));
+    const sim::SceneColour floor = sim::material_colour(sim::Material::floor);
+    CHECK_EQUAL(static_cast<int>(floor.b), frame.at(i, j).b);
+    int blue_pixels = 0;
+    for (const Rgb& p : frame.image.pixels) {
+        blue_pixels += is_blue(p) ? 1 : 0;
+    }
+    CHECK_EQUAL(0, blue_pixels);
+    CHECK(sim::Material::floor == renderer.material_at(2.5, 0.6));
+}
+
+TEST(CameraRender, DrawsTheWallsBeyondTheBounds) {
+    // Facing the wall x = 10 from 1 m away: the top of the image is wall.
+    render(10.0 - 1.0, 3.0, 0.0);
+    const sim::SceneColour wall = sim::material_colour(sim::Material::wall);
+    CHECK_EQUAL(static_cast<int>(wall.r), frame.at(1, 80).r);
+    CHECK_EQUAL(static_cast<int>(wall.b), frame.at(1, 80).b);
+    const sim::SceneColour floor = sim::material_colour(sim::Material::floor);
+    CHECK_EQUAL(static_cast<int>(floor.r), frame.at(120, 80).r);
+}
+
+TEST(CameraRender, AntiAliasesATapesEdge) {
+    // Looking along +x at the green tape from above it: its edges run along
+    // the image's columns; some pixels straddle them and take a colour
+    // between the tape's and the floor's. From x = 0.3 the tape (to x = 3.5)
+    // fills the view from the bottom row to the top one.
+    const double x = 0.3, y = 0.503, h = 0.0;
+    render(x, y, h);
+    const sim::SceneColour floor = sim::material_colour(sim::Material::floor);
+    const sim::SceneColour green = sim::material_colour(sim::Material::green_tape);
+    int intermediate = 0;
+    for (int i = 1; i <= 120; ++i) {
+        for (int j = 1; j <= 160; ++j) {
+            const Rgb& p = frame.at(i, j);
+            if (p.r > green.r + 2 && p.r < floor.r - 2) {
+                ++intermediate;
+            }
+        }
+    }
+    // 4 x 4 samples: an edge that passes between two sample columns (a
+    // quarter of the time, for an edge along the columns) leaves both
+    // pixels pure, so about 3/4 of the 240 row-edges show a mix.
+    CHECK(intermediate >= 120);
+    CHECK(renderer.last_edge_pixels() > 0);
+    // With one sample a pixel there is nothing between the two colours.
+    sim::CameraRenderConfig config = clean_config();
+    config.samples_per_axis = 1;
+    sim::CameraRenderer aliased;
+    CHECK_TRUE(aliased.init(world, config, error, sizeof error));
+    aliased.render(x, y, h, frame.image.view());
+    for (const Rgb& p : frame.image.pixels) {
+        const bool is_floor = p.r == static_cast<int>(floor.r) && p.g == static_cast<int>(floor.g);
+        const bool is_tape = p.r == static_cast<int>(green.r) && p.g == static_cast<int>(green.g);
+        const bool is_wall = p.r == static_cast<int>(sim::material_colour(sim::Material::wall).r);
+        CHECK_TRUE(is_floor || is_tape || is_wall);
+    }
+}
+
+TEST(CameraRender, IlluminationShiftsTheLevelsAsSpecified) {
+    render(1.0, 0.5, 0.0);
+    static Frame nominal;
+    nominal.image = frame.image;
+    sim::Illumination light;
+    light.gain = 0.8;
+    light.offset_levels = 10.0;
+    renderer.set_illumination(light);
+    render(1.0, 0.5, 0.0);
+    for (int k = 0; k < 120 * 160; ++k) {
+        const Rgb& a = nominal.image.pixels[k];
+        const Rgb& b = frame.image.pixels[k];
+        // Nominal levels are themselves rounded: allow one level.
+        CHECK(std::fabs(b.r - (0.8 * a.r + 10.0)) <= 1.0);
+        CHECK(std::fabs(b.g - (0.8 * a.g + 10.0)) <= 1.0);
+        CHECK(std::fabs(b.b - (0.8 * a.b + 10.0)) <= 1.0);
+    }
+    // A gradient to the right: the floor's left column darker, right brighter.
+    light = sim::nominal_illumination();
+    light.gradient = 0.2;
+    light.gradient_angle_rad = 0.0;
+    renderer.set_illumination(light);
+    render(8.0, 2.0, 90.0);  // plain floor everywhere
+    const sim::SceneColour floor = sim::material_colour(sim::Material::floor);
+    DOUBLES_EQUAL(floor.r * (1.0 - 0.1 * 159.0 / 160.0), frame.at(60, 1).r, 1.0);
+    DOUBLES_EQUAL(floor.r * (1.0 + 0.1 * 159.0 / 160.0), frame.at(60, 160).r, 1.0);
+    DOUBLES_EQUAL(floor.r, 0.5 * (frame.at(60, 80).r + frame.at(60, 81).r), 1.0);
+    // Upwards: the top row brighter.
+    light.gradient_angle_rad = sim::kPi / 2;
+    renderer.set_illumination(light);
+    render(8.0, 2.0, 90.0);
+    CHECK(frame.at(1, 80).r > frame.at(120, 80).r + 25);
+    // Clamping: a strong gain saturates the wall-free floor at 255.
+    light = sim::nominal_illumination();
+    light.gain = 2.0;
+    renderer.set_illumination(light);
+    render(8.0, 2.0, 90.0);
+    CHECK_EQUAL(255, frame.at(60, 80).r);
+    light.gain = 0.1;
+    light.offset_levels = -30.0;
+    renderer.set_illumination(light);
+    render(8.0, 2.0, 90.0);
+    CHECK_EQUAL(0, frame.at(60, 80).r);
+}
+
+TEST(CameraRender, NoiseHasTheConfiguredSpread) {
+    sim::Illumination light = sim::nominal_illumination();
+    light.noise_sigma_levels = 4.0;
+    renderer.set_illumination(light);
+    render(8.0, 2.0, 90.0);  // plain floor: nominal 172
+    const double floor_r = sim::material_colour(sim::Material::floor).r;
+    double sum = 0.0;
+    double sum2 = 0.0;
+    for (const Rgb& p : frame.image.pixels) {
+        const double d = p.r - floor_r;
+        sum += d;
+        sum2 += d * d;
+    }
+    const double n = 120.0 * 160.0;
+    DOUBLES_EQUAL(0.0, sum / n, 0.2);
+    DOUBLES_EQUAL(4.0, std::sqrt(sum2 / n - (sum / n) * (sum / n)), 0.2);
+}
+
+TEST(CameraRender, TapesAndBasesKeepTheirClassesAtTheExtremesOfLight) {
+    // The issue's ranges: gain 0.6 .. 1.3, offset -20 .. +20; noise 3.
+    const double gains[] = {0.6, 1.0, 1.3};
+    const double offsets[] = {-20.0, 0.0, 20.0};
+    for (const double gain : gains) {
+        for (const double offset : offsets) {
+            sim::Illumination light;
+            light.gain = gain;
+            light.offset_levels = offset;
+            light.noise_sigma_levels = 3.0;
+            renderer.set_illumination(light);
+            // Green tape in the middle of the view, the blue box also.
+            render(2.0, 1.9, -90.0);
+            int i = 0;
+            int j = 0;
+            CHECK_TRUE(pixel_of(renderer, 2.0, 0.5, 2.0, 1.9, -sim::kPi / 2, &i, &j));
+            CHECK_TRUE(is_green(frame.at(i, j)));
+            render(1.9, 2.0, 180.0);
+            CHECK_TRUE(pixel_of(renderer, 0.5, 2.0, 1.9, 2.0, sim::kPi, &i, &j));
+            CHECK_TRUE(is_red(frame.at(i, j)));
+            render(3.0 - 1.4, 2.6, 0.0);
+            CHECK_TRUE(pixel_of(renderer, 3.0, 2.6, 3.0 - 1.4, 2.6, 0.0, &i, &j));
+            CHECK_TRUE(is_blue(frame.at(i, j)));
+            // And the floor falls in none of the classes anywhere.
+            render(8.0, 2.0, 90.0);
+            for (const Rgb& p : frame.image.pixels) {
+                CHECK_FALSE(is_red(p) || is_green(p) || is_blue(p));
+            }
+        }
+    }
+}
+
+TEST(CameraRender, IsDeterministicForASeed) {
+    sim::CameraRenderConfig config;  // default: texture on
+    config.light.noise_sigma_levels = 3.0;
+    config.light.gradient = 0.1;
+    config.seed = 77;
+    sim::CameraRenderer a;
+    sim::CameraRenderer b;
+    CHECK_TRUE(a.init(world, config, error, sizeof error));
+    CHECK_TRUE(b.init(world, config, error, sizeof error));
+    static Frame fa;
+    static Frame fb;
+    for (int k = 0; k < 3; ++k) {
+        a.render(1.2, 1.2, -2.0 + 0.1 * k, fa.image.view());
+        b.render(1.2, 1.2, -2.0 + 0.1 * k, fb.image.view());
+        MEMCMP_EQUAL(fa.image.pixels, fb.image.pixels, sizeof fa.image.pixels);
+    }
+    // The next frame's noise differs; reseeding restarts it.
+    a.render(1.2, 1.2, -2.0, fa.image.view());
+    static Frame first;
+    a.reseed(77);
+    a.render(1.2, 1.2, -2.0, first.image.view());
+    b.reseed(77);
+    b.render(1.2, 1.2, -2.0, fb.image.view());
+    MEMCMP_EQUAL(first.image.pixels, fb.image.pixels, sizeof fb.image.pixels);
+    CHECK(std::memcmp(fa.image.pixels, first.image.pixels, sizeof fa.image.pixels) != 0);
+    // Another seed: another frame.
+    config.seed = 78;
+    CHECK_TRUE(b.init(world, config, error, sizeof error));
+    b.render(1.2, 1.2, -2.0, fb.image.view());
+    CHECK(std::memcmp(first.image.pixels, fb.image.pixels, sizeof fb.image.pixels) != 0);
+}
+
+TEST(CameraRender, TheFloorSpeckleIsSlightAndFixedToTheFloor) {
+    sim::CameraRenderConfig config = clean_config();
+    config.floor_texture_levels = 4.0;
+    CHECK_TRUE(renderer.init(world, config, error, sizeof error));
+    const double floor_r = sim::material_colour(sim::Material::floor).r;
+    bool varied = false;
+    for (double x = 7.0; x < 7.5; x += 0.013) {
+        const sim::SceneColour c = renderer.scene_colour_at(x, 5.0);
+        CHECK(std::fabs(c.r - floor_r) <= 4.0 + 1e-9);
+        varied = varied || std::fabs(c.r - floor_r) > 0.5;
+    }
+    CHECK_TRUE(varied);
+}
+
+TEST(CameraRender, RandomIlluminationStaysInTheIssuesRanges) {
+    sim::Rng rng(5);
+    for (int k = 0; k < 1000; ++k) {
+        const sim::Illumination l = sim::random_illumination(&rng);
+        CHECK(l.gain >= 0.6 && l.gain <= 1.3);
+        CHECK(l.offset_levels >= -20.0 && l.offset_levels <= 20.0);
+        CHECK(l.gradient >= 0.0 && l.gradient <= 0.3);
+    }
+}

@@ -1,0 +1,103 @@
+// The simulated camera's frame source (tools/sim/sim_camera_source.hpp): the
+// frame of the robot's true pose, through the renderer; capture failures and
+// a random light from the seed.
+#include <CppUTest/TestHarness.h>
+
+#include <cstring>
+#include <new>
+
+#include "sim/camera_render.hpp"
+#include "sim/robot_sim.hpp"
+#include "sim/sim_camera_source.hpp"
+#include "sim/world.hpp"
+#include "vision/image.hpp"
+
+namespace {
+
+sim::World source_world() {
+    sim::World w;
+    w.bounds = sim::Bounds{0.0, 0.0, 6.0, 6.0};
+    sim::Tape red;
+    red.colour = sim::TapeColour::red;
+    red.x1_m = 2.6;
+    red.y1_m = 0.5;
+    red.x2_m = 2.6;
+    red.y2_m = 3.5;
+    w.tapes = {red};
+    w.start = sim::WorldPose{1.2, 2.0, 0.0};  // the tape 1.4 m ahead, across the view
+    return w;
+}
+
+uint8_t g_frame[hal::sim::kSimCameraFrameBytes];
+app::vision::FrameImage g_expected;
+
+}  // namespace
+
+TEST_GROUP(SimCameraSource) {
+    sim::World world = source_world();
+    char error[128] = {};
+    sim::RobotSim* robot_sim = nullptr;  // 16 KiB of link rings: off the stack
+    sim::RobotSim& robot() { return *robot_sim; }
+    void setup() override {
+        robot_sim = new sim::RobotSim;
+        sim::SimConfig config;
+        CHECK_TRUE(robot().init(world, config, error, sizeof error));
+    }
+    void teardown() override { delete robot_sim; }
+};
+
+TEST(SimCameraSource, RendersTheRobotsTruePose) {
+    sim::SimCameraSource source;
+    sim::SimCameraSourceConfig config;
+    config.render.light.noise_sigma_levels = 0.0;
+    CHECK_TRUE(source.init(world, &robot(), config, error, sizeof error));
+    hal::sim::SimCamera& camera = source;
+    CHECK_TRUE(camera.render(1000, g_frame, sizeof g_frame));
+    CHECK_EQUAL(1u, source.frames_rendered());
+    sim::CameraRenderer reference;
+    CHECK_TRUE(reference.init(world, config.render, error, sizeof error));
+    const sim::Pose pose = robot().true_pose();
+    reference.render(pose.x_m, pose.y_m, pose.theta_rad, g_expected.view());
+    MEMCMP_EQUAL(g_expected.pixels, g_frame, sizeof g_frame);
+    // The red tape crosses the image centre (row 60, column 80: byte offset).
+    const uint8_t* centre = g_frame + ((60 - 1) * 160 + (80 - 1)) * 3;
+    CHECK(centre[0] > 1.8 * centre[1] && centre[0] > 1.7 * centre[2]);
+}
+
+TEST(SimCameraSource, RefusesASmallBufferAndFailsCapturesAtItsRate) {
+    sim::SimCameraSource source;
+    sim::SimCameraSourceConfig config;
+    config.failure_rate = 1.0;
+    CHECK_TRUE(source.init(world, &robot(), config, error, sizeof error));
+    CHECK_FALSE(source.render(0, g_frame, sizeof g_frame));
+    config.failure_rate = 0.0;
+    CHECK_TRUE(source.init(world, &robot(), config, error, sizeof error));
+    CHECK_FALSE(source.render(0, g_frame, sizeof g_frame - 1));
+    CHECK_TRUE(source.render(0, g_frame, sizeof g_frame));
+    config.failure_rate = 0.25;
+    CHECK_TRUE(source.init(world, &robot(), config, error, sizeof error));
+    int failed = 0;
+    for (int k = 0; k < 400; ++k) {
+        failed += source.render(0, g_frame, sizeof g_frame) ? 0 : 1;
+    }
+    CHECK(failed > 60 && failed < 140);
+    config.failure_rate = 2.0;
+    CHECK_FALSE(source.init(world, &robot(), config, error, sizeof error));
+    CHECK_FALSE(source.init(world, nullptr, sim::SimCameraSourceConfig{}, error, sizeof error));
+}
+
+TEST(SimCameraSource, DrawsARandomLightFromTheSeed) {
+    sim::SimCameraSource a;
+    sim::SimCameraSource b;
+    sim::SimCameraSourceConfig config;
+    config.random_light = true;
+    config.render.seed = 9;
+    CHECK_TRUE(a.init(world, &robot(), config, error, sizeof error));
+    CHECK_TRUE(b.init(world, &robot(), config, error, sizeof error));
+    DOUBLES_EQUAL(a.renderer().illumination().gain, b.renderer().illumination().gain, 0.0);
+    CHECK(a.renderer().illumination().gain >= 0.6 && a.renderer().illumination().gain <= 1.3);
+    CHECK(a.renderer().illumination().noise_sigma_levels > 0.0);
+    config.render.seed = 10;
+    CHECK_TRUE(b.init(world, &robot(), config, error, sizeof error));
+    CHECK(a.renderer().illumination().gain != b.renderer().illumination().gain);
+}

@@ -1,0 +1,513 @@
+// The simulated camera's renderer: see camera_render.hpp.
+#include "sim/camera_render.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace sim {
+namespace {
+
+constexpr int kRows = app::vision::kFrameHeight;  // the thesis' 120 rows (section 4.1.1)
+constexpr int kCols = app::vision::kFrameWidth;   // and 160 columns
+constexpr int kBandRows = 8;                      // rows culled together: 15 bands, a few shapes each
+constexpr int kBands = kRows / kBandRows;
+static_assert(kRows % kBandRows == 0, "the bands must tile the image");
+constexpr int kMaxSamplesPerAxis = 8;             // 64 samples a pixel: beyond that nothing visible changes
+constexpr double kMaxTextureLevels = 20.0;        // a speckle beyond +-20 levels is no longer "slight"
+constexpr double kSpeckleCell_m = 0.02;           // 2 cm flecks, a linoleum's grain
+constexpr int kSpeckleSize = 64;                  // the speckle repeats every 64 cells (1.28 m)
+constexpr double kSpeckleScale = 1.0 / 127.0;     // table entries are -127..127
+constexpr double kSpeckleShift = 1048576.0;       // 2^20 cells: see floor_speckle()
+constexpr uint64_t kNoiseStream = 1;              // derive_seed streams: the sensor noise,
+constexpr uint64_t kSpeckleStream = 2;            // and the floor's speckle
+
+// The scene's colours under nominal light. Ratios against the thesis'
+// classes (tests/unit/sim/camera_render_test.cpp checks them, and that they
+// still hold at the extremes of light):
+// * red tape (190, 45, 50): R/G = 4.2 against eq. 4.1's 1.8, R/B = 3.8
+//   against 1.7; at gain 0.6 and offset +20, the worst case for ratios,
+//   (134, 47, 50): 2.85 and 2.68, still inside with margin.
+// * green tape (40, 150, 70): G/R = 3.75 and G/B = 2.14 against eq. 4.2's
+//   1.3; at gain 0.6, offset +20: (44, 110, 62): 2.5 and 1.77. Not blue
+//   (B < 1.10 G).
+// * blue base (35, 75, 190): B/R = 5.4 against eq. 5.12's 1.28, B/G = 2.53
+//   against 1.10, B = 190 against B > 80; at gain 0.6 and offset -20, the
+//   darkest light, B = 94 > 80; at gain 0.6, offset +20: B/R = 3.3,
+//   B/G = 2.06.
+// * floor (172, 170, 164): a light grey; every ratio near 1, far from every
+//   class at any light in the ranges (B/R <= 1.0 < 1.28).
+// * plain base (64, 60, 56): a dark grey (the thesis' "black" obstacles that
+//   only the sonars see, Figure 5.28); B < R, never blue.
+// * wall (212, 206, 190): an off-white paint, warm so that B < R.
+constexpr SceneColour kColours[kMaterialCount] = {
+    {172.0, 170.0, 164.0},  // floor
+    {212.0, 206.0, 190.0},  // wall
+    {190.0, 45.0, 50.0},    // red tape
+    {40.0, 150.0, 70.0},    // green tape
+    {35.0, 75.0, 190.0},    // blue base
+    {64.0, 60.0, 56.0},     // plain base
+};
+
+void set_error(char* error, size_t capacity, const char* message) {
+    if (error != nullptr && capacity > 0) {
+        std::snprintf(error, capacity, "%s", message);
+    }
+}
+
+// Irwin-Hall: the sum of four 16-bit uniforms (one 64-bit draw), centred
+// and scaled to unit variance. Each lane's variance is 65536^2 / 12, so the
+// sum's standard deviation is 65536 / sqrt(3) = 37837.23; the mean is
+// 4 x 65535 / 2 = 131070. Bounded at +-sqrt(12) = 3.46.
+double approx_normal(Rng* rng) {
+    const uint64_t bits = rng->next_u64();
+    const uint64_t sum = (bits & 0xFFFFu) + ((bits >> 16) & 0xFFFFu) + ((bits >> 32) & 0xFFFFu) + (bits >> 48);
+    return (static_cast<double>(sum) - 131070.0) * (1.0 / 37837.23);
+}
+
+uint8_t to_level(double v) {
+    if (v <= 0.0) {
+        return 0;
+    }
+    if (v >= 255.0) {
+        return 255;
+    }
+    return static_cast<uint8_t>(v + 0.5);
+}
+
+}  // namespace
+
+SceneColour material_colour(Material material) { return kColours[static_cast<int>(material)]; }
+
+Illumination random_illumination(Rng* rng) {
+    Illumination light;
+    light.gain = 0.6 + 0.7 * rng->uniform();              // 0.6 .. 1.3
+    light.offset_levels = -20.0 + 40.0 * rng->uniform();  // -20 .. +20
+    light.gradient = 0.3 * rng->uniform();                // up to +-15 % across the image
+    light.gradient_angle_rad = kTwoPi * rng->uniform();
+    light.noise_sigma_levels = 2.0 + 3.0 * rng->uniform();  // a CCD's few levels
+    return light;
+}
+
+bool CameraRenderer::init(const World& world, const CameraRenderConfig& config, char* error, size_t error_capacity) {
+    if (config.camera.rows != kRows || config.camera.cols != kCols) {
+        set_error(error, error_capacity, "camera: the renderer draws 160x120 frames only");
+        return false;
+    }
+    if (config.samples_per_axis < 1 || config.samples_per_axis > kMaxSamplesPerAxis) {
+        set_error(error, error_capacity, "camera: samples_per_axis out of range (1..8)");
+        return false;
+    }
+    if (!(config.floor_texture_levels >= 0.0 && config.floor_texture_levels <= kMaxTextureLevels)) {
+        set_error(error, error_capacity, "camera: floor_texture_levels out of range (0..20)");
+        return false;
+    }
+    m_camera = app::vision::ThesisCamera(config.camera);
+    m_samples = config.samples_per_axis;
+    m_bounds = world.bounds;
+    m_texture_levels = config.floor_texture_levels;
+    for (int k = 0; k < kMaterialCount; ++k) {
+        m_colours[k] = kColours[k];
+    }
+    const int s = m_samples;
+    const double inv_s = 1.0 / s;
+    const double centre_col = kCols / 2.0;  // eq. 3.20's 80: j_C = 0 there
+
+    // Sub-rows and pixel rows: eq. 3.19's distance (x forward) and eq.
+    // 3.20's lateral step per column (y left per unit of j - 80), exact
+    // because eq. 3.20 is linear in j.
+    const size_t sub_rows = static_cast<size_t>(kRows * s);
+    m_sub_forward_m.assign(sub_rows, 0.0);
+    m_sub_lateral_m.assign(sub_rows, 0.0);
+    for (size_t r = 0; r < sub_rows; ++r) {
+        const double i = 0.5 + (static_cast<double>(r) + 0.5) * inv_s;
+        const app::vision::FloorPoint p0 = m_camera.pixel_to_floor(i, centre_col);
+        const app::vision::FloorPoint p1 = m_camera.pixel_to_floor(i, centre_col + 1.0);
+        m_sub_forward_m[r] = p0.x_m;
+        m_sub_lateral_m[r] = p1.y_m - p0.y_m;
+    }
+    const size_t sub_cols = static_cast<size_t>(kCols * s);
+    m_sub_column.assign(sub_cols, 0.0);
+    for (size_t c = 0; c < sub_cols; ++c) {
+        m_sub_column[c] = 0.5 + (static_cast<double>(c) + 0.5) * inv_s - centre_col;
+    }
+    m_row_forward_m.assign(kRows, 0.0);
+    m_row_lateral_m.assign(kRows, 0.0);
+    m_row_radius_m.assign(kRows, 0.0);
+    for (int row = 0; row < kRows; ++row) {
+        const double i = row + 1.0;
+        const app::vision::FloorPoint p0 = m_camera.pixel_to_floor(i, centre_col);
+        const app::vision::FloorPoint p1 = m_camera.pixel_to_floor(i, centre_col + 1.0);
+        const size_t r = static_cast<size_t>(row);
+        m_row_forward_m[r] = p0.x_m;
+        m_row_lateral_m[r] = p1.y_m - p0.y_m;
+        // The samples' largest distance from their pixel centre: a pixel's
+        // footprint is a trapezoid skewed by |j - 80|, so the extremes are
+        // at the outer columns (and the spread is convex in j).
+        double radius = 0.0;
+        for (const int col : {0, kCols / 2 - 1, kCols - 1}) {
+            const double jc = col + 1.0 - centre_col;
+            const double cx = m_row_forward_m[r];
+            const double cy = m_row_lateral_m[r] * jc;
+            for (int a = 0; a < s; ++a) {
+                const size_t sr = static_cast<size_t>(row * s + a);
+                for (int b = 0; b < s; ++b) {
+                    const double j = m_sub_column[static_cast<size_t>(col * s + b)];
+                    const double dx = m_sub_forward_m[sr] - cx;
+                    const double dy = m_sub_lateral_m[sr] * j - cy;
+                    radius = std::max(radius, std::sqrt(dx * dx + dy * dy));
+                }
+            }
+        }
+        m_row_radius_m[r] = radius * (1.0 + 1e-9) + 1e-12;  // rounding: stay conservative
+    }
+    // Each band's floor footprint: the trapezoid of its outer sample edges.
+    m_row_band_corners.assign(static_cast<size_t>(kBands) * 8u, 0.0);
+    for (int band = 0; band < kBands; ++band) {
+        const double i_top = band * kBandRows + 0.5;
+        const double i_bottom = (band + 1) * kBandRows + 0.5;
+        const double corners[4][2] = {{i_top, 0.5}, {i_top, kCols + 0.5}, {i_bottom, 0.5}, {i_bottom, kCols + 0.5}};
+        for (size_t k = 0; k < 4; ++k) {
+            const app::vision::FloorPoint p = m_camera.pixel_to_floor(corners[k][0], corners[k][1]);
+            m_row_band_corners[static_cast<size_t>(band) * 8u + k] = p.x_m;
+            m_row_band_corners[static_cast<size_t>(band) * 8u + 4u + k] = p.y_m;
+        }
+    }
+
+    // Shapes, in order of precedence: obstacles (glass is invisible to the
+    // camera, CONTRACTS 4, so it is left out), then the tapes, the last one
+    // laid first (on top).
+    m_shapes.clear();
+    m_shapes.reserve(world.boxes.size() + world.circles.size() + world.tapes.size());
+    auto add_rectangle = [this](Material material, double cx, double cy, double yaw, double half_u, double half_v) {
+        Shape shape{};
+        shape.circle = false;
+        shape.material = material;
+        shape.cx = cx;
+        shape.cy = cy;
+        shape.ux = std::cos(yaw);
+        shape.uy = std::sin(yaw);
+        shape.half_u = half_u;
+        shape.half_v = half_v;
+        const double ex = std::fabs(shape.ux) * half_u + std::fabs(shape.uy) * half_v;
+        const double ey = std::fabs(shape.uy) * half_u + std::fabs(shape.ux) * half_v;
+        shape.xmin = cx - ex;
+        shape.xmax = cx + ex;
+        shape.ymin = cy - ey;
+        shape.ymax = cy + ey;
+        m_shapes.push_back(shape);
+    };
+    auto base_material = [](const Attributes& a) {
+        return a.base == BaseColour::blue ? Material::blue_base : Material::plain_base;
+    };
+    for (const Box& box : world.boxes) {
+        if (box.attributes.surface == Surface::glass) {
+            continue;
+        }
+        add_rectangle(base_material(box.attributes), box.cx_m, box.cy_m, box.yaw_rad, 0.5 * box.sx_m, 0.5 * box.sy_m);
+    }
+    for (const Circle& circle : world.circles) {
+        if (circle.attributes.surface == Surface::glass) {
+            continue;
+        }
+        Shape shape{};
+        shape.circle = true;
+        shape.material = base_material(circle.attributes);
+        shape.cx = circle.cx_m;
+        shape.cy = circle.cy_m;
+        shape.radius = circle.radius_m;
+        shape.xmin = circle.cx_m - circle.radius_m;
+        shape.xmax = circle.cx_m + circle.radius_m;
+        shape.ymin = circle.cy_m - circle.radius_m;
+        shape.ymax = circle.cy_m + circle.radius_m;
+        m_shapes.push_back(shape);
+    }
+    for (size_t t = world.tapes.size(); t-- > 0;) {
+        const Tape& tape = world.tapes[t];
+        const double dx = tape.x2_m - tape.x1_m;
+        const double dy = tape.y2_m - tape.y1_m;
+        const double length = std::sqrt(dx * dx + dy * dy);
+        // Half the length, plus half the width past each end (the corner
+        // is covered, as laid tape covers it).
+        add_rectangle(tape.colour == TapeColour::red ? Material::red_tape : Material::green_tape,
+                      0.5 * (tape.x1_m + tape.x2_m), 0.5 * (tape.y1_m + tape.y2_m), std::atan2(dy, dx),
+                      0.5 * length + 0.5 * tape.width_m, 0.5 * tape.width_m);
+    }
+    m_frame_shapes.assign(m_shapes.size(), 0u);
+    m_band_shapes.assign(m_shapes.size(), 0u);
+
+    // The floor's speckle: fixed to the floor, so it moves with the view.
+    Rng speckle_rng(derive_seed(config.seed, kSpeckleStream));
+    m_speckle.assign(static_cast<size_t>(kSpeckleSize * kSpeckleSize), 0);
+    for (int8_t& v : m_speckle) {
+        v = static_cast<int8_t>(static_cast<int>(speckle_rng.below(255u)) - 127);
+    }
+    m_light_factor.assign(static_cast<size_t>(kRows * kCols), 1.0f);
+    reseed(config.seed);
+    set_illumination(config.light);
+    return true;
+}
+
+void CameraRenderer::reseed(uint64_t seed) {
+    m_seed = seed;
+    m_noise.seed(derive_seed(seed, kNoiseStream));
+}
+
+void CameraRenderer::set_illumination(const Illumination& light) {
+    m_light = light;
+    update_light_tables();
+}
+
+void CameraRenderer::update_light_tables() {
+    if (m_light_factor.empty()) {
+        return;  // before init: init() fills the table
+    }
+    const double cos_a = std::cos(m_light.gradient_angle_rad);
+    const double sin_a = std::sin(m_light.gradient_angle_rad);
+    for (int row = 0; row < kRows; ++row) {
+        for (int col = 0; col < kCols; ++col) {
+            // s: -0.5 (left column, bottom row) .. +0.5 (right column, top
+            // row), measured at the pixel centres over the image's extent.
+            const double u = (col + 0.5) / kCols - 0.5;
+            const double w = 0.5 - (row + 0.5) / kRows;
+            const double s = cos_a * u + sin_a * w;
+            m_light_factor[static_cast<size_t>(row * kCols + col)] =
+                static_cast<float>(m_light.gain * (1.0 + m_light.gradient * s));
+        }
+    }
+}
+
+double CameraRenderer::signed_extent(const Shape& s, double x, double y) {
+    const double dx = x - s.cx;
+    const double dy = y - s.cy;
+    if (s.circle) {
+        return std::sqrt(dx * dx + dy * dy) - s.radius;
+    }
+    const double a = dx * s.ux + dy * s.uy;
+    const double b = dy * s.ux - dx * s.uy;
+    return std::max(std::fabs(a) - s.half_u, std::fabs(b) - s.half_v);
+}
+
+Material CameraRenderer::classify(double x, double y, const uint32_t* shapes, size_t count, bool walls) const {
+    if (walls && (x < m_bounds.xmin_m || x > m_bounds.xmax_m || y < m_bounds.ymin_m || y > m_bounds.ymax_m)) {
+        return Material::wall;
+    }
+    for (size_t k = 0; k < count; ++k) {
+        const Shape& s = m_shapes[shapes[k]];
+        if (signed_extent(s, x, y) < 0.0) {
+            return s.material;
+        }
+    }
+    return Material::floor;
+}
+
+Material CameraRenderer::material_at(double x_m, double y_m) const {
+    if (x_m < m_bounds.xmin_m || x_m > m_bounds.xmax_m || y_m < m_bounds.ymin_m || y_m > m_bounds.ymax_m) {
+        return Material::wall;
+    }
+    for (const Shape& s : m_shapes) {
+        if (signed_extent(s, x_m, y_m) < 0.0) {
+            return s.material;
+        }
+    }
+    return Material::floor;
+}
+
+double CameraRenderer::floor_speckle(double x, double y) const {
+    // Truncation is floor() for positive numbers: shift by 2^20 cells
+    // (21 km, beyond any room; a multiple of the table's period) first.
+    const long long cx = static_cast<long long>(x * (1.0 / kSpeckleCell_m) + kSpeckleShift);
+    const long long cy = static_cast<long long>(y * (1.0 / kSpeckleCell_m) + kSpeckleShift);
+    const size_t index = static_cast<size_t>((cy & (kSpeckleSize - 1)) * kSpeckleSize + (cx & (kSpeckleSize - 1)));
+    return m_texture_levels * kSpeckleScale * m_speckle[index];
+}
+
+SceneColour CameraRenderer::scene_colour_at(double x_m, double y_m) const {
+    const Material m = material_at(x_m, y_m);
+    SceneColour c = m_colours[static_cast<int>(m)];
+    if (m == Material::floor) {
+        const double v = floor_speckle(x_m, y_m);
+        c.r += v;
+        c.g += v;
+        c.b += v;
+    }
+    return c;
+}
+
+void CameraRenderer::pixel_to_world(double i, double j, double x_m, double y_m, double heading_rad, double* wx_m,
+                                    double* wy_m) const {
+    const app::vision::FloorPoint p = m_camera.pixel_to_floor(i, j);
+    const double c = std::cos(heading_rad);
+    const double s = std::sin(heading_rad);
+    *wx_m = x_m + p.x_m * c - p.y_m * s;
+    *wy_m = y_m + p.x_m * s + p.y_m * c;
+}
+
+bool CameraRenderer::world_to_pixel(double wx_m, double wy_m, double x_m, double y_m, double heading_rad, double* i,
+                                    double* j) const {
+    const double c = std::cos(heading_rad);
+    const double s = std::sin(heading_rad);
+    const double dx = wx_m - x_m;
+    const double dy = wy_m - y_m;
+    return m_camera.floor_to_pixel(app::vision::FloorPoint{dx * c + dy * s, -dx * s + dy * c}, i, j);
+}
+
+void CameraRenderer::render(double x_m, double y_m, double heading_rad, const app::vision::RgbView& out) {
+    FW_ASSERT(out.width == kCols && out.height == kRows);
+    const double cos_h = std::cos(heading_rad);
+    const double sin_h = std::sin(heading_rad);
+    const int s = m_samples;
+    const double inv_samples = 1.0 / (s * s);
+    const bool noisy = m_light.noise_sigma_levels > 0.0;
+    const double sigma = m_light.noise_sigma_levels;
+    const double offset = m_light.offset_levels;
+
+    // The bands' world bounding boxes, and the view's.
+    double band_box[kBands][4];
+    double view_box[4] = {1e300, 1e300, -1e300, -1e300};
+    for (int band = 0; band < kBands; ++band) {
+        double* box = band_box[band];
+        box[0] = box[1] = 1e300;
+        box[2] = box[3] = -1e300;
+        const double* corners = &m_row_band_corners[static_cast<size_t>(band) * 8u];
+        for (int k = 0; k < 4; ++k) {
+            const double fx = corners[k];
+            const double fy = corners[4 + k];
+            const double wx = x_m + fx * cos_h - fy * sin_h;
+            const double wy = y_m + fx * sin_h + fy * cos_h;
+            box[0] = std::min(box[0], wx);
+            box[1] = std::min(box[1], wy);
+            box[2] = std::max(box[2], wx);
+            box[3] = std::max(box[3], wy);
+        }
+        view_box[0] = std::min(view_box[0], box[0]);
+        view_box[1] = std::min(view_box[1], box[1]);
+        view_box[2] = std::max(view_box[2], box[2]);
+        view_box[3] = std::max(view_box[3], box[3]);
+    }
+    size_t frame_count = 0;
+    for (size_t k = 0; k < m_shapes.size(); ++k) {
+        const Shape& sh = m_shapes[k];
+        if (sh.xmax >= view_box[0] && sh.xmin <= view_box[2] && sh.ymax >= view_box[1] && sh.ymin <= view_box[3]) {
+            m_frame_shapes[frame_count++] = static_cast<uint32_t>(k);
+        }
+    }
+
+    uint32_t edge_pixels = 0;
+    for (int band = 0; band < kBands; ++band) {
+        const double* box = band_box[band];
+        size_t count = 0;
+        for (size_t k = 0; k < frame_count; ++k) {
+            const Shape& sh = m_shapes[m_frame_shapes[k]];
+            if (sh.xmax >= box[0] && sh.xmin <= box[2] && sh.ymax >= box[1] && sh.ymin <= box[3]) {
+                m_band_shapes[count++] = m_frame_shapes[k];
+            }
+        }
+        const uint32_t* shapes = m_band_shapes.data();
+        // Walls matter only where the band's footprint may leave the room.
+        const bool walls = box[0] < m_bounds.xmin_m || box[2] > m_bounds.xmax_m || box[1] < m_bounds.ymin_m ||
+                           box[3] > m_bounds.ymax_m;
+
+        for (int row = band * kBandRows; row < (band + 1) * kBandRows; ++row) {
+            const size_t r = static_cast<size_t>(row);
+            const double radius = m_row_radius_m[r];
+            // Pixel centres: world = pose + forward x heading + (j - 80) x lateral step.
+            const double base_x = x_m + m_row_forward_m[r] * cos_h;
+            const double base_y = y_m + m_row_forward_m[r] * sin_h;
+            const double step_x = -m_row_lateral_m[r] * sin_h;
+            const double step_y = m_row_lateral_m[r] * cos_h;
+            app::vision::Rgb* dst = out.row_pointer(row);
+            const float* factor_row = &m_light_factor[static_cast<size_t>(row * kCols)];
+            for (int col = 0; col < kCols; ++col) {
+                const double jc = col + 1.0 - kCols / 2.0;
+                const double cx = base_x + jc * step_x;
+                const double cy = base_y + jc * step_y;
+                Material material = Material::floor;
+                bool edge = false;
+                if (walls) {
+                    const double w = std::max(std::max(m_bounds.xmin_m - cx, cx - m_bounds.xmax_m),
+                                              std::max(m_bounds.ymin_m - cy, cy - m_bounds.ymax_m));
+                    if (std::fabs(w) < radius) {
+                        edge = true;
+                    } else if (w > 0.0) {
+                        material = Material::wall;
+                    }
+                }
+                if (!edge && material == Material::floor) {
+                    for (size_t k = 0; k < count; ++k) {
+                        const Shape& sh = m_shapes[shapes[k]];
+                        const double e = signed_extent(sh, cx, cy);
+                        if (e <= -radius) {
+                            material = sh.material;  // wholly inside: what lies below is hidden
+                            break;
+                        }
+                        if (e < radius) {
+                            edge = true;
+                            break;
+                        }
+                    }
+                }
+                double red;
+                double green;
+                double blue;
+                if (!edge) {
+                    const SceneColour& c = m_colours[static_cast<int>(material)];
+                    red = c.r;
+                    green = c.g;
+                    blue = c.b;
+                    if (material == Material::floor && m_texture_levels > 0.0) {
+                        const double v = floor_speckle(cx, cy);
+                        red += v;
+                        green += v;
+                        blue += v;
+                    }
+                } else {
+                    ++edge_pixels;
+                    int counts[kMaterialCount] = {};
+                    for (int a = 0; a < s; ++a) {
+                        const size_t sr = static_cast<size_t>(row * s + a);
+                        const double sb_x = x_m + m_sub_forward_m[sr] * cos_h;
+                        const double sb_y = y_m + m_sub_forward_m[sr] * sin_h;
+                        const double ss_x = -m_sub_lateral_m[sr] * sin_h;
+                        const double ss_y = m_sub_lateral_m[sr] * cos_h;
+                        const double* columns = &m_sub_column[static_cast<size_t>(col * s)];
+                        for (int b = 0; b < s; ++b) {
+                            const double px = sb_x + columns[b] * ss_x;
+                            const double py = sb_y + columns[b] * ss_y;
+                            ++counts[static_cast<int>(classify(px, py, shapes, count, walls))];
+                        }
+                    }
+                    red = green = blue = 0.0;
+                    for (int m = 0; m < kMaterialCount; ++m) {
+                        if (counts[m] > 0) {
+                            const double weight = counts[m] * inv_samples;
+                            red += weight * m_colours[m].r;
+                            green += weight * m_colours[m].g;
+                            blue += weight * m_colours[m].b;
+                        }
+                    }
+                    const int floor_samples = counts[static_cast<int>(Material::floor)];
+                    if (floor_samples > 0 && m_texture_levels > 0.0) {
+                        const double v = floor_speckle(cx, cy) * floor_samples * inv_samples;
+                        red += v;
+                        green += v;
+                        blue += v;
+                    }
+                }
+                const double factor = static_cast<double>(factor_row[col]);
+                red = red * factor + offset;
+                green = green * factor + offset;
+                blue = blue * factor + offset;
+                if (noisy) {
+                    red += sigma * approx_normal(&m_noise);
+                    green += sigma * approx_normal(&m_noise);
+                    blue += sigma * approx_normal(&m_noise);
+                }
+                dst[col] = app::vision::Rgb{to_level(red), to_level(green), to_level(blue)};
+            }
+        }
+    }
+    m_edge_pixels = edge_pixels;
+}
+
+}  // namespace sim

@@ -1,0 +1,191 @@
+//! \file camera_render.hpp
+//! The simulated camera: the 160x120 colour frame the B21r's camera sees of
+//! a World from a robot pose, rendered through the thesis' camera model
+//! (app::vision::ThesisCamera, eqs. 3.18-3.20) so that the pipeline's top
+//! view (the same model) maps every pixel back onto the floor point it shows.
+//!
+//! What is drawn: the floor plane only. Every pixel is a floor point (the
+//! model's rows all lie on the floor, the horizon far above the image,
+//! section 3.3); a floor point shows, in this order of precedence:
+//! * outside the room's bounds: the wall colour (the walls are drawn where
+//!   their floor would be, not as upright surfaces);
+//! * inside an obstacle's footprint: base=blue obstacles in the base blue
+//!   (eq. 5.12; the thesis paints the obstacles' bottom edges blue, Figure
+//!   5.10), base=plain ones in a dark grey that none of the colour classes
+//!   take; surface=glass obstacles are not drawn at all (the floor shows
+//!   through, CONTRACTS 4);
+//! * on a tape (a rectangle along its centre line, `width` wide, extended by
+//!   half the width past both ends, the way tape is laid to cover a corner;
+//!   where tapes overlap, the later one in the file lies on top): red or
+//!   green (eqs. 4.1, 4.2);
+//! * else the floor, a light grey with a slight speckle fixed to the floor.
+//! Obstacle bodies are NOT drawn in 3-D. A real camera sees an obstacle's
+//! sides rise above its footprint and hide the floor behind it; here the
+//! floor behind an obstacle stays visible, and the obstacle shows only as a
+//! flat patch of its base colour, as if it were a mat of its footprint. For
+//! the thesis' pipeline that is the intended reading: it looks for the blue
+//! of the base only and warns that blue on the body would be taken for an
+//! obstacle farther away (section 5.3.3), so bodies carry no blue; what the
+//! simulation cannot show is an obstacle body's occlusion of tapes and other
+//! bases behind it, and a wall's upright face.
+//!
+//! Anti-aliasing: pixel (i, j) covers rows i - 0.5 .. i + 0.5 and columns
+//! j - 0.5 .. j + 0.5; a pixel whose floor footprint crosses an edge (of a
+//! tape, an obstacle, the walls) is the mean of samples_per_axis^2 sub-pixel
+//! samples spread evenly over it; a pixel wholly inside one region takes that
+//! region's colour at once (the footprint test is conservative: a pixel near
+//! an edge is always supersampled).
+//!
+//! Imperfections (Illumination): a gain and an offset (the AGC's and the
+//! lighting's error), a brightness gradient across the image (uneven light,
+//! vignetting), and seeded sensor noise, then clamping to 0..255.
+//!
+//! Speed and memory: init() precomputes, from the camera model, every
+//! sub-pixel sample's floor offset in the robot frame (the model is linear in
+//! the column, eq. 3.20, so per sub-row a forward distance and a lateral step
+//! per column, exact) and the obstacles' and tapes' shapes; render() only
+//! transforms them by the pose and tests the few shapes near each band of
+//! rows. init() allocates (std::vector); render() never does.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "sim/sim_math.hpp"
+#include "sim/world.hpp"
+#include "vision/camera_model.hpp"
+#include "vision/image.hpp"
+
+namespace sim {
+
+//! The scene's colours under nominal light (gain 1, offset 0), 0..255. The
+//! margins against the thesis' colour classes are in the .cpp and checked by
+//! tests/unit/sim/camera_render_test.cpp.
+struct SceneColour {
+    double r;
+    double g;
+    double b;
+};
+
+enum class Material : uint8_t { floor, wall, red_tape, green_tape, blue_base, plain_base, };
+constexpr int kMaterialCount = 6;
+
+//! The nominal colour of a material (no texture, no light).
+SceneColour material_colour(Material material);
+
+//! How the light and the sensor distort the scene's colours. Level out =
+//! clamp(round(gain x (1 + gradient x s) x level + offset + noise)), where s
+//! runs from -0.5 to +0.5 across the image along gradient_angle_rad (0: from
+//! the left column to the right one, pi/2: from the bottom row to the top
+//! one) and the noise is drawn per pixel and channel.
+struct Illumination {
+    double gain = 1.0;                //!< 1 = nominal; the issue's range 0.6 .. 1.3
+    double offset_levels = 0.0;       //!< added to every channel; the issue's range -20 .. +20
+    double gradient = 0.0;            //!< brightness change across the image, as a fraction (0.2: +-10 %)
+    double gradient_angle_rad = 0.0;  //!< the direction of increasing brightness in the image
+    double noise_sigma_levels = 0.0;  //!< sensor noise, levels (approximately normal, bounded at +-3.46 sigma)
+};
+
+//! Nominal light (gain 1, offset 0, no gradient) with no noise.
+inline Illumination nominal_illumination() { return Illumination{}; }
+
+//! A random light within the ranges: gain 0.6..1.3, offset
+//! -20..+20, a gradient of up to 30 % in any direction, noise 2..5 levels.
+Illumination random_illumination(Rng* rng);
+
+struct CameraRenderConfig {
+    app::vision::ThesisCameraParams camera;  //!< the thesis' geometry by default
+    int samples_per_axis = 4;                //!< 1..8: samples_per_axis^2 samples per edge pixel
+    Illumination light = {};                 //!< nominal by default
+    double floor_texture_levels = 4.0;       //!< the floor speckle's amplitude (+-), 0..20
+    uint64_t seed = 1;                       //!< the noise stream and the floor speckle
+};
+
+class CameraRenderer {
+public:
+    //! Prepares the sample tables and the world's shapes. Allocates; false
+    //! (with a message) for an invalid config.
+    bool init(const World& world, const CameraRenderConfig& config, char* error, size_t error_capacity);
+
+    //! Renders the frame seen with the robot centre at (x_m, y_m) and the
+    //! enclosure (which carries the camera) heading heading_rad (CCW from
+    //! +x). `out` must be 160x120 (any stride). Advances the noise stream.
+    void render(double x_m, double y_m, double heading_rad, const app::vision::RgbView& out);
+
+    void set_illumination(const Illumination& light);
+    const Illumination& illumination() const { return m_light; }
+    //! Restarts the noise stream: the same calls then give the same frames.
+    void reseed(uint64_t seed);
+
+    //! What the floor shows at world point (x, y) (tests and tools).
+    Material material_at(double x_m, double y_m) const;
+    //! The scene's colour at (x, y), the floor speckle included, before light.
+    SceneColour scene_colour_at(double x_m, double y_m) const;
+
+    const app::vision::ThesisCamera& camera() const { return m_camera; }
+    int samples_per_axis() const { return m_samples; }
+    //! Pixels of the last frame that were supersampled (edge pixels).
+    uint32_t last_edge_pixels() const { return m_edge_pixels; }
+
+    //! The world point seen at the thesis' (fractional) row i and column j
+    //! from a pose: the camera model, then the pose (tests and tools).
+    void pixel_to_world(double i, double j, double x_m, double y_m, double heading_rad, double* wx_m,
+                        double* wy_m) const;
+    //! The inverse; false when the point is outside the image.
+    bool world_to_pixel(double wx_m, double wy_m, double x_m, double y_m, double heading_rad, double* i,
+                        double* j) const;
+
+private:
+    //! A tape or an obstacle footprint: an oriented rectangle (half sizes
+    //! along its axis u and across it) or a circle, with its world-aligned
+    //! bounding box for culling.
+    struct Shape {
+        bool circle;
+        Material material;
+        double cx, cy;
+        double ux, uy;           //!< rectangle: unit axis (the across axis is (-uy, ux))
+        double half_u, half_v;   //!< rectangle: half length along u, half width across
+        double radius;           //!< circle
+        double xmin, ymin, xmax, ymax;
+    };
+    //! The conservative edge test: < 0 inside, > 0 outside; for a rectangle
+    //! max(|a| - half_u, |b| - half_v) (a lower bound of the distance
+    //! outside, the exact distance inside), for a circle the exact signed
+    //! distance.
+    static double signed_extent(const Shape& s, double x, double y);
+    Material classify(double x, double y, const uint32_t* shapes, size_t count, bool walls) const;
+    double floor_speckle(double x, double y) const;
+    void update_light_tables();
+
+    app::vision::ThesisCamera m_camera;
+    int m_samples = 4;
+    Bounds m_bounds;
+    Illumination m_light;
+    double m_texture_levels = 4.0;
+    uint64_t m_seed = 1;
+    Rng m_noise;
+    uint32_t m_edge_pixels = 0;
+    SceneColour m_colours[kMaterialCount] = {};
+
+    // Sample tables (robot frame). Sub-row r = 0 .. rows x S - 1 at the
+    // thesis' row i = 0.5 + (r + 0.5) / S: forward distance and lateral
+    // offset per column unit; pixel-centre rows likewise. Sub-column c at
+    // j - 80 = -79.5 + (c + 0.5) / S ... (the column's offset from the image
+    // centre, eq. 3.20's j - 80).
+    std::vector<double> m_sub_forward_m;
+    std::vector<double> m_sub_lateral_m;
+    std::vector<double> m_sub_column;
+    std::vector<double> m_row_forward_m;
+    std::vector<double> m_row_lateral_m;
+    std::vector<double> m_row_radius_m;   //!< a pixel's sample spread around its centre, the row's largest
+    std::vector<double> m_row_band_corners;  //!< per band: 4 corner points (robot frame), x then y
+    std::vector<float> m_light_factor;       //!< per pixel: gain x (1 + gradient x s)
+
+    std::vector<Shape> m_shapes;             //!< obstacles first, then tapes, the later ones first
+    std::vector<uint32_t> m_frame_shapes;    //!< scratch: the shapes near the view this frame
+    std::vector<uint32_t> m_band_shapes;     //!< scratch: those near the current band of rows
+    std::vector<int8_t> m_speckle;           //!< the floor's speckle table
+};
+
+}  // namespace sim

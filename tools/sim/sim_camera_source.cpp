@@ -1,0 +1,74 @@
+// The simulated robot's camera as the simulation HAL's frame source: see
+// sim_camera_source.hpp.
+#include "sim/sim_camera_source.hpp"
+
+#include <cstdio>
+
+#include "vision/image.hpp"
+
+namespace sim {
+namespace {
+
+constexpr uint64_t kLightStream = 3;    // derive_seed streams: the random light,
+constexpr uint64_t kFailureStream = 4;  // and the capture failures
+
+}  // namespace
+
+bool render_robot_view(CameraRenderer* renderer, const Pose& pose, uint8_t* rgb, size_t bytes) {
+    constexpr size_t kFrameBytes =
+        static_cast<size_t>(app::vision::kFrameWidth) * static_cast<size_t>(app::vision::kFrameHeight) * 3u;
+    if (rgb == nullptr || bytes < kFrameBytes) {
+        return false;
+    }
+    // Rgb is three packed bytes (image.hpp's static_assert): the rgb24
+    // buffer is an array of them.
+    const app::vision::RgbView view{reinterpret_cast<app::vision::Rgb*>(rgb), app::vision::kFrameWidth,
+                                    app::vision::kFrameHeight, app::vision::kFrameWidth};
+    renderer->render(pose.x_m, pose.y_m, pose.theta_rad, view);
+    return true;
+}
+
+bool SimCameraSource::init(const World& world, const RobotSim* robot, const SimCameraSourceConfig& config,
+                           char* error, size_t error_capacity) {
+    if (robot == nullptr) {
+        if (error != nullptr && error_capacity > 0) {
+            std::snprintf(error, error_capacity, "camera: no robot");
+        }
+        return false;
+    }
+    if (!(config.failure_rate >= 0.0 && config.failure_rate <= 1.0)) {
+        if (error != nullptr && error_capacity > 0) {
+            std::snprintf(error, error_capacity, "camera: failure_rate out of range (0..1)");
+        }
+        return false;
+    }
+    CameraRenderConfig render_config = config.render;
+    if (config.random_light) {
+        Rng light_rng(derive_seed(config.render.seed, kLightStream));
+        render_config.light = random_illumination(&light_rng);
+    }
+    if (!m_renderer.init(world, render_config, error, error_capacity)) {
+        return false;
+    }
+    m_robot = robot;
+    m_failure_rate = config.failure_rate;
+    m_failure_rng.seed(derive_seed(config.render.seed, kFailureStream));
+    m_frames = 0;
+    return true;
+}
+
+bool SimCameraSource::render(uint64_t, uint8_t* rgb, size_t bytes) {
+    if (m_robot == nullptr) {
+        return false;
+    }
+    if (m_failure_rng.chance(m_failure_rate)) {
+        return false;
+    }
+    if (!render_robot_view(&m_renderer, m_robot->true_pose(), rgb, bytes)) {
+        return false;
+    }
+    ++m_frames;
+    return true;
+}
+
+}  // namespace sim

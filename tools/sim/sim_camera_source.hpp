@@ -1,0 +1,64 @@
+//! \file sim_camera_source.hpp
+//! The simulated robot's camera as the simulation HAL's frame source: a
+//! hal::sim::SimCamera that renders, through CameraRenderer, what the camera
+//! on the RobotSim's enclosure sees at its true pose.
+//!
+//! Wiring (b21r-sim's main):
+//!     static sim::SimCameraSource camera_source;
+//!     camera_source.init(world, &robot, sim::SimCameraSourceConfig{...}, error, sizeof error);
+//!     hal::sim::attach_camera(&camera_source);
+//!     hal::sim::set_camera_fps(30);  // optional: 30 is the default
+//! before the firmware opens the camera; the HAL renders at the virtual
+//! time of the firmware's poll, after the clock has advanced the robot there,
+//! so the frame shows the pose at its timestamp.
+//!
+//! Memory: init() allocates (the renderer's tables); render() never does.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "../../hal/sim/sim_device.hpp"
+#include "sim/camera_render.hpp"
+#include "sim/robot_sim.hpp"
+#include "sim/sim_math.hpp"
+#include "sim/world.hpp"
+
+namespace sim {
+
+struct SimCameraSourceConfig {
+    CameraRenderConfig render;  //!< geometry, samples, light, speckle, seed
+    //! Draw the light at init from random_illumination() with the render
+    //! seed, instead of render.light (gain 0.6..1.3, offset +-20, ...).
+    bool random_light = false;
+    //! Per frame, the chance that the capture fails (the HAL skips it and
+    //! counts it as error_flagged); 0 = never.
+    double failure_rate = 0.0;
+};
+
+class SimCameraSource final : public hal::sim::SimCamera {
+public:
+    //! `robot` must outlive the source. Allocates; false with a message for
+    //! an invalid config.
+    bool init(const World& world, const RobotSim* robot, const SimCameraSourceConfig& config, char* error,
+              size_t error_capacity);
+
+    //! hal::sim::SimCamera: the frame at the robot's true pose now.
+    bool render(uint64_t now_us, uint8_t* rgb, size_t bytes) override;
+
+    CameraRenderer& renderer() { return m_renderer; }
+    uint32_t frames_rendered() const { return m_frames; }
+
+private:
+    const RobotSim* m_robot = nullptr;
+    CameraRenderer m_renderer;
+    double m_failure_rate = 0.0;
+    Rng m_failure_rng;
+    uint32_t m_frames = 0;
+};
+
+//! Renders the frame the robot's camera sees now into a caller's rgb24
+//! buffer (160 x 120 x 3 bytes, no padding); false when it is too small.
+bool render_robot_view(CameraRenderer* renderer, const Pose& pose, uint8_t* rgb, size_t bytes);
+
+}  // namespace sim
