@@ -1,0 +1,197 @@
+// The histogram grids and their updates: see histogram_grid.hpp.
+#include "nav/histogram_grid.hpp"
+
+#include <cmath>
+#include <cstring>
+
+#include "hal/assert.hpp"
+
+namespace app {
+namespace nav {
+namespace {
+
+constexpr int kHalfGrid = kGridCells / 2;
+
+}  // namespace
+
+double cell_centre_m(int index) { return (static_cast<double>(index) + 0.5) * kCellSize_m; }
+
+HistogramGrid::HistogramGrid() { clear(); }
+
+void HistogramGrid::clear() {
+    std::memset(cells_, 0, sizeof(cells_));
+    origin_ix_ = 0;
+    origin_iy_ = 0;
+}
+
+void HistogramGrid::clear_storage_column(int ix) {
+    const unsigned column = storage_column(ix);
+    for (int row = 0; row < kGridCells; ++row) {
+        cells_[static_cast<unsigned>(row) * kGridCells + column] = 0;
+    }
+}
+
+void HistogramGrid::clear_storage_row(int iy) {
+    std::memset(cells_ + (static_cast<unsigned>(iy) & kGridMask) * kGridCells, 0, kGridCells);
+}
+
+void HistogramGrid::recenter(double x_m, double y_m) {
+    const int new_ix = cell_index(x_m) - kHalfGrid;
+    const int new_iy = cell_index(y_m) - kHalfGrid;
+    const int shift_x = new_ix - origin_ix_;
+    const int shift_y = new_iy - origin_iy_;
+    if (shift_x >= kGridCells || shift_x <= -kGridCells || shift_y >= kGridCells || shift_y <= -kGridCells) {
+        std::memset(cells_, 0, sizeof(cells_));
+    } else {
+        // The columns leaving on one side are the storage the entering ones
+        // reuse: clearing the leaving world columns clears both.
+        for (int ix = origin_ix_; ix < new_ix; ++ix) {
+            clear_storage_column(ix);
+        }
+        for (int ix = new_ix + kGridCells; ix < origin_ix_ + kGridCells; ++ix) {
+            clear_storage_column(ix);
+        }
+        for (int iy = origin_iy_; iy < new_iy; ++iy) {
+            clear_storage_row(iy);
+        }
+        for (int iy = new_iy + kGridCells; iy < origin_iy_ + kGridCells; ++iy) {
+            clear_storage_row(iy);
+        }
+    }
+    origin_ix_ = new_ix;
+    origin_iy_ = new_iy;
+}
+
+bool HistogramGrid::contains(int ix, int iy) const {
+    return ix >= origin_ix_ && ix < origin_ix_ + kGridCells && iy >= origin_iy_ && iy < origin_iy_ + kGridCells;
+}
+
+uint8_t HistogramGrid::at(int ix, int iy) const {
+    return contains(ix, iy) ? storage_row(iy)[storage_column(ix)] : static_cast<uint8_t>(0);
+}
+
+bool HistogramGrid::increment(int ix, int iy) {
+    if (!contains(ix, iy)) {
+        return false;
+    }
+    uint8_t& value = cell(ix, iy);
+    const int raised = value + config_.increment;
+    value = static_cast<uint8_t>(raised > config_.max_certainty ? config_.max_certainty : raised);
+    return true;
+}
+
+void HistogramGrid::decrement(int ix, int iy, uint8_t amount) {
+    if (!contains(ix, iy)) {
+        return;
+    }
+    uint8_t& value = cell(ix, iy);
+    value = static_cast<uint8_t>(value > amount ? value - amount : 0);
+}
+
+void HistogramGrid::set(int ix, int iy, uint8_t value) {
+    if (contains(ix, iy)) {
+        cell(ix, iy) = value > config_.max_certainty ? config_.max_certainty : value;
+    }
+}
+
+namespace {
+
+// Decrements the cells the acoustic axis crosses from the sensor up to, and
+// not including, the echo's cell. A grid traversal (Amanatides and Woo):
+// every cell the segment enters, once; bounded by the cells of the longest
+// range plus the corners.
+void clear_beam(HistogramGrid& grid, const SonarSample& sample, int hit_ix, int hit_iy, uint8_t amount) {
+    int ix = cell_index(sample.sensor_x_m);
+    int iy = cell_index(sample.sensor_y_m);
+    const double dx = std::cos(sample.axis_rad);
+    const double dy = std::sin(sample.axis_rad);
+    const int step_x = dx > 0.0 ? 1 : -1;
+    const int step_y = dy > 0.0 ? 1 : -1;
+    constexpr double kFar = 1e300;
+    const double t_delta_x = dx != 0.0 ? kCellSize_m / std::fabs(dx) : kFar;
+    const double t_delta_y = dy != 0.0 ? kCellSize_m / std::fabs(dy) : kFar;
+    const double next_x = (static_cast<double>(ix) + (step_x > 0 ? 1.0 : 0.0)) * kCellSize_m;
+    const double next_y = (static_cast<double>(iy) + (step_y > 0 ? 1.0 : 0.0)) * kCellSize_m;
+    double t_max_x = dx != 0.0 ? (next_x - sample.sensor_x_m) / dx : kFar;
+    double t_max_y = dy != 0.0 ? (next_y - sample.sensor_y_m) / dy : kFar;
+    // 4 m of 10 cm cells crosses at most 2 x 40 + 2 cell borders.
+    constexpr int kMaxSteps = 2 * 41 + 2;
+    for (int step = 0; step < kMaxSteps; ++step) {
+        if ((ix == hit_ix && iy == hit_iy) || std::fmin(t_max_x, t_max_y) > sample.range_m) {
+            return;
+        }
+        grid.decrement(ix, iy, amount);
+        if (t_max_x < t_max_y) {
+            ix += step_x;
+            t_max_x += t_delta_x;
+        } else {
+            iy += step_y;
+            t_max_y += t_delta_y;
+        }
+    }
+}
+
+}  // namespace
+
+int add_sonar_readings(HistogramGrid& grid, const SonarGridConfig& config, const SonarSample* samples, int count) {
+    FW_ASSERT(count >= 0 && count <= kMaxSonarSamples);
+    FW_ASSERT(count == 0 || samples != nullptr);
+    FW_ASSERT(config.max_range_m <= 4.0 + 1e-9);  // clear_beam's step bound
+    int incremented = 0;
+    for (int i = 0; i < count; ++i) {
+        const SonarSample& sample = samples[i];
+        if (!sample.valid || !(sample.range_m >= config.min_range_m) || !(sample.range_m <= config.max_range_m)) {
+            continue;
+        }
+        // Section 5.3.1: the cell on the acoustic axis at the measured range.
+        const int hit_ix = cell_index(sample.sensor_x_m + sample.range_m * std::cos(sample.axis_rad));
+        const int hit_iy = cell_index(sample.sensor_y_m + sample.range_m * std::sin(sample.axis_rad));
+        if (config.clear_along_beam) {
+            clear_beam(grid, sample, hit_ix, hit_iy, config.clear_amount);
+        }
+        if (grid.increment(hit_ix, hit_iy)) {
+            ++incremented;
+        }
+    }
+    return incremented;
+}
+
+int VisionGridUpdater::add_frame(HistogramGrid& grid, const VisionGridConfig& config, double robot_x_m,
+                                 double robot_y_m, const FloorPoint* points, int count) {
+    FW_ASSERT(count >= 0 && count <= kMaxBluePoints);
+    FW_ASSERT(count == 0 || points != nullptr);
+    FW_ASSERT(config.window_cells >= 1 && config.window_cells <= kMaxVisionWindowCells && config.window_cells % 2 == 1);
+    const int size = config.window_cells;
+    const int half = size / 2;
+    const int low_ix = cell_index(robot_x_m) - half;
+    const int low_iy = cell_index(robot_y_m) - half;
+    std::memset(counts_, 0, static_cast<size_t>(size) * static_cast<size_t>(size));
+    // Coordinates relative to the square's low corner, in cells: inside the
+    // square they are in [0, size), where truncation is floor.
+    const double low_x_m = static_cast<double>(low_ix) * kCellSize_m;
+    const double low_y_m = static_cast<double>(low_iy) * kCellSize_m;
+    const double extent = static_cast<double>(size);
+    for (int i = 0; i < count; ++i) {
+        const double fx = (points[i].x_m - low_x_m) * (1.0 / kCellSize_m);
+        const double fy = (points[i].y_m - low_y_m) * (1.0 / kCellSize_m);
+        if (!(fx >= 0.0 && fx < extent && fy >= 0.0 && fy < extent)) {
+            continue;
+        }
+        uint8_t& n = counts_[static_cast<int>(fy) * size + static_cast<int>(fx)];
+        if (n < 255) {
+            ++n;
+        }
+    }
+    int incremented = 0;
+    for (int dy = 0; dy < size; ++dy) {
+        for (int dx = 0; dx < size; ++dx) {
+            if (counts_[dy * size + dx] > config.min_points_exclusive && grid.increment(low_ix + dx, low_iy + dy)) {
+                ++incremented;
+            }
+        }
+    }
+    return incremented;
+}
+
+}  // namespace nav
+}  // namespace app

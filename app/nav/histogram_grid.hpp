@@ -1,0 +1,165 @@
+//! \file histogram_grid.hpp
+//! The Cartesian histogram grid C of VFF/VFH (thesis section 5.3.1), one per
+//! sensor, and its two update rules: the sonar belt's (one cell on the
+//! acoustic axis at the measured range per reading) and the camera's (a cell
+//! incremented when more than 5 projected blue pixels fall in it, section 5.3.3).
+//!
+//! Memory is fixed and the map never ends: the grid is a 128 x 128 window of
+//! 10 cm cells (12.8 m, a large room) that moves with the robot. A world cell
+//! (ix, iy) = (floor(x / 0.1), floor(y / 0.1)) is stored at (ix mod 128,
+//! iy mod 128); the window covers origin_ix .. origin_ix + 127 (and the same
+//! in y), recentred on the robot every cycle. The columns and rows the window
+//! leaves are cleared, and they are the storage the entering ones reuse, so an
+//! obstacle keeps its world cell for as long as it is inside the window.
+//!
+//! Certainty values are 0..50: "In our implementation certainty values (CV's)
+//! range from 0 to 50" (section 5.5). Each reading adds 1 (VFH's histogramic
+//! in-motion mapping), capped at the maximum.
+//!
+//! Inputs are plain numbers in the world frame (metres, radians); the
+//! firmware converts the rFLEX driver's readings and the ring geometry
+//! (drivers/rflex/b21r_model.hpp: the body ring turns with the heading, the
+//! base ring does not) into SonarSample, and the camera model's floor points
+//! into FloorPoint.
+#pragma once
+
+#include <cstdint>
+
+namespace app {
+namespace nav {
+
+constexpr int kGridCells = 128;          //!< per side: 12.8 m of 10 cm cells
+constexpr unsigned kGridMask = 127u;     //!< kGridCells - 1 (a power of two)
+constexpr double kCellSize_m = 0.10;     //!< 10 cm x 10 cm (section 5.3.1)
+constexpr uint8_t kMaxCertaintyCap = 255;
+
+static_assert((kGridCells & (kGridCells - 1)) == 0, "the grid wraps by masking: a power of two");
+
+//! floor(coordinate / cell size): the world cell index along one axis.
+//! Inline and without std::floor (a library call without SSE4.1): it runs
+//! once per blue pixel of every frame.
+inline int cell_index(double coordinate_m) {
+    const double cells = coordinate_m * (1.0 / kCellSize_m);
+    const int truncated = static_cast<int>(cells);
+    return static_cast<double>(truncated) > cells ? truncated - 1 : truncated;
+}
+
+//! The world position of a cell's centre along one axis.
+double cell_centre_m(int index);
+
+struct GridConfig {
+    //! Added per reading (VFH: 1).
+    uint8_t increment = 1;
+    //! The certainty cap: 50 (section 5.5).
+    uint8_t max_certainty = 50;
+};
+
+class HistogramGrid {
+public:
+    HistogramGrid();
+
+    void configure(const GridConfig& config) { config_ = config; }
+    const GridConfig& config() const { return config_; }
+
+    //! All cells 0, window at the origin.
+    void clear();
+
+    //! Moves the window so that the cell holding (x, y) is cell (64, 64) of
+    //! it; clears what leaves. Bounded: at most 128 rows and 128 columns.
+    void recenter(double x_m, double y_m);
+
+    bool contains(int ix, int iy) const;
+    //! The certainty of world cell (ix, iy); 0 outside the window.
+    uint8_t at(int ix, int iy) const;
+    //! Adds the configured increment, capped at max_certainty; ignored
+    //! outside the window. Returns false when ignored.
+    bool increment(int ix, int iy);
+    //! Subtracts `amount` (floor 0); ignored outside the window.
+    void decrement(int ix, int iy, uint8_t amount);
+    //! For tests and benchmarks: sets a cell (capped at max_certainty).
+    void set(int ix, int iy, uint8_t value);
+
+    int origin_ix() const { return origin_ix_; }
+    int origin_iy() const { return origin_iy_; }
+
+    //! Raw access for the polar histogram's inner loop: the storage row of
+    //! world row iy (only for iy inside the window); index it with
+    //! storage_column(ix).
+    const uint8_t* storage_row(int iy) const { return cells_ + (static_cast<unsigned>(iy) & kGridMask) * kGridCells; }
+    static unsigned storage_column(int ix) { return static_cast<unsigned>(ix) & kGridMask; }
+
+private:
+    uint8_t& cell(int ix, int iy) { return cells_[(static_cast<unsigned>(iy) & kGridMask) * kGridCells + (static_cast<unsigned>(ix) & kGridMask)]; }
+    void clear_storage_column(int ix);
+    void clear_storage_row(int iy);
+
+    uint8_t cells_[kGridCells * kGridCells];
+    int origin_ix_ = 0;
+    int origin_iy_ = 0;
+    GridConfig config_;
+};
+
+//! One sonar reading in the world: the range and the sensor's position and
+//! acoustic axis (the ring geometry applied by the caller).
+struct SonarSample {
+    double range_m;
+    double sensor_x_m;
+    double sensor_y_m;
+    double axis_rad;  //!< direction of the acoustic axis, CCW from world +x
+    bool valid;       //!< false: no echo or no reading this cycle (ignored)
+};
+
+struct SonarGridConfig {
+    //! The sonar's band: "within the range of 20cm to 4m" (section 5.4.3);
+    //! readings outside [min, max] are ignored.
+    double min_range_m = 0.2;
+    double max_range_m = 4.0;
+    //! Option (off by default; not in the thesis): decrement the cells along
+    //! the acoustic axis before the echo by clear_amount, as HIMM does, so
+    //! obstacles that moved away and ghost readings clear.
+    bool clear_along_beam = false;
+    uint8_t clear_amount = 1;
+};
+
+//! The sonar update of section 5.3.1: for each valid reading inside the band,
+//! the one cell on the acoustic axis at the measured range is incremented.
+//! Returns the number of cells incremented. Bounded: count <= kMaxSonarSamples.
+constexpr int kMaxSonarSamples = 48;  //!< both belts of 24 (section 5.4.3)
+int add_sonar_readings(HistogramGrid& grid, const SonarGridConfig& config, const SonarSample* samples, int count);
+
+//! A projected blue pixel on the floor, world frame.
+struct FloorPoint {
+    double x_m;
+    double y_m;
+};
+
+constexpr int kMaxBluePoints = 160 * 120;  //!< one per pixel of a frame
+//! The largest square (in cells, odd) the vision update counts points in.
+constexpr int kMaxVisionWindowCells = 65;
+
+struct VisionGridConfig {
+    //! "If the number of the pixels overlying a cell is greater than a
+    //! certain amount (5 pixels in our application), the value of the
+    //! corresponding cell is incremented" (section 5.3.3).
+    int min_points_exclusive = 5;
+    //! The top view is "superposed on the active window" (section 5.3.3):
+    //! points are counted in a window_cells square centred on the robot's
+    //! cell, 33 by default (the active window); odd, at most 65.
+    int window_cells = 33;
+};
+
+//! Counts a frame's blue floor points per cell in the square around the
+//! robot's cell and increments each cell with more than
+//! min_points_exclusive of them. Call once per frame. Returns the number of
+//! cells incremented. The counting scratch is a member: fixed memory.
+class VisionGridUpdater {
+public:
+    int add_frame(HistogramGrid& grid, const VisionGridConfig& config, double robot_x_m, double robot_y_m,
+                  const FloorPoint* points, int count);
+
+private:
+    uint8_t counts_[kMaxVisionWindowCells * kMaxVisionWindowCells] = {};
+};
+
+}  // namespace nav
+}  // namespace app

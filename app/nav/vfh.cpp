@@ -1,0 +1,271 @@
+// The Vector Field Histogram: see vfh.hpp.
+#include "nav/vfh.hpp"
+
+#include <cmath>
+
+#include "hal/assert.hpp"
+#include "nav/angles.hpp"
+
+namespace app {
+namespace nav {
+namespace {
+
+int wrap_sector(int k) {
+    const int wrapped = k % kSectors;
+    return wrapped < 0 ? wrapped + kSectors : wrapped;
+}
+
+// Sectors from a to b counterclockwise (0..71).
+int ccw_steps(int from, int to) { return wrap_sector(to - from); }
+
+// The circular distance between two sectors (0..36).
+int sector_distance(int a, int b) {
+    const int forward = ccw_steps(a, b);
+    return forward <= kSectors / 2 ? forward : kSectors - forward;
+}
+
+double sector_edge_rad(double k) { return wrap_2pi(k * kSectorWidth_rad); }
+
+// 1 when `a` is to be preferred over `b` (nearer the heading), -1 for b, 0 tie.
+int nearer_heading(double a_rad, double b_rad, double heading_rad) {
+    const double da = std::fabs(angle_diff_rad(a_rad, heading_rad));
+    const double db = std::fabs(angle_diff_rad(b_rad, heading_rad));
+    if (da + 1e-12 < db) {
+        return 1;
+    }
+    if (db + 1e-12 < da) {
+        return -1;
+    }
+    return 0;
+}
+
+// The steering angle in a valley whose near border is its start (the valley
+// extends counterclockwise from k_n) or its end.
+double valley_steering_rad(const Valley& valley, bool near_is_start, int s_max) {
+    const double start = static_cast<double>(valley.start);
+    const double end_edge = start + static_cast<double>(valley.width);  // edge after the last sector
+    if (valley.width >= s_max) {
+        // Eqs. 5.10-5.11: k_f = k_n + S_max into the valley, theta* midway.
+        const double half = 0.5 * static_cast<double>(s_max);
+        return sector_edge_rad(near_is_start ? start + half : end_edge - half);
+    }
+    // Narrow: eq. 5.11 with k_f the far border, the valley's middle.
+    return sector_edge_rad(start + 0.5 * static_cast<double>(valley.width));
+}
+
+}  // namespace
+
+const char* steer_kind_text(SteerKind kind) {
+    switch (kind) {
+        case SteerKind::target_free: return "target_free";
+        case SteerKind::wide_valley: return "wide_valley";
+        case SteerKind::narrow_valley: return "narrow_valley";
+        case SteerKind::blocked: return "blocked";
+    }
+    return "unknown";
+}
+
+int sector_of(double angle_rad) {
+    // Eq. 5.7. The 1e-9 keeps exact multiples of alpha (90 deg is 18.0 x 5 deg,
+    // but pi/2 / alpha rounds either way) in the sector they begin.
+    const int k = static_cast<int>(std::floor(wrap_2pi(angle_rad) / kSectorWidth_rad + 1e-9));
+    return k >= kSectors ? kSectors - 1 : k;
+}
+
+void smooth_polar_histogram(const double* h, double* smoothed, int smoothing_l) {
+    FW_ASSERT(smoothing_l >= 0 && smoothing_l <= kMaxSmoothingL);
+    const double divisor = static_cast<double>(2 * smoothing_l + 1);
+    for (int k = 0; k < kSectors; ++k) {
+        // Eq. 5.9: weights 1, 2, ..., l + 1, ..., 2, 1 over k - l .. k + l.
+        double sum = static_cast<double>(smoothing_l + 1) * h[k];
+        for (int j = 1; j <= smoothing_l; ++j) {
+            const double weight = static_cast<double>(smoothing_l + 1 - j);
+            sum += weight * (h[wrap_sector(k - j)] + h[wrap_sector(k + j)]);
+        }
+        smoothed[k] = sum / divisor;
+    }
+}
+
+int find_valleys(const bool* blocked, Valley* valleys, int max_valleys) {
+    FW_ASSERT(max_valleys >= kMaxValleys);
+    int first_blocked = -1;
+    for (int k = 0; k < kSectors; ++k) {
+        if (blocked[k]) {
+            first_blocked = k;
+            break;
+        }
+    }
+    if (first_blocked < 0) {
+        valleys[0] = Valley{0, kSectors};
+        return 1;
+    }
+    // Walk once around from the sector after a blocked one, so no run is cut
+    // by the 71/0 seam.
+    int count = 0;
+    int run_start = -1;
+    for (int step = 1; step <= kSectors; ++step) {
+        const int k = wrap_sector(first_blocked + step);
+        if (!blocked[k]) {
+            if (run_start < 0) {
+                run_start = k;
+            }
+        } else if (run_start >= 0) {
+            valleys[count++] = Valley{run_start, ccw_steps(run_start, k)};
+            run_start = -1;
+        }
+    }
+    // The walk ends on first_blocked, so every run has been closed.
+    return count;
+}
+
+Steering select_steering(const bool* blocked, double target_rad, double heading_rad, int s_max) {
+    FW_ASSERT(s_max >= 1 && s_max <= kSectors);
+    Steering steering{wrap_2pi(target_rad), SteerKind::target_free, sector_of(target_rad), Valley{0, 0}, -1};
+    const int k_targ = steering.target_sector;
+    Valley valleys[kMaxValleys];
+    const int count = find_valleys(blocked, valleys, kMaxValleys);
+    if (count == 0) {
+        steering.kind = SteerKind::blocked;
+        return steering;
+    }
+    if (!blocked[k_targ]) {
+        // The thesis' behaviour: no obstacle on the target direction.
+        for (int v = 0; v < count; ++v) {
+            if (ccw_steps(valleys[v].start, k_targ) < valleys[v].width) {
+                steering.valley = valleys[v];
+            }
+        }
+        return steering;
+    }
+    int best = -1;
+    bool best_near_is_start = true;
+    int best_distance = kSectors;
+    double best_angle = 0.0;
+    for (int v = 0; v < count; ++v) {
+        const Valley& valley = valleys[v];
+        const int end = wrap_sector(valley.start + valley.width - 1);
+        const int to_start = sector_distance(k_targ, valley.start);
+        const int to_end = sector_distance(k_targ, end);
+        bool near_is_start = to_start < to_end;
+        if (to_start == to_end) {
+            // Both borders equally near: the one nearer the heading, then
+            // the start (the valley then opens counterclockwise).
+            const double start_rad = valley_steering_rad(valley, true, s_max);
+            const double end_rad = valley_steering_rad(valley, false, s_max);
+            near_is_start = nearer_heading(start_rad, end_rad, heading_rad) >= 0;
+        }
+        const int distance = near_is_start ? to_start : to_end;
+        const double angle = valley_steering_rad(valley, near_is_start, s_max);
+        bool take = best < 0 || distance < best_distance;
+        if (!take && distance == best_distance) {
+            const int preference = nearer_heading(angle, best_angle, heading_rad);
+            // Tie on the heading too: the counterclockwise one, i.e. the
+            // valley whose near border lies counterclockwise of k_targ.
+            const int near_sector = near_is_start ? valley.start : end;
+            take = preference > 0 || (preference == 0 && ccw_steps(k_targ, near_sector) <= kSectors / 2);
+        }
+        if (take) {
+            best = v;
+            best_near_is_start = near_is_start;
+            best_distance = distance;
+            best_angle = angle;
+        }
+    }
+    const Valley& chosen = valleys[best];
+    steering.valley = chosen;
+    steering.near_sector = best_near_is_start ? chosen.start : wrap_sector(chosen.start + chosen.width - 1);
+    steering.kind = chosen.width >= s_max ? SteerKind::wide_valley : SteerKind::narrow_valley;
+    steering.theta_star_rad = best_angle;
+    return steering;
+}
+
+Vfh::Vfh() { configure(VfhConfig{}); }
+
+void Vfh::configure(const VfhConfig& config) {
+    FW_ASSERT(config.smoothing_l >= 0 && config.smoothing_l <= kMaxSmoothingL);
+    FW_ASSERT(config.s_max >= 1 && config.s_max <= kSectors);
+    FW_ASSERT(config.b_per_m > 0.0 && config.threshold > 0.0);
+    config_ = config;
+    const double a = config.b_per_m * kWindowMaxDistance_m;  // a - b d_max = 0
+    const double enlarge_m = config.robot_radius_m + config.safety_margin_m;
+    for (int j = -kHalfWindow; j <= kHalfWindow; ++j) {
+        for (int i = -kHalfWindow; i <= kHalfWindow; ++i) {
+            const int t = table_index(i, j);
+            const double d_m = kCellSize_m * std::hypot(static_cast<double>(i), static_cast<double>(j));
+            const double beta = std::atan2(static_cast<double>(j), static_cast<double>(i));  // eq. 5.6
+            const bool centre = i == 0 && j == 0;
+            // Eq. 5.5's distance term; the corners give exactly 0, never less.
+            weight_[t] = centre ? 0.0 : std::fmax(0.0, a - config.b_per_m * d_m);
+            sector_[t] = static_cast<uint8_t>(centre ? 0 : sector_of(beta));
+            if (config.enlarge && !centre) {
+                // VFH+: gamma = asin(r / d), all sectors within it (a cell
+                // inside the enlarged robot covers a half-circle).
+                const double gamma = enlarge_m >= d_m ? kPi / 2.0 : std::asin(enlarge_m / d_m);
+                const int first = sector_of(beta - gamma);
+                const int last = sector_of(beta + gamma);
+                first_sector_[t] = static_cast<uint8_t>(first);
+                sector_span_[t] = static_cast<uint8_t>(ccw_steps(first, last) + 1);
+            } else {
+                first_sector_[t] = sector_[t];
+                sector_span_[t] = 1;
+            }
+        }
+    }
+    reset();
+}
+
+void Vfh::reset() {
+    for (int k = 0; k < kSectors; ++k) {
+        h_[k] = 0.0;
+        hs_[k] = 0.0;
+        blocked_[k] = false;
+    }
+}
+
+void Vfh::polar_histogram_from(const HistogramGrid& grid, int robot_ix, int robot_iy) {
+    for (int k = 0; k < kSectors; ++k) {
+        h_[k] = 0.0;
+    }
+    int t = 0;
+    for (int j = -kHalfWindow; j <= kHalfWindow; ++j) {
+        const uint8_t* row = grid.storage_row(robot_iy + j);
+        for (int i = -kHalfWindow; i <= kHalfWindow; ++i, ++t) {
+            const uint8_t c = row[HistogramGrid::storage_column(robot_ix + i)];
+            if (c == 0) {
+                continue;
+            }
+            // Eq. 5.5: m = c^2 (a - b d); eq. 5.8: h_k = sum of m in sector k.
+            const double m = static_cast<double>(c * c) * weight_[t];
+            if (sector_span_[t] == 1) {
+                h_[first_sector_[t]] += m;
+            } else {
+                for (int s = 0; s < sector_span_[t]; ++s) {
+                    h_[wrap_sector(first_sector_[t] + s)] += m;
+                }
+            }
+        }
+    }
+}
+
+Steering Vfh::update(const HistogramGrid& grid, double x_m, double y_m, double heading_rad, double target_rad) {
+    const int robot_ix = cell_index(x_m);
+    const int robot_iy = cell_index(y_m);
+    FW_ASSERT(grid.contains(robot_ix - kHalfWindow, robot_iy - kHalfWindow) &&
+              grid.contains(robot_ix + kHalfWindow, robot_iy + kHalfWindow));
+    polar_histogram_from(grid, robot_ix, robot_iy);
+    smooth_polar_histogram(h_, hs_, config_.smoothing_l);
+    const double high = config_.threshold;
+    const double low = config_.hysteresis ? config_.hysteresis_low_fraction * config_.threshold : high;
+    for (int k = 0; k < kSectors; ++k) {
+        if (hs_[k] >= high) {
+            blocked_[k] = true;  // "below the threshold" is free, so at it is blocked
+        } else if (hs_[k] < low) {
+            blocked_[k] = false;
+        }
+        // else (hysteresis only): keep last cycle's state.
+    }
+    return select_steering(blocked_, target_rad, heading_rad, config_.s_max);
+}
+
+}  // namespace nav
+}  // namespace app
