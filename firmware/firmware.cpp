@@ -53,6 +53,8 @@ Firmware::Firmware()
       m_parameters{},
       m_loop(kBasePeriod_us),
       m_link(drv::rflex::LinkConfig{}),
+      m_camera(),
+      m_last_camera_state(drv::camera::CameraState::off),
       m_port(hal::kNoSerialPort),
       m_console_open(false),
       m_console_input_closed(false),
@@ -87,10 +89,23 @@ bool Firmware::start(const FirmwareSetup& setup, const Parameters& parameters) {
     }
     m_link.begin(m_port, hal::clock_now_us());
 
+    // A missing or failing camera never stops the firmware: the driver
+    // retries with back-off and the firmware runs without vision meanwhile.
+    drv::camera::CameraDriverConfig camera_config;
+    camera_config.enabled = setup.camera_kind != CameraKind::none;
+    camera_config.camera.device = setup.camera_path != nullptr ? setup.camera_path : "";
+    camera_config.camera.ppm_directory = setup.camera_kind == CameraKind::ppm_dir;
+    m_camera.begin(camera_config, hal::clock_now_us());
+    if (!camera_config.enabled) {
+        drv::log_printf(drv::LogLevel::info, "camera: none; running without vision");
+    }
+
     // Budgets: what each task may take on the robot's PC before it is worth
     // an operator's attention; the 10 ms tick leaves room for all of them.
     m_loop.add_task({"link", 1, 0, 500, task_link, this});
     m_loop.add_task({"control", kTicksPerSecond / 10, 0, 2000, task_control, this});
+    // A frame's conversion to 160x120 RGB is the camera task's work.
+    m_loop.add_task({"camera", 1, 0, 1000, task_camera, this});
     m_loop.add_task({"console", 1, 0, 500, task_console, this});
     m_loop.add_task({"log", 1, 0, 200, task_log, this});
     // Phase 5: the 1 Hz report falls between control cycles.
@@ -127,6 +142,7 @@ void Firmware::shut_down() {
     }
     hal::serial_close(m_port);
     m_port = hal::kNoSerialPort;
+    m_camera.end();
     if (m_console_open) {
         hal::console_flush();
         hal::console_close();
@@ -247,6 +263,18 @@ void Firmware::task_link(void* self) {
     firmware.enforce_safety();
 }
 
+void Firmware::task_camera(void* self) {
+    auto& firmware = *static_cast<Firmware*>(self);
+    firmware.m_camera.poll(hal::clock_now_us());
+    const drv::camera::CameraState state = firmware.m_camera.state();
+    if (state != firmware.m_last_camera_state) {
+        drv::log_printf(state == drv::camera::CameraState::ok ? drv::LogLevel::info : drv::LogLevel::warning,
+                        "camera: %s (%s)%s", drv::camera::camera_state_name(state), firmware.m_camera.reason(),
+                        state == drv::camera::CameraState::ok ? "" : "; running without vision");
+        firmware.m_last_camera_state = state;
+    }
+}
+
 void Firmware::task_control(void* self) {
     auto& firmware = *static_cast<Firmware*>(self);
     if (firmware.m_state == MissionState::driving) {
@@ -261,10 +289,11 @@ size_t Firmware::format_status(char* out, size_t capacity) const {
     const int n = std::snprintf(
         out, capacity,
         "state=%s x=%.3f y=%.3f theta=%.2f goal_x=- goal_y=- v=%.3f omega=%.3f controller=none battery_v=%.2f "
-        "link=%s link_state=%s brake=%s reason=%s",
+        "link=%s link_state=%s brake=%s camera=%s reason=%s",
         mission_state_name(m_state), odometry.x_m, odometry.y_m, odometry.theta_rad * kRadToDeg,
         m_link.commanded_v_mps(), m_link.commanded_omega_radps(), m_link.battery_v(), contract_link_word(health),
-        drv::rflex::health_name(health), m_link.brake_engaged() ? "on" : "off", m_reason);
+        drv::rflex::health_name(health), m_link.brake_engaged() ? "on" : "off",
+        drv::camera::camera_state_name(m_camera.state()), m_reason);
     if (n < 0) {
         out[0] = '\0';
         return 0;

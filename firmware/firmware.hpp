@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "camera/camera_driver.hpp"
 #include "console/line_reader.hpp"
 #include "fw_options.hpp"
 #include "hal/serial.hpp"
@@ -56,6 +57,7 @@ public:
     //! Runs of the 10 Hz control task: the "cycles" of a simulated run.
     uint64_t control_cycles() const { return m_loop.task_stats(kControlTask).runs; }
     const drv::rflex::RflexLink& link() const { return m_link; }
+    const drv::camera::CameraDriver& camera() const { return m_camera; }
     MissionState state() const { return m_state; }
     const char* stop_reason() const { return m_reason; }
     bool quit_requested() const { return m_quit_requested; }
@@ -83,6 +85,7 @@ public:
 private:
     static constexpr size_t kControlTask = 1;  //!< its row in the task table (start())
     static void task_link(void* self);
+    static void task_camera(void* self);
     static void task_control(void* self);
     static void task_console(void* self);
     static void task_log(void* self);
@@ -95,6 +98,8 @@ private:
     Parameters m_parameters;
     Superloop m_loop;
     drv::rflex::RflexLink m_link;
+    drv::camera::CameraDriver m_camera;
+    drv::camera::CameraState m_last_camera_state;
     hal::SerialPort m_port;
     bool m_console_open;
     bool m_console_input_closed;

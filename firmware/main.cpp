@@ -59,16 +59,6 @@ int main(int argc, char** argv) {
     if (!g_firmware.start(setup, g_parameters)) {
         return kExitDeviceError;
     }
-    switch (options.camera_kind) {
-        case fw::CameraKind::none: drv::log_printf(drv::LogLevel::info, "camera: none; running without vision"); break;
-        case fw::CameraKind::v4l2:
-        case fw::CameraKind::ppm_dir:
-            // Capture arrives with the vision issue; a missing camera never
-            // stops the firmware, so it carries on without vision.
-            drv::log_printf(drv::LogLevel::warning, "camera: %s%s: capture not in this build; running without vision",
-                            options.camera_kind == fw::CameraKind::ppm_dir ? "ppm:" : "", options.camera_path);
-            break;
-    }
     drv::log_printf(drv::LogLevel::info, "b21r-fw: link %s, console %s", options.serial_path, options.console);
 
     fw::heap_lock(fw::HeapLockMode::abort_on_allocation);

@@ -21,6 +21,7 @@
 #include "heap_guard.hpp"
 #include "log/log.hpp"
 #include "sim/robot_sim.hpp"
+#include "sim/sim_camera_source.hpp"
 #include "sim/world.hpp"
 #include "sim_device.hpp"
 #include "sim_options.hpp"
@@ -95,6 +96,7 @@ private:
 
 sim::World g_world;
 SimulatedB21r g_robot;
+sim::SimCameraSource g_camera;
 fw::Firmware g_firmware;
 fw::Parameters g_parameters;  // the thesis' defaults, then the --config file
 
@@ -160,9 +162,19 @@ int main(int argc, char** argv) {
     g_robot.set_realtime(options.console_stdio);
     hal::sim::attach_device(&g_robot);
     hal::sim::attach_clock_device(&g_robot);
+    // The camera renders the world when the firmware needs vision: to
+    // localize, or to steer by the blue obstacle bases.
+    const bool camera_on = !options.known_start || options.sensors != fw::SimSensors::sonar;
+    if (camera_on) {
+        if (!g_camera.init(g_world, &g_robot.robot(), sim::SimCameraSourceConfig{}, error, sizeof error)) {
+            std::fprintf(stderr, "b21r-sim: %s: camera: %s\n", options.world_path, error);
+            return kExitUsageError;
+        }
+        hal::sim::attach_camera(&g_camera);
+    }
 
-    const fw::FirmwareSetup setup{"sim:rflex", options.console_stdio ? "stdio" : nullptr, fw::CameraKind::none,
-                                  nullptr};
+    const fw::FirmwareSetup setup{"sim:rflex", options.console_stdio ? "stdio" : nullptr,
+                                  camera_on ? fw::CameraKind::v4l2 : fw::CameraKind::none, "sim:camera"};
     if (!g_firmware.start(setup, g_parameters)) {
         return kExitDeviceError;
     }

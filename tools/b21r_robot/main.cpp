@@ -22,6 +22,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "sim/frame_writer.hpp"
 #include "sim/robot_sim.hpp"
 #include "sim/world.hpp"
 
@@ -51,7 +52,8 @@ const char* kUsage =
     "\n"
     "  WORLD               a world file (format v1)\n"
     "  --link PATH         also make a symbolic link to the pty at PATH\n"
-    "  --frames DIR        write the simulated camera's frames to DIR (not in this build yet)\n"
+    "  --frames DIR        write the simulated camera's frames to DIR (frame-NNNNNN.ppm at 30 fps,\n"
+    "                      the newest 64 kept) for b21r-fw --camera ppm:DIR\n"
     "  --seed N            seed of every random choice (default 1)\n"
     "  --truth FILE        append the true pose 'time_s x_m y_m theta_deg' at 50 Hz\n"
     "  --capture PREFIX    record the raw link: PREFIX.to_host (robot to host) and\n"
@@ -152,10 +154,6 @@ int parse(int argc, char** argv, Options* o) {
         std::fprintf(stderr, "b21r-robot: missing WORLD (see --help)\n");
         return kExitUsageError;
     }
-    if (o->frames_dir != nullptr) {
-        std::fprintf(stderr, "b21r-robot: --frames: the simulated camera is not in this build yet\n");
-        return kExitUsageError;
-    }
     return -1;
 }
 
@@ -230,6 +228,12 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "b21r-robot: %s: %s\n", options.world_path, error);
         return kExitUsageError;
     }
+    static sim::FrameWriter frames;
+    if (options.frames_dir != nullptr &&
+        !frames.init(options.frames_dir, world, &robot, sim::FrameWriterConfig{}, error, sizeof error)) {
+        std::fprintf(stderr, "b21r-robot: --frames %s: %s\n", options.frames_dir, error);
+        return kExitSystemError;
+    }
     std::FILE* truth = nullptr;
     if (options.truth_path != nullptr) {
         truth = std::fopen(options.truth_path, "a");
@@ -290,6 +294,9 @@ int main(int argc, char** argv) {
             }
         }
         robot.advance_to(t_us - start_us);
+        if (options.frames_dir != nullptr) {
+            (void)frames.poll(t_us - start_us);
+        }
         const size_t out = robot.robot_to_host(buffer, sizeof buffer);
         if (!hung_up && out > 0) {
             (void)!write(pty.master, buffer, out);  // a full pty drops bytes, as a line would
