@@ -45,7 +45,7 @@ TEST_LIBS := -lCppUTestExt -lCppUTest -lpthread
 # OpenCV: a test and benchmark dependency only (differential tests of the
 # vision operators, and the composition the benchmarks compare against).
 OPENCV_INCLUDES := -isystem /usr/include/opencv4
-OPENCV_LIBS := -lopencv_ximgproc -lopencv_imgproc -lopencv_core
+OPENCV_LIBS := -lopencv_ximgproc -lopencv_imgcodecs -lopencv_imgproc -lopencv_core
 
 # The firmware's heap guard wraps the C allocators (see firmware/heap_guard.hpp).
 HEAP_WRAP := -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=aligned_alloc,--wrap=posix_memalign
