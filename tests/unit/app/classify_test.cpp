@@ -1,0 +1,119 @@
+// Colour classes (eqs. 4.1, 4.2, 5.12) at their boundaries, the lookup
+// table against the exact rule, and the counting conditions (eqs. 4.3-4.4).
+#include <CppUTest/TestHarness.h>
+
+#include "vision/classify.hpp"
+
+using namespace app::vision;
+
+TEST_GROUP(Classify){};
+
+TEST(Classify, CallsRedOnlyAboveEighteenTenthsOfGreen) {
+    // R > 1.8 G: 180 vs 100 is on the boundary (not red), 181 is red.
+    CHECK_EQUAL(kClassNone, classify_pixel(180, 100, 50));
+    CHECK_EQUAL(kClassRed, classify_pixel(181, 100, 50));
+}
+
+TEST(Classify, CallsRedOnlyAboveSeventeenTenthsOfBlue) {
+    CHECK_EQUAL(kClassNone, classify_pixel(170, 10, 100));
+    CHECK_EQUAL(kClassRed, classify_pixel(171, 10, 100));
+}
+
+TEST(Classify, CallsGreenOnlyAboveThirteenTenthsOfRedAndBlue) {
+    CHECK_EQUAL(kClassNone, classify_pixel(100, 130, 20));
+    CHECK_EQUAL(kClassGreen, classify_pixel(100, 131, 20));
+    CHECK_EQUAL(kClassNone, classify_pixel(20, 130, 100));
+    CHECK_EQUAL(kClassGreen, classify_pixel(20, 131, 100));
+}
+
+TEST(Classify, CallsBlueAboveEightyAndItsTwoRatios) {
+    CHECK_EQUAL(kClassNone, classify_pixel(10, 10, 80));   // B > 80 fails
+    CHECK_EQUAL(kClassBlue, classify_pixel(10, 10, 81));
+    CHECK_EQUAL(kClassNone, classify_pixel(100, 10, 128));  // B > 1.28 R: 128 = 1.28 * 100
+    CHECK_EQUAL(kClassBlue, classify_pixel(100, 10, 129));
+    CHECK_EQUAL(kClassNone, classify_pixel(10, 100, 110));  // B > 1.10 G
+    CHECK_EQUAL(kClassBlue, classify_pixel(10, 100, 111));
+}
+
+TEST(Classify, LeavesDarkPixelsWithoutAClassWhateverTheirRatio) {
+    CHECK_EQUAL(kClassNone, classify_pixel(40, 2, 2));   // R = kMinTapeLevel
+    CHECK_EQUAL(kClassRed, classify_pixel(41, 2, 2));
+    CHECK_EQUAL(kClassNone, classify_pixel(2, 40, 2));
+    CHECK_EQUAL(kClassGreen, classify_pixel(2, 41, 2));
+}
+
+TEST(Classify, TableAgreesWithTheExactRuleOnEveryColour) {
+    // All 2^24 colours through classify(): one 256x256 image per red level.
+    static Rgb pixels[256 * 256];
+    static uint8_t classes[256 * 256];
+    long mismatches = 0;
+    for (int r = 0; r < 256; ++r) {
+        for (int g = 0; g < 256; ++g) {
+            for (int b = 0; b < 256; ++b) {
+                pixels[g * 256 + b] = Rgb{static_cast<uint8_t>(r), static_cast<uint8_t>(g), static_cast<uint8_t>(b)};
+            }
+        }
+        ClassifyOutputs out;
+        out.class_image = GrayView{classes, 256, 256, 256};
+        classify(ConstRgbView{pixels, 256, 256, 256}, out);
+        for (int k = 0; k < 256 * 256; ++k) {
+            mismatches += classes[k] != classify_pixel(pixels[k]) ? 1 : 0;
+        }
+    }
+    LONGS_EQUAL(0, mismatches);
+}
+
+TEST(Classify, FallsBackToTheExactRuleOnlyInAFewBins) {
+    int mixed = 0;
+    for (int r = 4; r < 256; r += 8) {
+        for (int g = 4; g < 256; g += 8) {
+            for (int b = 4; b < 256; b += 8) {
+                mixed += class_table_entry(Rgb{static_cast<uint8_t>(r), static_cast<uint8_t>(g), static_cast<uint8_t>(b)}) ==
+                                 kClassMixed
+                             ? 1
+                             : 0;
+            }
+        }
+    }
+    CHECK(mixed > 0);
+    CHECK(mixed < 32768 / 8);  // measured 3280 (10 %): the table decides the rest itself
+    CHECK_EQUAL(kClassNone, class_table_entry(Rgb{128, 128, 128}));  // the grey floor needs no fallback
+}
+
+TEST(Classify, WritesMasksAndCountsInOnePass) {
+    Rgb frame[4] = {{200, 20, 20}, {20, 200, 20}, {20, 20, 200}, {120, 120, 120}};
+    uint8_t tape[4] = {9, 9, 9, 9};
+    uint8_t blue[4] = {9, 9, 9, 9};
+    ClassifyOutputs out;
+    out.tape_mask = GrayView{tape, 4, 1, 4};
+    out.blue_mask = GrayView{blue, 4, 1, 4};
+    const ClassCounts counts = classify(ConstRgbView{frame, 4, 1, 4}, out);
+    LONGS_EQUAL(1, counts.red);
+    LONGS_EQUAL(1, counts.green);
+    LONGS_EQUAL(1, counts.blue);
+    const uint8_t want_tape[4] = {1, 1, 0, 0};
+    const uint8_t want_blue[4] = {0, 0, 1, 0};
+    MEMCMP_EQUAL(want_tape, tape, 4);
+    MEMCMP_EQUAL(want_blue, blue, 4);
+}
+
+TEST(Classify, CountsEvenWithoutMasks) {
+    Rgb frame[3] = {{200, 20, 20}, {200, 20, 20}, {0, 0, 0}};
+    const ClassCounts counts = classify(ConstRgbView{frame, 3, 1, 3}, ClassifyOutputs{});
+    LONGS_EQUAL(2, counts.red);
+    LONGS_EQUAL(0, counts.green);
+}
+
+TEST(Classify, NeedsMoreThanTwoHundredPixelsOfEachTape) {
+    CHECK_FALSE(tapes_in_view(ClassCounts{200, 250, 0}));  // eq. 4.3 is strict
+    CHECK_FALSE(tapes_in_view(ClassCounts{250, 200, 0}));
+    CHECK_TRUE(tapes_in_view(ClassCounts{201, 201, 0}));
+}
+
+TEST(Classify, NeedsTheRedToGreenRatioWithinOnePointThree) {
+    CHECK_TRUE(tapes_in_view(ClassCounts{260, 200 + 1, 0}));  // 260/201 < 1.3
+    CHECK_TRUE(tapes_in_view(ClassCounts{1300, 1000, 0}));    // exactly RG_th: eq. 4.4 is inclusive
+    CHECK_FALSE(tapes_in_view(ClassCounts{1301, 1000, 0}));
+    CHECK_TRUE(tapes_in_view(ClassCounts{1000, 1300, 0}));    // exactly 1 / RG_th
+    CHECK_FALSE(tapes_in_view(ClassCounts{1000, 1301, 0}));
+}
