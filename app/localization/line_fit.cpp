@@ -75,5 +75,47 @@ LineFit refine_line(const Point2* points, size_t count, const Line& initial, dou
     return fit;
 }
 
+void LineFitAccumulator::add(double x_m, double y_m) {
+    ++m_count;
+    m_sx += x_m;
+    m_sy += y_m;
+    m_sxx += x_m * x_m;
+    m_syy += y_m * y_m;
+    m_sxy += x_m * y_m;
+}
+
+LineFit LineFitAccumulator::fit(size_t min_points) const {
+    LineFit result{Line{0.0, 0.0}, m_count, 0.0, false};
+    if (m_count < min_points || m_count < 2) {
+        return result;
+    }
+    const double n = static_cast<double>(m_count);
+    const double mean_x = m_sx / n;
+    const double mean_y = m_sy / n;
+    // The scatter about the centroid, from the raw moments.
+    const double sxx = m_sxx - n * mean_x * mean_x;
+    const double syy = m_syy - n * mean_y * mean_y;
+    const double sxy = m_sxy - n * mean_x * mean_y;
+    if (std::fabs(sxx - syy) < 1e-18 && std::fabs(sxy) < 1e-18) {
+        return result;
+    }
+    double normal = 0.5 * std::atan2(2.0 * sxy, sxx - syy) + kPi / 2.0;
+    double rho = mean_x * std::cos(normal) + mean_y * std::sin(normal);
+    if (rho < 0.0) {
+        normal += kPi;
+        rho = -rho;
+    }
+    normal = std::fmod(normal, 2.0 * kPi);
+    if (normal < 0.0) {
+        normal += 2.0 * kPi;
+    }
+    const double half_gap = std::sqrt(0.25 * (sxx - syy) * (sxx - syy) + sxy * sxy);
+    const double smaller = 0.5 * (sxx + syy) - half_gap;
+    result.line = Line{normal, rho};
+    result.rms_m = std::sqrt((smaller > 0.0 ? smaller : 0.0) / n);
+    result.ok = true;
+    return result;
+}
+
 }  // namespace localization
 }  // namespace app

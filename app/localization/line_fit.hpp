@@ -32,5 +32,20 @@ struct LineFit {
 //! origin), keeping the normal on the same side as `initial` (rho >= 0).
 LineFit refine_line(const Point2* points, size_t count, const Line& initial, double band_m, size_t min_points);
 
+//! The same fit over points streamed one at a time (no buffer): the sums
+//! of x, y, xx, yy, xy. For coordinates of a few metres the moments keep
+//! their precision in doubles.
+class LineFitAccumulator {
+public:
+    void add(double x_m, double y_m);
+    size_t count() const { return m_count; }
+    //! The fitted line, with `reference` choosing the normal's side (rho >= 0).
+    LineFit fit(size_t min_points) const;
+
+private:
+    size_t m_count = 0;
+    double m_sx = 0.0, m_sy = 0.0, m_sxx = 0.0, m_syy = 0.0, m_sxy = 0.0;
+};
+
 }  // namespace localization
 }  // namespace app
