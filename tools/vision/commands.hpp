@@ -6,6 +6,11 @@ namespace vision_tool {
 
 int cmd_classify(int argc, char** argv);
 int cmd_dilate(int argc, char** argv);
+int cmd_thin(int argc, char** argv);
+int cmd_hough(int argc, char** argv);
+int cmd_topview(int argc, char** argv);
+int cmd_localize(int argc, char** argv);
+int cmd_bench(int argc, char** argv);
 
 }  // namespace vision_tool
 

@@ -19,6 +19,16 @@ struct Command {
 };
 
 const Command kCommands[] = {
+    {"localize", "localize IN.ppm                                            the pose in the tape frame (chapter 4)",
+     vision_tool::cmd_localize},
+    {"thin", "thin IN.pbm OUT.pbm                                         Xia's skeleton (section 3.2)",
+     vision_tool::cmd_thin},
+    {"hough", "hough IN.pbm [--peaks N]                                   lines, strongest first (section 3.4)",
+     vision_tool::cmd_hough},
+    {"topview", "topview IN.pbm OUT.pbm                                    onto the floor, 0.5 cm cells (section 4.5)",
+     vision_tool::cmd_topview},
+    {"bench", "bench IN.ppm [--iterations N]                              the pipeline's time per frame and stage",
+     vision_tool::cmd_bench},
     {"classify", "classify IN.ppm OUT.pbm [--blue OUT.pbm] [--classes OUT.pgm]   colour classes (eqs. 4.1, 4.2, 5.12)",
      vision_tool::cmd_classify},
     {"dilate", "dilate IN.pbm OUT.pbm [--erode]                             3x3 dilation (or erosion) (eqs. 2.6, 2.7)",
