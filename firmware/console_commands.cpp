@@ -23,6 +23,8 @@ struct Command {
 constexpr Command kCommands[] = {
     {"help", "the commands, one a line"},
     {"status", "one line of key=value pairs"},
+    {"localize", "find the pose on the red and green tapes (revolve, stop, fix)"},
+    {"pose", "pose X Y THETA: tell the robot where it is (world m, m, degrees)"},
     {"drive", "drive V OMEGA: manual drive (m/s, rad/s); stale link, bumps and stop end it"},
     {"stop", "stop"},
     {"estop", "stop and set the brake, latched until release"},
@@ -163,6 +165,28 @@ size_t console_execute(const ConsoleTarget& target, const char* line, char* repl
                            capacity - used);
         }
         return used;
+    }
+    if (std::strcmp(word, "localize") == 0 && !has_arguments) {
+        char why[kMaxWhy_chars] = {};
+        if (!target.localize(target.context, why, sizeof why)) {
+            return finish(std::snprintf(reply, capacity, "error: localize refused: %s\n", why), capacity);
+        }
+        return finish(std::snprintf(reply, capacity, "ok: localizing\n"), capacity);
+    }
+    if (std::strcmp(word, "pose") == 0) {
+        double x_m = 0.0;
+        double y_m = 0.0;
+        double theta_deg = 0.0;
+        const char* after_x = parse_number(rest, &x_m);
+        const char* after_y = after_x != nullptr ? parse_number(after_x, &y_m) : nullptr;
+        const char* after_theta = after_y != nullptr ? parse_number(after_y, &theta_deg) : nullptr;
+        if (after_theta == nullptr || *after_theta != '\0') {
+            return finish(std::snprintf(reply, capacity, "error: usage: pose X Y THETA (m, m, degrees)\n"), capacity);
+        }
+        constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+        target.pose(target.context, x_m, y_m, theta_deg * kDegToRad);
+        return finish(std::snprintf(reply, capacity, "ok: pose x=%.3f y=%.3f theta=%.2f\n", x_m, y_m, theta_deg),
+                      capacity);
     }
     if (std::strcmp(word, "drive") == 0) {
         double v_mps = 0.0;

@@ -30,6 +30,10 @@ struct ConsoleTarget {
     bool (*set)(void* context, const char* key, const char* value, char* why, size_t why_capacity);
     //! The parameters as they are, for `get` and `params`.
     const Parameters& (*parameters)(void* context);
+    //! Starts self-localization; false with the reason when refused.
+    bool (*localize)(void* context, char* why, size_t why_capacity);
+    //! Sets the pose in the world (metres, radians).
+    void (*pose)(void* context, double x_m, double y_m, double theta_rad);
     void* context;
 };
 

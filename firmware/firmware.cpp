@@ -19,6 +19,9 @@ namespace {
 using drv::rflex::Health;
 
 FW_STATIC char g_console_reply[kConsoleReply_bytes];
+// The localization pipeline's buffers (about 0.9 MB: Xia's workspace, the
+// Hough accumulator, the top-view table).
+FW_STATIC app::localization::TapeFinder g_tape_finder;
 
 // Shut-down: the rFLEX sequence is 8 frames at one per 10 ms tick; 1.5 s
 // covers it with the link's own 1 s timeout inside.
@@ -43,6 +46,7 @@ const char* mission_state_name(MissionState state) {
     switch (state) {
         case MissionState::idle: return "idle";
         case MissionState::driving: return "driving";
+        case MissionState::localizing: return "localizing";
         case MissionState::stopped: return "stopped";
     }
     return "unknown";
@@ -65,7 +69,13 @@ Firmware::Firmware()
       m_drive_v_mps(0.0),
       m_drive_omega_radps(0.0),
       m_last_health(Health::initializing),
-      m_reopen_countdown_ticks(0) {}
+      m_reopen_countdown_ticks(0),
+      m_localization(),
+      m_last_fix{},
+      m_seen_frame_generation(0),
+      m_pose_known(false),
+      m_world_at_fix{0.0, 0.0, 0.0},
+      m_odometry_at_fix{0.0, 0.0, 0.0} {}
 
 bool Firmware::start(const FirmwareSetup& setup, const Parameters& parameters) {
     m_setup = setup;
@@ -98,6 +108,11 @@ bool Firmware::start(const FirmwareSetup& setup, const Parameters& parameters) {
     m_camera.begin(camera_config, hal::clock_now_us());
     if (!camera_config.enabled) {
         drv::log_printf(drv::LogLevel::info, "camera: none; running without vision");
+    }
+    app::localization::TapeFinderConfig finder_config;
+    finder_config.camera = parameters.camera;
+    if (!g_tape_finder.configure(finder_config)) {
+        drv::log_printf(drv::LogLevel::error, "localization: the camera geometry does not fit the pipeline");
     }
 
     // Budgets: what each task may take on the robot's PC before it is worth
@@ -182,11 +197,100 @@ bool Firmware::drive(double v_mps, double omega_radps, char* why, size_t why_cap
 }
 
 void Firmware::stop(const char* reason) {
+    if (m_state == MissionState::localizing) {
+        m_localization.abort(reason);
+    }
     m_drive_v_mps = 0.0;
     m_drive_omega_radps = 0.0;
     m_link.stop();
     m_state = MissionState::stopped;
     set_text(m_reason, sizeof m_reason, reason);
+}
+
+bool Firmware::localize(char* why, size_t why_capacity) {
+    if (m_link.health() != Health::ok) {
+        (void)std::snprintf(why, why_capacity, "link is %s", drv::rflex::health_name(m_link.health()));
+        return false;
+    }
+    if (m_link.estopped()) {
+        set_text(why, why_capacity, "emergency stop is latched (clear it with 'release')");
+        return false;
+    }
+    if (m_camera.state() != drv::camera::CameraState::ok) {
+        (void)std::snprintf(why, why_capacity, "camera is %s: localization needs frames",
+                            drv::camera::camera_state_name(m_camera.state()));
+        return false;
+    }
+    m_localization = app::localization::SelfLocalization(m_parameters.localization);
+    m_localization.start(hal::clock_now_us(), m_link.odometry().theta_rad);
+    m_seen_frame_generation = m_camera.generation();
+    m_state = MissionState::localizing;
+    set_text(m_reason, sizeof m_reason, "-");
+    drv::log_printf(drv::LogLevel::info, "localization: revolving to find the tapes");
+    return true;
+}
+
+void Firmware::set_pose(const app::localization::Pose2& world_pose) {
+    const drv::rflex::Odometry& odometry = m_link.odometry();
+    m_world_at_fix = world_pose;
+    m_odometry_at_fix = app::localization::Pose2{odometry.x_m, odometry.y_m, odometry.theta_rad};
+    m_pose_known = true;
+}
+
+app::localization::Pose2 Firmware::world_pose() const {
+    const drv::rflex::Odometry& odometry = m_link.odometry();
+    if (!m_pose_known) {
+        return app::localization::Pose2{odometry.x_m, odometry.y_m, odometry.theta_rad};
+    }
+    // Eq. 4.8: the odometry since the fix, turned into the world.
+    return app::localization::carry_odometry(
+        m_world_at_fix, m_odometry_at_fix, app::localization::Pose2{odometry.x_m, odometry.y_m, odometry.theta_rad});
+}
+
+void Firmware::step_localization(uint64_t now_us) {
+    using app::localization::LocalizationState;
+    const drv::rflex::Odometry& odometry = m_link.odometry();
+    const bool new_frame = m_camera.updated(m_seen_frame_generation);
+    app::localization::ColorCounts counts{0, 0};
+    uint64_t frame_us = 0;
+    if (new_frame) {
+        m_seen_frame_generation = m_camera.generation();
+        frame_us = m_camera.frame_timestamp_us();
+        if (m_localization.wants_fix_from(frame_us)) {
+            // Section 4.2 on: the whole pipeline on the fresh frame.
+            m_last_fix = g_tape_finder.find(m_camera.frame().view());
+            m_localization.fix(m_last_fix.found, m_last_fix.pose, m_last_fix.reason, odometry.theta_rad);
+        } else {
+            // Eqs. 4.1-4.2: the colours only, while revolving.
+            const app::vision::ClassCounts classes = g_tape_finder.stage_classify(m_camera.frame().view());
+            counts = app::localization::ColorCounts{static_cast<uint32_t>(classes.red),
+                                                    static_cast<uint32_t>(classes.green)};
+        }
+    }
+    m_localization.step(now_us, odometry.theta_rad, odometry.omega_radps, new_frame ? &counts : nullptr, frame_us);
+    if (m_localization.state() == LocalizationState::done) {
+        const TapeFramePose& tape = m_parameters.tape_frame;
+        const app::localization::Pose2 world = app::localization::tape_to_world(
+            m_localization.tape_pose(), app::localization::Pose2{tape.x_m, tape.y_m, tape.theta_rad});
+        m_world_at_fix = world;
+        m_odometry_at_fix = app::localization::Pose2{odometry.x_m, odometry.y_m, m_localization.theta_offset_rad()};
+        m_pose_known = true;
+        m_link.stop();
+        m_state = MissionState::idle;
+        drv::log_printf(drv::LogLevel::info, "localization: at x=%.3f y=%.3f theta=%.2f deg (world)", world.x_m,
+                        world.y_m, world.theta_rad * kRadToDeg);
+        return;
+    }
+    if (m_localization.state() == LocalizationState::failed) {
+        m_link.stop();
+        char reason[sizeof m_reason];
+        (void)std::snprintf(reason, sizeof reason, "localization: %s", m_localization.reason());
+        m_state = MissionState::stopped;
+        set_text(m_reason, sizeof m_reason, reason);
+        drv::log_printf(drv::LogLevel::warning, "%s", reason);
+        return;
+    }
+    m_link.command_velocity(0.0, m_localization.commanded_omega_radps());
 }
 
 void Firmware::release() {
@@ -223,6 +327,10 @@ void Firmware::enforce_safety() {
         drv::log_printf(health == Health::ok ? drv::LogLevel::info : drv::LogLevel::warning, "link: %s -> %s",
                         drv::rflex::health_name(m_last_health), drv::rflex::health_name(health));
         m_last_health = health;
+    }
+    if (m_state == MissionState::localizing && (health != Health::ok || m_link.bumped())) {
+        m_localization.abort(health != Health::ok ? "link not ok while revolving" : "bumped while revolving");
+        return;  // the control task turns the failure into a stop with its reason
     }
     if (m_state != MissionState::driving) {
         return;
@@ -277,20 +385,23 @@ void Firmware::task_camera(void* self) {
 
 void Firmware::task_control(void* self) {
     auto& firmware = *static_cast<Firmware*>(self);
-    if (firmware.m_state == MissionState::driving) {
+    if (firmware.m_state == MissionState::localizing) {
+        firmware.step_localization(hal::clock_now_us());
+    } else if (firmware.m_state == MissionState::driving) {
         // Re-asserted every control cycle: the link streams the latest wish.
         firmware.m_link.command_velocity(firmware.m_drive_v_mps, firmware.m_drive_omega_radps);
     }
 }
 
 size_t Firmware::format_status(char* out, size_t capacity) const {
-    const drv::rflex::Odometry& odometry = m_link.odometry();
+    const app::localization::Pose2 pose = world_pose();
     const Health health = m_link.health();
     const int n = std::snprintf(
         out, capacity,
-        "state=%s x=%.3f y=%.3f theta=%.2f goal_x=- goal_y=- v=%.3f omega=%.3f controller=none battery_v=%.2f "
-        "link=%s link_state=%s brake=%s camera=%s reason=%s",
-        mission_state_name(m_state), odometry.x_m, odometry.y_m, odometry.theta_rad * kRadToDeg,
+        "state=%s x=%.3f y=%.3f theta=%.2f pose=%s goal_x=- goal_y=- v=%.3f omega=%.3f controller=none "
+        "battery_v=%.2f link=%s link_state=%s brake=%s camera=%s reason=%s",
+        mission_state_name(m_state), pose.x_m, pose.y_m, pose.theta_rad * kRadToDeg,
+        m_pose_known ? "known" : "odometry",
         m_link.commanded_v_mps(), m_link.commanded_omega_radps(), m_link.battery_v(), contract_link_word(health),
         drv::rflex::health_name(health), m_link.brake_engaged() ? "on" : "off",
         drv::camera::camera_state_name(m_camera.state()), m_reason);
@@ -333,9 +444,16 @@ void Firmware::handle_console_line(const char* line) {
             return static_cast<Firmware*>(self)->set_parameter(key, value, why, capacity);
         }
         static const Parameters& parameters(void* self) { return static_cast<const Firmware*>(self)->m_parameters; }
+        static bool localize(void* self, char* why, size_t capacity) {
+            return static_cast<Firmware*>(self)->localize(why, capacity);
+        }
+        static void pose(void* self, double x_m, double y_m, double theta_rad) {
+            static_cast<Firmware*>(self)->set_pose(app::localization::Pose2{x_m, y_m, theta_rad});
+        }
     };
-    const ConsoleTarget target{Target::status, Target::stats,   Target::quit, Target::drive,      Target::stop,
-                               Target::estop,  Target::release, Target::set,  Target::parameters, this};
+    const ConsoleTarget target{Target::status,     Target::stats,    Target::quit,    Target::drive,
+                               Target::stop,       Target::estop,    Target::release, Target::set,
+                               Target::parameters, Target::localize, Target::pose,    this};
     const size_t length = console_execute(target, line, g_console_reply, sizeof g_console_reply);
     (void)hal::console_write(g_console_reply, length);
 }

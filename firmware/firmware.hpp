@@ -12,6 +12,8 @@
 
 #include "camera/camera_driver.hpp"
 #include "console/line_reader.hpp"
+#include "localization/self_localization.hpp"
+#include "localization/tape_finder.hpp"
 #include "fw_options.hpp"
 #include "hal/serial.hpp"
 #include "parameters.hpp"
@@ -23,7 +25,8 @@ namespace fw {
 //! What the firmware is doing, as `status` reports it.
 enum class MissionState : unsigned char {
     idle,      //!< waiting for a command
-    driving,   //!< manual drive (console `drive V OMEGA`)
+    driving,     //!< manual drive (console `drive V OMEGA`)
+    localizing,  //!< revolving to find the tapes, then fixing the pose (thesis chapter 4)
     stopped,   //!< stopped by a command, a bump, a stale link or a fault; `reason` says which
 };
 
@@ -78,6 +81,20 @@ public:
     //! The console's status line (key=value pairs, no newline).
     size_t format_status(char* out, size_t capacity) const;
 
+    //! Starts self-localization (the console's `localize`): refused with the
+    //! reason when the link is not ok or the camera delivers nothing.
+    bool localize(char* why, size_t why_capacity);
+    //! Tells the robot where it is (the console's `pose X Y THETA`, an
+    //! operator's initial pose; b21r-sim --known-start).
+    void set_pose(const app::localization::Pose2& world_pose);
+    //! Whether the firmware knows its pose in the world, and that pose now
+    //! (the fix carried by odometry, eq. 4.8).
+    bool pose_known() const { return m_pose_known; }
+    app::localization::Pose2 world_pose() const;
+    const app::localization::SelfLocalization& localization() const { return m_localization; }
+    //! The pipeline's result of the last fix attempt.
+    const app::localization::TapeFinderResult& last_fix() const { return m_last_fix; }
+
     const Parameters& parameters() const { return m_parameters; }
     //! The console's `set`: live parameters only, range-checked.
     bool set_parameter(const char* key, const char* value, char* why, size_t why_capacity);
@@ -93,6 +110,7 @@ private:
 
     void handle_console_line(const char* line);
     void enforce_safety();
+    void step_localization(uint64_t now_us);
 
     FirmwareSetup m_setup;
     Parameters m_parameters;
@@ -111,6 +129,12 @@ private:
     double m_drive_omega_radps;
     drv::rflex::Health m_last_health;
     uint32_t m_reopen_countdown_ticks;
+    app::localization::SelfLocalization m_localization;
+    app::localization::TapeFinderResult m_last_fix;
+    uint32_t m_seen_frame_generation;
+    bool m_pose_known;
+    app::localization::Pose2 m_world_at_fix;
+    app::localization::Pose2 m_odometry_at_fix;
 };
 
 }  // namespace fw

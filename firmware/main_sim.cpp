@@ -4,10 +4,13 @@
 // (../shared/CONTRACTS.md section 2). The last line of stdout is one JSON
 // object with the result.
 //
-// What runs today: the rFLEX link to the simulated robot, the console, the
-// superloop. The mission (self-localization, navigation) grows with the
-// next issues; until then a run with --known-start idles until --max-time
-// and ends as a timeout, and one without it reports localization_failed.
+// What runs today: the rFLEX link to the simulated robot, the camera, the
+// console, self-localization. Without --known-start the firmware localizes
+// on the tapes as soon as the link and the camera are up, and the result
+// line reports its error against the truth; with it the firmware is handed
+// the true start pose. Navigation to the goal arrives with the next issue:
+// until then a run ends at --max-time as a timeout, or at once as
+// localization_failed.
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -22,6 +25,7 @@
 #include "log/log.hpp"
 #include "sim/robot_sim.hpp"
 #include "sim/sim_camera_source.hpp"
+#include "sim/tape_frame.hpp"
 #include "sim/world.hpp"
 #include "sim_device.hpp"
 #include "sim_options.hpp"
@@ -100,9 +104,42 @@ sim::SimCameraSource g_camera;
 fw::Firmware g_firmware;
 fw::Parameters g_parameters;  // the thesis' defaults, then the --config file
 
-struct RunLimit {
+// Checked before every cycle: starts the localization when the robot is
+// ready, records its outcome against the truth, ends the run.
+struct Mission {
     uint64_t end_us;
-    static bool reached(void* self) { return hal::clock_now_us() >= static_cast<RunLimit*>(self)->end_us; }
+    bool wants_localization;
+    bool localization_started = false;
+    bool localization_done = false;
+    bool localization_failed = false;
+    double x_err_cm = 0.0;
+    double y_err_cm = 0.0;
+    double theta_err_deg = 0.0;
+
+    static bool step(void* self) {
+        auto& m = *static_cast<Mission*>(self);
+        if (m.wants_localization && !m.localization_started && g_firmware.link().health() == drv::rflex::Health::ok &&
+            g_firmware.camera().state() == drv::camera::CameraState::ok) {
+            char why[128];
+            m.localization_started = g_firmware.localize(why, sizeof why);
+        }
+        if (m.localization_started && !m.localization_done && !m.localization_failed) {
+            const auto state = g_firmware.localization().state();
+            if (state == app::localization::LocalizationState::done) {
+                m.localization_done = true;
+                const sim::Pose truth = g_robot.robot().true_pose();
+                const app::localization::Pose2 estimate = g_firmware.world_pose();
+                m.x_err_cm = (estimate.x_m - truth.x_m) * 100.0;
+                m.y_err_cm = (estimate.y_m - truth.y_m) * 100.0;
+                m.theta_err_deg = app::localization::wrap_pi(estimate.theta_rad - truth.theta_rad) * 180.0 /
+                                  3.14159265358979323846;
+            } else if (state == app::localization::LocalizationState::failed) {
+                m.localization_failed = true;
+                return true;  // the robot stays stopped: nothing more to simulate
+            }
+        }
+        return hal::clock_now_us() >= m.end_us;
+    }
 };
 
 const char* base_name(const char* path) {
@@ -144,6 +181,19 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "b21r-sim: %s\n", world_error.message);
         return kExitUsageError;
     }
+    // The tape frame's pose in the world: the configuration's, or the corner
+    // where the world's red and green tapes meet (CONTRACTS section 2).
+    if (!g_parameters.tape_frame.set) {
+        sim::TapeFrame tape{};
+        char why[160];
+        if (sim::tape_frame_of(g_world, &tape, why, sizeof why)) {
+            g_parameters.tape_frame = fw::TapeFramePose{tape.x_m, tape.y_m, tape.theta_rad, true};
+        } else if (!options.known_start) {
+            std::fprintf(stderr, "b21r-sim: %s: cannot localize: %s (set tape_frame.* in --config, or use --known-start)\n",
+                         options.world_path, why);
+            return kExitUsageError;
+        }
+    }
     sim::SimConfig config;
     config.seed = options.seed;
     char error[256] = {};
@@ -178,11 +228,14 @@ int main(int argc, char** argv) {
     if (!g_firmware.start(setup, g_parameters)) {
         return kExitDeviceError;
     }
-    RunLimit limit{hal::clock_now_us() + static_cast<uint64_t>(options.max_time_s * 1e6)};
+    Mission mission{hal::clock_now_us() + static_cast<uint64_t>(options.max_time_s * 1e6), !options.known_start};
+    if (options.known_start) {
+        g_firmware.set_pose(app::localization::Pose2{g_world.start.x_m, g_world.start.y_m, g_world.start.theta_rad});
+    }
 
     // Count, do not abort: the zero-allocation claim is measured, not assumed.
     fw::heap_lock(fw::HeapLockMode::count_allocations);
-    g_firmware.run(RunLimit::reached, &limit);
+    g_firmware.run(Mission::step, &mission);
     const uint64_t allocations_after_init = fw::heap_stats().allocations_after_lock;
     fw::heap_unlock();
     const bool stopped_by_operator = g_firmware.quit_requested() || hal::stop_requested();
@@ -193,21 +246,30 @@ int main(int argc, char** argv) {
     }
 
     const sim::RobotSim& robot = g_robot.robot();
-    const char* result = options.known_start ? "timeout" : "localization_failed";
-    const char* note = options.known_start ? "navigation is not in this build yet"
-                                           : "self-localization is not in this build yet";
+    const bool localization_failed = !options.known_start && !mission.localization_done;
+    const char* result = localization_failed ? "localization_failed" : "timeout";
+    const char* note = localization_failed ? (mission.localization_started ? g_firmware.localization().reason()
+                                                                           : "the link or the camera never came up")
+                                           : "navigation to the goal is not in this build yet";
     if (stopped_by_operator) {
         note = "stopped by the operator";
+    }
+    char localization[160] = "null";
+    if (mission.localization_done) {
+        (void)std::snprintf(localization, sizeof localization,
+                            "{\"x_err_cm\": %.2f, \"y_err_cm\": %.2f, \"theta_err_deg\": %.2f}", mission.x_err_cm,
+                            mission.y_err_cm, mission.theta_err_deg);
     }
     const fw::LoopStats& stats = g_firmware.loop().loop_stats();
     std::printf("{\"world\": ");
     print_json_string(base_name(options.world_path));
     std::printf(", \"result\": \"%s\", \"time_s\": %.2f, \"path_m\": %.3f, \"min_clearance_m\": %.3f, "
-                "\"collisions\": %lu, \"cycles\": %llu, \"overruns\": %lu, \"localization\": null, "
+                "\"collisions\": %lu, \"cycles\": %llu, \"overruns\": %lu, \"localization\": %s, "
                 "\"heap_allocations_after_init\": %llu, \"note\": ",
                 result, time_s, g_robot.path_m(), robot.min_clearance_m(),
                 static_cast<unsigned long>(robot.collisions()), static_cast<unsigned long long>(g_firmware.control_cycles()),
-                static_cast<unsigned long>(stats.overruns), static_cast<unsigned long long>(allocations_after_init));
+                static_cast<unsigned long>(stats.overruns), localization,
+                static_cast<unsigned long long>(allocations_after_init));
     print_json_string(note);
     std::printf("}\n");
     hal::log_sink_close();

@@ -84,6 +84,61 @@ void LineFitAccumulator::add(double x_m, double y_m) {
     m_sxy += x_m * y_m;
 }
 
+bool LineFitAccumulator::moments(double* mean_x, double* mean_y, double* sxx, double* syy, double* sxy) const {
+    if (m_count == 0) {
+        return false;
+    }
+    const double n = static_cast<double>(m_count);
+    *mean_x = m_sx / n;
+    *mean_y = m_sy / n;
+    *sxx = m_sxx - n * *mean_x * *mean_x;
+    *syy = m_syy - n * *mean_y * *mean_y;
+    *sxy = m_sxy - n * *mean_x * *mean_y;
+    return true;
+}
+
+bool fit_orthogonal_pair(const LineFitAccumulator& green, const LineFitAccumulator& red, const Line& green_guess,
+                         size_t min_points, Line* green_out, Line* red_out) {
+    if (green.count() < min_points || red.count() < min_points) {
+        return false;
+    }
+    double gx = 0, gy = 0, gxx = 0, gyy = 0, gxy = 0;
+    double rx = 0, ry = 0, rxx = 0, ryy = 0, rxy = 0;
+    (void)green.moments(&gx, &gy, &gxx, &gyy, &gxy);
+    (void)red.moments(&rx, &ry, &rxx, &ryy, &rxy);
+    // D = C_green - C_red; the normal of the smaller eigenvalue is at half the
+    // angle of (dxx - dyy, 2 dxy), turned by 90 degrees (as in fit()).
+    const double dxx = gxx - rxx;
+    const double dyy = gyy - ryy;
+    const double dxy = gxy - rxy;
+    double normal = 0.5 * std::atan2(2.0 * dxy, dxx - dyy) + kPi / 2.0;
+    if (std::cos(normal - green_guess.theta_rad) < 0.0) {
+        normal += kPi;  // the side the Hough saw the green line on
+    }
+    const double c = std::cos(normal);
+    const double s = std::sin(normal);
+    // Green: normal n; red: n turned by -90 degrees, i.e. (sin, -cos).
+    double green_rho = gx * c + gy * s;
+    double red_rho = rx * s - ry * c;
+    double green_theta = normal;
+    double red_theta = normal - kPi / 2.0;
+    if (green_rho < 0.0) {
+        green_rho = -green_rho;
+        green_theta += kPi;
+    }
+    if (red_rho < 0.0) {
+        red_rho = -red_rho;
+        red_theta += kPi;
+    }
+    auto wrap = [](double a) {
+        a = std::fmod(a, 2.0 * kPi);
+        return a < 0.0 ? a + 2.0 * kPi : a;
+    };
+    *green_out = Line{wrap(green_theta), green_rho};
+    *red_out = Line{wrap(red_theta), red_rho};
+    return true;
+}
+
 LineFit LineFitAccumulator::fit(size_t min_points) const {
     LineFit result{Line{0.0, 0.0}, m_count, 0.0, false};
     if (m_count < min_points || m_count < 2) {

@@ -39,13 +39,27 @@ class LineFitAccumulator {
 public:
     void add(double x_m, double y_m);
     size_t count() const { return m_count; }
-    //! The fitted line, with `reference` choosing the normal's side (rho >= 0).
+    //! The fitted line (rho >= 0).
     LineFit fit(size_t min_points) const;
+
+    //! The centroid and the scatter about it (sums of squared deviations).
+    bool moments(double* mean_x, double* mean_y, double* sxx, double* syy, double* sxy) const;
 
 private:
     size_t m_count = 0;
     double m_sx = 0.0, m_sy = 0.0, m_sxx = 0.0, m_syy = 0.0, m_sxy = 0.0;
 };
+
+//! Two lines known to be orthogonal, fitted together (beyond the thesis): the
+//! green normal n and the red normal n turned by -90 degrees (tape_pose.hpp's
+//! convention) minimise the sum of both point sets' squared perpendicular
+//! distances. With C the scatter matrices, that sum is n' (C_green - C_red) n
+//! + trace(C_red), so n is the eigenvector of the smaller eigenvalue of
+//! C_green - C_red. Each set weighs by its own pixels, so a long tape carries
+//! the direction of a short, clipped one. `green_guess` picks n's sign.
+//! False if either set has fewer than min_points.
+bool fit_orthogonal_pair(const LineFitAccumulator& green, const LineFitAccumulator& red, const Line& green_guess,
+                         size_t min_points, Line* green_out, Line* red_out);
 
 }  // namespace localization
 }  // namespace app

@@ -10,6 +10,7 @@ const char* localization_state_name(LocalizationState state) {
     switch (state) {
         case LocalizationState::idle: return "idle";
         case LocalizationState::revolving: return "revolving";
+        case LocalizationState::returning: return "returning";
         case LocalizationState::settling: return "settling";
         case LocalizationState::fixing: return "fixing";
         case LocalizationState::done: return "done";
@@ -39,6 +40,10 @@ SelfLocalization::SelfLocalization(const SelfLocalizationConfig& config)
       m_settle_started_us(0),
       m_fix_after_us(0),
       m_frames_counted(0),
+      m_fix_attempts(0),
+      m_best_pixels(0),
+      m_best_theta_rad(0.0),
+      m_commanded_omega_radps(0.0),
       m_tape_pose{0.0, 0.0, 0.0},
       m_theta_offset_rad(0.0) {}
 
@@ -50,6 +55,10 @@ void SelfLocalization::start(uint64_t now_us, double odometry_theta_rad) {
     m_last_frame_us = now_us;  // the frame timeout runs from the start
     m_stopped_since_us = 0;
     m_frames_counted = 0;
+    m_fix_attempts = 0;
+    m_best_pixels = 0;
+    m_best_theta_rad = odometry_theta_rad;
+    m_commanded_omega_radps = m_config.revolve_omega_radps;
 }
 
 void SelfLocalization::abort(const char* reason) {
@@ -61,6 +70,7 @@ void SelfLocalization::abort(const char* reason) {
 void SelfLocalization::fail(const char* reason) {
     m_state = LocalizationState::failed;
     m_reason = reason;
+    m_commanded_omega_radps = 0.0;
 }
 
 void SelfLocalization::step(uint64_t now_us, double odometry_theta_rad, double odometry_omega_radps,
@@ -77,17 +87,42 @@ void SelfLocalization::step(uint64_t now_us, double odometry_theta_rad, double o
                 ++m_frames_counted;
                 if (both_tapes_in_view(*new_frame, m_config)) {
                     m_state = LocalizationState::settling;  // "stops revolving immediately"
+                    m_commanded_omega_radps = 0.0;
                     m_settle_started_us = now_us;
                     m_stopped_since_us = 0;
                     return;
                 }
+                const uint32_t scarcer =
+                    new_frame->red_pixels < new_frame->green_pixels ? new_frame->red_pixels : new_frame->green_pixels;
+                if (scarcer > m_best_pixels) {
+                    m_best_pixels = scarcer;
+                    m_best_theta_rad = odometry_theta_rad;
+                }
             }
             if (m_rotated_rad >= m_config.max_rotation_rad) {
-                fail("tapes not found after two rotations");
+                if (m_config.fallback_min_pixels > 0 && m_best_pixels >= m_config.fallback_min_pixels) {
+                    m_state = LocalizationState::returning;
+                } else {
+                    fail("tapes not found after two rotations");
+                }
             } else if (now_us - m_last_frame_us > m_config.frame_timeout_us) {
                 fail("no camera frames while revolving");
             }
             return;
+        case LocalizationState::returning: {
+            const double remaining = wrap_pi(m_best_theta_rad - odometry_theta_rad);
+            if (std::fabs(remaining) <= m_config.return_tolerance_rad) {
+                m_state = LocalizationState::settling;
+                m_commanded_omega_radps = 0.0;
+                m_settle_started_us = now_us;
+                m_stopped_since_us = 0;
+                return;
+            }
+            const double wanted = m_config.return_gain_per_s * remaining;
+            const double limit = m_config.revolve_omega_radps;
+            m_commanded_omega_radps = wanted > limit ? limit : (wanted < -limit ? -limit : wanted);
+            return;
+        }
         case LocalizationState::settling:
             if (std::fabs(odometry_omega_radps) > m_config.stopped_omega_radps) {
                 m_stopped_since_us = 0;
@@ -122,9 +157,12 @@ void SelfLocalization::fix(bool found, const Pose2& tape_pose, const char* reaso
     if (m_state != LocalizationState::fixing) {
         return;
     }
+    ++m_fix_attempts;
     if (!found) {
-        fail(reason);
-        return;
+        if (m_fix_attempts >= m_config.max_fix_attempts) {
+            fail(reason);
+        }
+        return;  // otherwise the next frame gets its turn
     }
     m_tape_pose = tape_pose;
     m_theta_offset_rad = odometry_theta_rad;

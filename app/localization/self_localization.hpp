@@ -39,11 +39,26 @@ struct SelfLocalizationConfig {
     uint32_t frame_timeout_us = 3000000;
     //! A stopped robot that does not settle within this fails (a stuck turn).
     uint32_t settle_timeout_us = 5000000;
+    //! Beyond the thesis' single capture: a fix that fails is tried again on
+    //! the next frames (sensor noise differs frame to frame) before the
+    //! behaviour gives up with the pipeline's reason.
+    uint32_t max_fix_attempts = 3;
+    //! Beyond the thesis: when two rotations never satisfied conditions
+    //! 4.3-4.4 (close to the corner the tapes' pixel counts may never come
+    //! within RG_th of each other), turn back to the heading where the
+    //! scarcer colour was most plentiful, if it had at least this many
+    //! pixels, and try the fix there. 0 turns the fallback off.
+    uint32_t fallback_min_pixels = 80;
+    //! Turning back: proportional to the remaining angle, at most the
+    //! revolve rate, done within this much.
+    double return_gain_per_s = 1.5;
+    double return_tolerance_rad = 0.5 * 3.14159265358979323846 / 180.0;
 };
 
 enum class LocalizationState : uint8_t {
     idle,       //!< not started
     revolving,  //!< turning in place, counting colours
+    returning,  //!< after two rotations: turning back to the best view seen
     settling,   //!< stopped, waiting for a steady image
     fixing,     //!< waiting for a frame captured after settling, to run the pipeline on
     done,       //!< fix() succeeded: pose() holds the tape-frame pose at the fix
@@ -83,13 +98,14 @@ public:
     void fix(bool found, const Pose2& tape_pose, const char* reason, double odometry_theta_rad);
 
     LocalizationState state() const { return m_state; }
-    double commanded_omega_radps() const { return m_state == LocalizationState::revolving ? m_config.revolve_omega_radps : 0.0; }
+    double commanded_omega_radps() const { return m_commanded_omega_radps; }
     const Pose2& tape_pose() const { return m_tape_pose; }
     //! The thesis' theta_offset: the odometry heading of the frame the pose came from.
     double theta_offset_rad() const { return m_theta_offset_rad; }
     const char* reason() const { return m_reason; }
     double rotated_rad() const { return m_rotated_rad; }
     uint32_t frames_counted() const { return m_frames_counted; }
+    uint32_t fix_attempts() const { return m_fix_attempts; }
 
 private:
     void fail(const char* reason);
@@ -104,6 +120,10 @@ private:
     uint64_t m_settle_started_us;
     uint64_t m_fix_after_us;
     uint32_t m_frames_counted;
+    uint32_t m_fix_attempts;
+    uint32_t m_best_pixels;
+    double m_best_theta_rad;
+    double m_commanded_omega_radps;
     Pose2 m_tape_pose;
     double m_theta_offset_rad;
 };

@@ -147,8 +147,19 @@ TapeFinderResult TapeFinder::stage_solve(const vision::ClassCounts& counts, cons
             }
         }
     }
-    const LineFit red_fit = red_sums.fit(static_cast<size_t>(m_config.min_fit_points));
-    const LineFit green_fit = green_sums.fit(static_cast<size_t>(m_config.min_fit_points));
+    LineFit red_fit = red_sums.fit(static_cast<size_t>(m_config.min_fit_points));
+    LineFit green_fit = green_sums.fit(static_cast<size_t>(m_config.min_fit_points));
+    if (red_fit.ok && green_fit.ok && m_config.joint_fit) {
+        // Each line's own fit is kept for its residual; the pose takes the
+        // joint orthogonal fit, whose direction the longer tape dominates.
+        Line green_joint{};
+        Line red_joint{};
+        if (fit_orthogonal_pair(green_sums, red_sums, green_guess, static_cast<size_t>(m_config.min_fit_points),
+                                &green_joint, &red_joint)) {
+            green_fit.line = green_joint;
+            red_fit.line = red_joint;
+        }
+    }
     if (!red_fit.ok || !green_fit.ok) {
         return failed(counts, m_point_count, red_fit.ok ? "too few green pixels along the green line"
                                                         : "too few red pixels along the red line");

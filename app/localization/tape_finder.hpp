@@ -15,6 +15,9 @@
 //!   centre line, so their fit is the centre line, from hundreds of pixels
 //!   rather than the skeleton's few dozen jagged ones. The Hough only has to
 //!   find the lines (2 cm by 1 degree bins), not to measure them.
+//! - The tapes are orthogonal, so they are fitted together: one direction
+//!   for both, which a long tape carries for a short one the image's edge
+//!   clips (a clipped patch's own axis is not the tape's direction).
 //! Failure is an answer: `found` false with a fixed reason text.
 //!
 //! Memory: every buffer is inside the object (about 0.9 MB, dominated by
@@ -62,6 +65,9 @@ struct TapeFinderConfig {
     double orthogonal_tolerance_deg = 5.0;
     //! false: the thesis' assignment by angle alone (section 4.6's if statement).
     bool colour_assignment = true;
+    //! Fit both tapes together as two orthogonal lines (line_fit.hpp); false:
+    //! each on its own, then the orthogonality check below decides.
+    bool joint_fit = true;
 };
 
 struct TapeFinderResult {

@@ -89,3 +89,30 @@ TEST(LineFit, FailsWithTooFewPoints) {
     CHECK_FALSE(fit.ok);
     LONGS_EQUAL(4, fit.used_points);
 }
+
+TEST(LineFit, FitsTwoOrthogonalLinesTogether) {
+    // Green: normal 40 deg, rho 0.6; red: normal -50 deg (= 310), rho 0.9.
+    const Line green{40 * kPi / 180, 0.6};
+    const Line red{310 * kPi / 180, 0.9};
+    app::localization::LineFitAccumulator green_sums;
+    app::localization::LineFitAccumulator red_sums;
+    for (const Point2& p : points_on(green, -0.5, 0.5, 200, 0.004, 3)) green_sums.add(p.x_m, p.y_m);
+    for (const Point2& p : points_on(red, -0.05, 0.05, 20, 0.004, 4)) red_sums.add(p.x_m, p.y_m);  // a short stub
+    Line green_fit{};
+    Line red_fit{};
+    CHECK_TRUE(app::localization::fit_orthogonal_pair(green_sums, red_sums, Line{0.7, 0.6}, 10, &green_fit, &red_fit));
+    DOUBLES_EQUAL(green.theta_rad, green_fit.theta_rad, 0.2 * kPi / 180);
+    DOUBLES_EQUAL(red.theta_rad, red_fit.theta_rad, 0.2 * kPi / 180);  // the long line carries the stub's direction
+    DOUBLES_EQUAL(0.6, green_fit.rho_m, 0.002);
+    DOUBLES_EQUAL(0.9, red_fit.rho_m, 0.002);
+    DOUBLES_EQUAL(-kPi / 2, std::remainder(red_fit.theta_rad - green_fit.theta_rad, 2 * kPi), 1e-12);
+}
+
+TEST(LineFit, RefusesAJointFitWithTooFewPointsOnALine) {
+    app::localization::LineFitAccumulator green_sums;
+    app::localization::LineFitAccumulator red_sums;
+    green_sums.add(0.1, 0.2);
+    Line a{};
+    Line b{};
+    CHECK_FALSE(app::localization::fit_orthogonal_pair(green_sums, red_sums, Line{0, 0}, 10, &a, &b));
+}

@@ -66,6 +66,21 @@ TEST(SelfLocalization, AppliesConditionsFourThreeAndFourFourAtTheirThresholds) {
     CHECK_FALSE(app::localization::both_tapes_in_view(ColorCounts{201, 264}, config));      // below 1 / 1.3
 }
 
+TEST(SelfLocalization, TurnsBackToTheBestViewAfterTwoRotationsWithoutTheConditions) {
+    const ColorCounts lopsided{500, 120};  // both tapes, but the ratio is 4.2: condition 4.4 fails
+    for (int i = 0; i < 500 && rig.behaviour.state() == LocalizationState::revolving; ++i) {
+        // The lopsided view shows up once, early in the search.
+        rig.cycle(i == 20 ? &lopsided : &kNothing);
+    }
+    STRCMP_EQUAL("returning", app::localization::localization_state_name(rig.behaviour.state()));
+    const double best_theta = 21 * 0.03;  // the odometry heading when that frame came
+    for (int i = 0; i < 200 && rig.behaviour.state() == LocalizationState::returning; ++i) {
+        rig.cycle(nullptr);
+    }
+    STRCMP_EQUAL("settling", app::localization::localization_state_name(rig.behaviour.state()));
+    DOUBLES_EQUAL(0.0, app::localization::wrap_pi(rig.theta_rad - best_theta), 0.5 * 3.14159265358979 / 180.0);
+}
+
 TEST(SelfLocalization, GivesUpAfterTwoFullRotations) {
     for (int i = 0; i < 500 && rig.behaviour.state() == LocalizationState::revolving; ++i) {
         rig.cycle(&kNothing);
@@ -107,12 +122,27 @@ TEST(SelfLocalization, KeepsThePoseAndTheOdometryHeadingOfTheFix) {
     DOUBLES_EQUAL(0.06, rig.behaviour.theta_offset_rad(), 1e-12);  // two cycles at 0.3 rad/s
 }
 
-TEST(SelfLocalization, ReportsThePipelinesReasonWhenTheFixFails) {
+TEST(SelfLocalization, TriesTheFixOnTheNextFramesBeforeGivingUp) {
     rig.cycle(&kBothTapes);
     for (int i = 0; i < 6; ++i) {
         rig.cycle(nullptr);
     }
     rig.behaviour.fix(false, Pose2{0, 0, 0}, "lines not orthogonal", rig.theta_rad);
+    rig.behaviour.fix(false, Pose2{0, 0, 0}, "lines not orthogonal", rig.theta_rad);
+    STRCMP_EQUAL("fixing", app::localization::localization_state_name(rig.behaviour.state()));
+    rig.behaviour.fix(true, Pose2{1.0, 0.5, 0.3}, "-", rig.theta_rad);  // the third frame succeeds
+    STRCMP_EQUAL("done", app::localization::localization_state_name(rig.behaviour.state()));
+    LONGS_EQUAL(3, rig.behaviour.fix_attempts());
+}
+
+TEST(SelfLocalization, ReportsThePipelinesReasonWhenEveryFixAttemptFails) {
+    rig.cycle(&kBothTapes);
+    for (int i = 0; i < 6; ++i) {
+        rig.cycle(nullptr);
+    }
+    for (int attempt = 0; attempt < 3; ++attempt) {
+        rig.behaviour.fix(false, Pose2{0, 0, 0}, "lines not orthogonal", rig.theta_rad);
+    }
     STRCMP_EQUAL("failed", app::localization::localization_state_name(rig.behaviour.state()));
     STRCMP_EQUAL("lines not orthogonal", rig.behaviour.reason());
 }

@@ -3,6 +3,7 @@
 #include <CppUTest/TestHarness.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -44,6 +45,24 @@ struct FakeFirmware {
         return fw::set_parameter(&self.parameters, *fw::find_parameter(key), value, why, capacity);
     }
     static const fw::Parameters& get_parameters(void* context) { return static_cast<FakeFirmware*>(context)->parameters; }
+    bool refuse_localize = false;
+    int localizations = 0;
+    double pose_x = 0, pose_y = 0, pose_theta = 0;
+    static bool localize(void* context, char* why, size_t capacity) {
+        auto& self = *static_cast<FakeFirmware*>(context);
+        if (self.refuse_localize) {
+            snprintf(why, capacity, "camera is no_camera: localization needs frames");
+            return false;
+        }
+        ++self.localizations;
+        return true;
+    }
+    static void pose(void* context, double x, double y, double theta) {
+        auto& self = *static_cast<FakeFirmware*>(context);
+        self.pose_x = x;
+        self.pose_y = y;
+        self.pose_theta = theta;
+    }
 };
 
 }  // namespace
@@ -53,9 +72,9 @@ TEST_GROUP(ConsoleCommands) {
     fw::ConsoleTarget target{FakeFirmware::status,  FakeFirmware::stats, FakeFirmware::quit,
                              FakeFirmware::drive,   FakeFirmware::stop,  FakeFirmware::estop,
                              FakeFirmware::release, FakeFirmware::set,   FakeFirmware::get_parameters,
-                             &firmware};
+                             FakeFirmware::localize, FakeFirmware::pose, &firmware};
     char big_reply[8192];
-    char reply[512];
+    char reply[4096];
     std::string run(const char* line) {
         const size_t length = fw::console_execute(target, line, reply, sizeof reply);
         return std::string(reply, length);
@@ -159,4 +178,25 @@ TEST(ConsoleCommands, ParamsListsEveryParameterWithItsRange) {
     LONGS_EQUAL(count, static_cast<size_t>(std::count(text.begin(), text.end(), '\n')));
     CHECK(text.find("camera.theta_deg = 40 deg") != std::string::npos);
     CHECK(text.find("[1..89] (start-up)") != std::string::npos);
+}
+
+TEST(ConsoleCommands, LocalizeStartsTheBehaviour) {
+    STRCMP_EQUAL("ok: localizing\n", run("localize").c_str());
+    LONGS_EQUAL(1, firmware.localizations);
+}
+
+TEST(ConsoleCommands, ARefusedLocalizeAnswersWhy) {
+    firmware.refuse_localize = true;
+    STRCMP_EQUAL("error: localize refused: camera is no_camera: localization needs frames\n", run("localize").c_str());
+}
+
+TEST(ConsoleCommands, PoseTakesMetresAndDegrees) {
+    STRCMP_EQUAL("ok: pose x=1.200 y=0.800 theta=90.00\n", run("pose 1.2 0.8 90").c_str());
+    DOUBLES_EQUAL(1.2, firmware.pose_x, 1e-12);
+    DOUBLES_EQUAL(M_PI / 2, firmware.pose_theta, 1e-12);
+}
+
+TEST(ConsoleCommands, PoseWithoutThreeNumbersIsAnErrorAndChangesNothing) {
+    STRCMP_EQUAL("error: usage: pose X Y THETA (m, m, degrees)\n", run("pose 1 2").c_str());
+    DOUBLES_EQUAL(0.0, firmware.pose_x, 0.0);
 }
