@@ -29,45 +29,6 @@ app::vision::FrameTopViewTable g_table;
 app::vision::TopViewGrid g_grid;
 MaskBuffer g_topview;
 
-bool wants_help(int argc, char** argv, const char* usage) {
-    for (int i = 1; i < argc; ++i) {
-        if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
-            std::fputs(usage, stdout);
-            return true;
-        }
-    }
-    return false;
-}
-
-// Positional arguments and one optional "--flag VALUE"; false after printing
-// the error.
-bool parse_args(int argc, char** argv, const char* usage, int wanted, const char** positional, const char* flag,
-                const char** flag_value) {
-    int got = 0;
-    for (int i = 1; i < argc; ++i) {
-        if (flag != nullptr && std::strcmp(argv[i], flag) == 0) {
-            if (i + 1 >= argc) {
-                std::fprintf(stderr, "b21r-vision: %s: %s needs a value\n", argv[0], flag);
-                return false;
-            }
-            *flag_value = argv[++i];
-        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            std::fprintf(stderr, "b21r-vision: %s: unknown flag '%s'\n%s", argv[0], argv[i], usage);
-            return false;
-        } else if (got < wanted) {
-            positional[got++] = argv[i];
-        } else {
-            std::fprintf(stderr, "b21r-vision: %s: unexpected argument '%s'\n", argv[0], argv[i]);
-            return false;
-        }
-    }
-    if (got < wanted) {
-        std::fprintf(stderr, "%s", usage);
-        return false;
-    }
-    return true;
-}
-
 bool is_frame_size(int width, int height) {
     return width == app::vision::kFrameWidth && height == app::vision::kFrameHeight;
 }
@@ -96,7 +57,7 @@ int cmd_thin(int argc, char** argv) {
     const char* kUsage = "usage: b21r-vision thin IN.pbm OUT.pbm\nThe skeleton by Xia's method (thesis section 3.2).\n";
     if (wants_help(argc, argv, kUsage)) return kExitOk;
     const char* files[2] = {};
-    if (!parse_args(argc, argv, kUsage, 2, files, nullptr, nullptr)) return kExitUsageError;
+    if (!parse_args(argc, argv, kUsage, 2, files, nullptr, 0)) return kExitUsageError;
     if (!load_mask(files[0], &g_mask)) return kExitUsageError;
     const app::vision::ThinStats stats = app::vision::xia_thin(g_mask.view(), g_xia);
     if (!save_mask(files[1], g_mask.view())) return kExitUsageError;
@@ -113,7 +74,8 @@ int cmd_hough(int argc, char** argv) {
     if (wants_help(argc, argv, kUsage)) return kExitOk;
     const char* files[1] = {};
     const char* peaks_text = nullptr;
-    if (!parse_args(argc, argv, kUsage, 1, files, "--peaks", &peaks_text)) return kExitUsageError;
+    const Flag flags[] = {{"--peaks", &peaks_text, nullptr}};
+    if (!parse_args(argc, argv, kUsage, 1, files, flags, 1)) return kExitUsageError;
     long peaks_wanted = 5;
     if (peaks_text != nullptr && !parse_count("--peaks", peaks_text, 1, 100, &peaks_wanted)) return kExitUsageError;
     if (!load_mask(files[0], &g_mask)) return kExitUsageError;
@@ -140,7 +102,7 @@ int cmd_topview(int argc, char** argv) {
         "(eqs. 3.18-3.20): 0.5 cm cells, C_P at the bottom centre, forward up (thesis section 4.5).\n";
     if (wants_help(argc, argv, kUsage)) return kExitOk;
     const char* files[2] = {};
-    if (!parse_args(argc, argv, kUsage, 2, files, nullptr, nullptr)) return kExitUsageError;
+    if (!parse_args(argc, argv, kUsage, 2, files, nullptr, 0)) return kExitUsageError;
     if (!load_mask(files[0], &g_mask)) return kExitUsageError;
     if (!is_frame_size(g_mask.width, g_mask.height)) {
         std::fprintf(stderr, "b21r-vision: %s: %dx%d, but the camera model is 160x120\n", files[0], g_mask.width,
@@ -172,7 +134,7 @@ int cmd_localize(int argc, char** argv) {
         "object: found, x_cm, y_cm, theta_deg and both lines, or found false with the reason.\n";
     if (wants_help(argc, argv, kUsage)) return kExitOk;
     const char* files[1] = {};
-    if (!parse_args(argc, argv, kUsage, 1, files, nullptr, nullptr)) return kExitUsageError;
+    if (!parse_args(argc, argv, kUsage, 1, files, nullptr, 0)) return kExitUsageError;
     if (!load_rgb(files[0], &g_rgb)) return kExitUsageError;
     if (!is_frame_size(g_rgb.width, g_rgb.height)) {
         std::printf("{\"found\": false, \"reason\": \"the frame is %dx%d; the camera model is 160x120\"}\n",
@@ -202,7 +164,8 @@ int cmd_bench(int argc, char** argv) {
     if (wants_help(argc, argv, kUsage)) return kExitOk;
     const char* files[1] = {};
     const char* iterations_text = nullptr;
-    if (!parse_args(argc, argv, kUsage, 1, files, "--iterations", &iterations_text)) return kExitUsageError;
+    const Flag flags[] = {{"--iterations", &iterations_text, nullptr}};
+    if (!parse_args(argc, argv, kUsage, 1, files, flags, 1)) return kExitUsageError;
     long iterations = 1000;
     if (iterations_text != nullptr && !parse_count("--iterations", iterations_text, 1, 1000000, &iterations)) {
         return kExitUsageError;

@@ -15,15 +15,6 @@ MaskBuffer g_mask_a;
 MaskBuffer g_mask_b;
 MaskBuffer g_mask_c;
 
-bool wants_help(int argc, char** argv) {
-    for (int i = 1; i < argc; ++i) {
-        if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
-            return true;
-        }
-    }
-    return false;
-}
-
 }  // namespace
 
 int cmd_classify(int argc, char** argv) {
@@ -32,38 +23,18 @@ int cmd_classify(int argc, char** argv) {
         "Writes the tape mask (red or green pixels, eqs. 4.1 and 4.2) as a PBM, optionally the\n"
         "blue obstacle-base mask (eq. 5.12) and the class image (1 red, 2 green, 4 blue),\n"
         "and prints the counts and conditions 4.3-4.4 as one JSON object.\n";
-    if (wants_help(argc, argv)) {
-        std::fputs(kUsage, stdout);
+    if (wants_help(argc, argv, kUsage)) {
         return kExitOk;
     }
-    const char* in = nullptr;
-    const char* out = nullptr;
+    const char* files[2] = {};
     const char* blue_out = nullptr;
     const char* classes_out = nullptr;
-    for (int i = 1; i < argc; ++i) {
-        if (std::strcmp(argv[i], "--blue") == 0 || std::strcmp(argv[i], "--classes") == 0) {
-            if (i + 1 >= argc) {
-                std::fprintf(stderr, "b21r-vision: classify: %s needs a file\n", argv[i]);
-                return kExitUsageError;
-            }
-            (std::strcmp(argv[i], "--blue") == 0 ? blue_out : classes_out) = argv[i + 1];
-            ++i;
-        } else if (argv[i][0] == '-') {
-            std::fprintf(stderr, "b21r-vision: classify: unknown flag '%s'\n%s", argv[i], kUsage);
-            return kExitUsageError;
-        } else if (in == nullptr) {
-            in = argv[i];
-        } else if (out == nullptr) {
-            out = argv[i];
-        } else {
-            std::fprintf(stderr, "b21r-vision: classify: unexpected argument '%s'\n", argv[i]);
-            return kExitUsageError;
-        }
-    }
-    if (in == nullptr || out == nullptr) {
-        std::fprintf(stderr, "%s", kUsage);
+    const Flag flags[] = {{"--blue", &blue_out, nullptr}, {"--classes", &classes_out, nullptr}};
+    if (!parse_args(argc, argv, kUsage, 2, files, flags, 2)) {
         return kExitUsageError;
     }
+    const char* in = files[0];
+    const char* out = files[1];
     if (!load_rgb(in, &g_frame)) {
         return kExitUsageError;
     }
@@ -90,32 +61,17 @@ int cmd_dilate(int argc, char** argv) {
     const char* kUsage =
         "usage: b21r-vision dilate IN.pbm OUT.pbm [--erode]\n"
         "The thesis' 3x3 dilation (section 4.3, eq. 2.7), or erosion (eq. 2.6) with --erode.\n";
-    if (wants_help(argc, argv)) {
-        std::fputs(kUsage, stdout);
+    if (wants_help(argc, argv, kUsage)) {
         return kExitOk;
     }
-    const char* in = nullptr;
-    const char* out = nullptr;
+    const char* files[2] = {};
     bool erode = false;
-    for (int i = 1; i < argc; ++i) {
-        if (std::strcmp(argv[i], "--erode") == 0) {
-            erode = true;
-        } else if (argv[i][0] == '-') {
-            std::fprintf(stderr, "b21r-vision: dilate: unknown flag '%s'\n%s", argv[i], kUsage);
-            return kExitUsageError;
-        } else if (in == nullptr) {
-            in = argv[i];
-        } else if (out == nullptr) {
-            out = argv[i];
-        } else {
-            std::fprintf(stderr, "b21r-vision: dilate: unexpected argument '%s'\n", argv[i]);
-            return kExitUsageError;
-        }
-    }
-    if (in == nullptr || out == nullptr) {
-        std::fprintf(stderr, "%s", kUsage);
+    const Flag flags[] = {{"--erode", nullptr, &erode}};
+    if (!parse_args(argc, argv, kUsage, 2, files, flags, 1)) {
         return kExitUsageError;
     }
+    const char* in = files[0];
+    const char* out = files[1];
     if (!load_mask(in, &g_mask_a)) {
         return kExitUsageError;
     }

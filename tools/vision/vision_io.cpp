@@ -155,4 +155,49 @@ bool parse_count(const char* flag, const char* text, long min, long max, long* o
     return true;
 }
 
+bool wants_help(int argc, char** argv, const char* usage) {
+    for (int i = 1; i < argc; ++i) {
+        if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
+            std::fputs(usage, stdout);
+            return true;
+        }
+    }
+    return false;
+}
+
+bool parse_args(int argc, char** argv, const char* usage, int wanted, const char** positional, const Flag* flags,
+                int flag_count) {
+    int got = 0;
+    for (int i = 1; i < argc; ++i) {
+        const Flag* flag = nullptr;
+        for (int f = 0; f < flag_count; ++f) {
+            if (std::strcmp(argv[i], flags[f].name) == 0) {
+                flag = &flags[f];
+            }
+        }
+        if (flag != nullptr && flag->present != nullptr) {
+            *flag->present = true;
+        } else if (flag != nullptr) {
+            if (i + 1 >= argc) {
+                std::fprintf(stderr, "b21r-vision: %s: %s needs a value\n", argv[0], flag->name);
+                return false;
+            }
+            *flag->value = argv[++i];
+        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
+            std::fprintf(stderr, "b21r-vision: %s: unknown flag '%s'\n%s", argv[0], argv[i], usage);
+            return false;
+        } else if (got < wanted) {
+            positional[got++] = argv[i];
+        } else {
+            std::fprintf(stderr, "b21r-vision: %s: unexpected argument '%s'\n", argv[0], argv[i]);
+            return false;
+        }
+    }
+    if (got < wanted) {
+        std::fprintf(stderr, "%s", usage);
+        return false;
+    }
+    return true;
+}
+
 }  // namespace vision_tool

@@ -35,4 +35,21 @@ bool save_rgb(const char* path, app::vision::ConstRgbView image);
 //! the flag otherwise.
 bool parse_count(const char* flag, const char* text, long min, long max, long* out);
 
+//! True (after printing `usage` to stdout) when -h or --help is among argv.
+bool wants_help(int argc, char** argv, const char* usage);
+
+//! A command's flag: with `value`, it takes the next argument; with
+//! `present`, it is a switch.
+struct Flag {
+    const char* name;
+    const char** value;
+    bool* present;
+};
+
+//! Splits argv (argv[0] is the command) into exactly `wanted` positional
+//! arguments and the given flags. False after printing the error (naming
+//! the flag or argument) and the usage.
+bool parse_args(int argc, char** argv, const char* usage, int wanted, const char** positional, const Flag* flags,
+                int flag_count);
+
 }  // namespace vision_tool
