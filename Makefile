@@ -239,6 +239,8 @@ $(OPENCV_TESTS): $(OPENCV_TEST_OBJ)
 SIM_HAL_TEST_OBJ := $(call test_obj,$(TEST_MAIN_SRC) $(TEST_SUPPORT_SRC) $(SIM_HAL_TEST_SRC) hal/sim/camera_sim.cpp \
                     $(filter-out tests/fakes/camera_fake.cpp,$(TEST_FAKES_SRC)) $(HAL_COMMON_SRC))
 
+$(BUILD)/obj/test/tests/sim_hal/%.o: TEST_CXXFLAGS += -Ihal/sim
+
 $(SIM_HAL_TESTS): $(SIM_HAL_TEST_OBJ)
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  LINK    $@")

@@ -13,7 +13,7 @@
 
 #include "fakes/fake_hal.hpp"
 #include "hal/camera.hpp"
-#include "../hal/sim/sim_device.hpp"
+#include "sim_device.hpp"
 
 namespace {
 
