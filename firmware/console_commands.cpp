@@ -25,6 +25,8 @@ constexpr Command kCommands[] = {
     {"status", "one line of key=value pairs"},
     {"localize", "find the pose on the red and green tapes (revolve, stop, fix)"},
     {"pose", "pose X Y THETA: tell the robot where it is (world m, m, degrees)"},
+    {"goal", "goal X Y: set the goal (world m)"},
+    {"go", "navigate to the goal (needs a pose)"},
     {"drive", "drive V OMEGA: manual drive (m/s, rad/s); stale link, bumps and stop end it"},
     {"stop", "stop"},
     {"estop", "stop and set the brake, latched until release"},
@@ -187,6 +189,24 @@ size_t console_execute(const ConsoleTarget& target, const char* line, char* repl
         target.pose(target.context, x_m, y_m, theta_deg * kDegToRad);
         return finish(std::snprintf(reply, capacity, "ok: pose x=%.3f y=%.3f theta=%.2f\n", x_m, y_m, theta_deg),
                       capacity);
+    }
+    if (std::strcmp(word, "goal") == 0) {
+        double x_m = 0.0;
+        double y_m = 0.0;
+        const char* after_x = parse_number(rest, &x_m);
+        const char* after_y = after_x != nullptr ? parse_number(after_x, &y_m) : nullptr;
+        if (after_y == nullptr || *after_y != '\0') {
+            return finish(std::snprintf(reply, capacity, "error: usage: goal X Y (world m)\n"), capacity);
+        }
+        target.goal(target.context, x_m, y_m);
+        return finish(std::snprintf(reply, capacity, "ok: goal x=%.3f y=%.3f\n", x_m, y_m), capacity);
+    }
+    if (std::strcmp(word, "go") == 0 && !has_arguments) {
+        char why[kMaxWhy_chars] = {};
+        if (!target.go(target.context, why, sizeof why)) {
+            return finish(std::snprintf(reply, capacity, "error: go refused: %s\n", why), capacity);
+        }
+        return finish(std::snprintf(reply, capacity, "ok: navigating\n"), capacity);
     }
     if (std::strcmp(word, "drive") == 0) {
         double v_mps = 0.0;

@@ -34,6 +34,10 @@ struct ConsoleTarget {
     bool (*localize)(void* context, char* why, size_t why_capacity);
     //! Sets the pose in the world (metres, radians).
     void (*pose)(void* context, double x_m, double y_m, double theta_rad);
+    //! Sets the goal (world metres).
+    void (*goal)(void* context, double x_m, double y_m);
+    //! Starts navigation to the goal; false with the reason when refused.
+    bool (*go)(void* context, char* why, size_t why_capacity);
     void* context;
 };
 

@@ -22,6 +22,15 @@ FW_STATIC char g_console_reply[kConsoleReply_bytes];
 // The localization pipeline's buffers (about 0.9 MB: Xia's workspace, the
 // Hough accumulator, the top-view table).
 FW_STATIC app::localization::TapeFinder g_tape_finder;
+// The two VFH controllers and their grids (about 64 KB), and the blue
+// obstacle-base pipeline's buffers: the mask and the frame's floor points
+// (capped: the vision grid needs more than 5 points in a 10 cm cell, so a few
+// thousand points are plenty).
+FW_STATIC app::nav::Navigator g_navigator;
+FW_STATIC app::vision::FrameMask g_blue_mask;
+constexpr int kMaxBluePoints = 4096;
+FW_STATIC app::vision::HoughPoint g_blue_cells[kMaxBluePoints];
+FW_STATIC app::nav::FloorPoint g_blue_points[kMaxBluePoints];
 
 // Shut-down: the rFLEX sequence is 8 frames at one per 10 ms tick; 1.5 s
 // covers it with the link's own 1 s timeout inside.
@@ -47,6 +56,8 @@ const char* mission_state_name(MissionState state) {
         case MissionState::idle: return "idle";
         case MissionState::driving: return "driving";
         case MissionState::localizing: return "localizing";
+        case MissionState::navigating: return "navigating";
+        case MissionState::arrived: return "arrived";
         case MissionState::stopped: return "stopped";
     }
     return "unknown";
@@ -75,7 +86,11 @@ Firmware::Firmware()
       m_seen_frame_generation(0),
       m_pose_known(false),
       m_world_at_fix{0.0, 0.0, 0.0},
-      m_odometry_at_fix{0.0, 0.0, 0.0} {}
+      m_odometry_at_fix{0.0, 0.0, 0.0},
+      m_goal_set(false),
+      m_goal{0.0, 0.0},
+      m_last_nav{},
+      m_last_nav_us(0) {}
 
 bool Firmware::start(const FirmwareSetup& setup, const Parameters& parameters) {
     m_setup = setup;
@@ -114,6 +129,9 @@ bool Firmware::start(const FirmwareSetup& setup, const Parameters& parameters) {
     if (!g_tape_finder.configure(finder_config)) {
         drv::log_printf(drv::LogLevel::error, "localization: the camera geometry does not fit the pipeline");
     }
+    app::nav::NavigatorConfig nav_config;
+    nav_config.vision_enabled = camera_config.enabled;
+    g_navigator.configure(nav_config);
 
     // Budgets: what each task may take on the robot's PC before it is worth
     // an operator's attention; the 10 ms tick leaves room for all of them.
@@ -293,6 +311,84 @@ void Firmware::step_localization(uint64_t now_us) {
     m_link.command_velocity(0.0, m_localization.commanded_omega_radps());
 }
 
+void Firmware::set_goal(double x_m, double y_m) {
+    m_goal = app::nav::Point2{x_m, y_m};
+    m_goal_set = true;
+}
+
+bool Firmware::go(char* why, size_t why_capacity) {
+    if (!m_goal_set) {
+        set_text(why, why_capacity, "no goal: set one with 'goal X Y'");
+        return false;
+    }
+    if (!m_pose_known) {
+        set_text(why, why_capacity, "the pose is not known: 'localize' or 'pose X Y THETA' first");
+        return false;
+    }
+    if (m_link.health() != Health::ok) {
+        (void)std::snprintf(why, why_capacity, "link is %s", drv::rflex::health_name(m_link.health()));
+        return false;
+    }
+    if (m_link.estopped()) {
+        set_text(why, why_capacity, "emergency stop is latched (clear it with 'release')");
+        return false;
+    }
+    m_state = MissionState::navigating;
+    m_last_nav_us = hal::clock_now_us();
+    set_text(m_reason, sizeof m_reason, "-");
+    drv::log_printf(drv::LogLevel::info, "navigation: to x=%.2f y=%.2f", m_goal.x_m, m_goal.y_m);
+    return true;
+}
+
+void Firmware::step_navigation(uint64_t now_us) {
+    const app::localization::Pose2 pose = world_pose();
+    const drv::rflex::Odometry& odometry = m_link.odometry();
+    // This cycle's new sonar readings, in the world frame: the body ring turns
+    // with the heading, the base ring does not (b21r_model.hpp).
+    app::nav::SonarSample samples[app::nav::kMaxSonarSamples];
+    int sample_count = 0;
+    const double c = std::cos(pose.theta_rad);
+    const double s = std::sin(pose.theta_rad);
+    for (size_t i = 0; i < drv::rflex::kMaxSonars && sample_count < app::nav::kMaxSonarSamples; ++i) {
+        const drv::rflex::SonarReading& reading = m_link.sonar(i);
+        if (reading.stamp_us <= m_last_nav_us) {
+            continue;  // seen last cycle already: each reading counts once (VFH)
+        }
+        const drv::rflex::SensorPose sensor =
+            drv::rflex::sonar_pose_in_heading_frame(m_link.config().model, i, odometry.bearing_counts);
+        samples[sample_count++] = app::nav::SonarSample{reading.range_m, pose.x_m + c * sensor.x_m - s * sensor.y_m,
+                                                        pose.y_m + s * sensor.x_m + c * sensor.y_m,
+                                                        pose.theta_rad + sensor.yaw_rad, reading.valid};
+    }
+    // The camera's blue obstacle bases (eq. 5.12) on the floor (eqs. 3.18-3.20).
+    int blue_count = 0;
+    const bool new_frame = m_camera.updated(m_seen_frame_generation);
+    if (new_frame) {
+        m_seen_frame_generation = m_camera.generation();
+        app::vision::ClassifyOutputs outputs;
+        outputs.blue_mask = g_blue_mask.view();
+        (void)app::vision::classify(m_camera.frame().view(), outputs);
+        const int cells = app::vision::project_to_points(
+            g_blue_mask.view(), app::vision::view_of(g_tape_finder.topview_table()), g_blue_cells, kMaxBluePoints);
+        for (int k = 0; k < cells; ++k) {
+            const app::vision::FloorPoint p = app::vision::cell_to_floor(g_blue_cells[k], m_parameters.camera);
+            g_blue_points[blue_count++] = app::nav::FloorPoint{pose.x_m + c * p.x_m - s * p.y_m,
+                                                               pose.y_m + s * p.x_m + c * p.y_m};
+        }
+    }
+    m_last_nav_us = now_us;
+    const app::nav::NavInput input{app::nav::Pose2{pose.x_m, pose.y_m, pose.theta_rad}, m_goal, samples,
+                                   sample_count, g_blue_points, blue_count, new_frame};
+    m_last_nav = g_navigator.step(input);
+    if (m_last_nav.arrived) {
+        m_link.stop();
+        m_state = MissionState::arrived;
+        drv::log_printf(drv::LogLevel::info, "navigation: arrived, %.3f m from the goal", m_last_nav.distance_to_goal_m);
+        return;
+    }
+    m_link.command_velocity(m_last_nav.v_mps, m_last_nav.omega_radps);
+}
+
 void Firmware::release() {
     m_link.clear_estop();
     m_state = MissionState::idle;
@@ -327,6 +423,13 @@ void Firmware::enforce_safety() {
         drv::log_printf(health == Health::ok ? drv::LogLevel::info : drv::LogLevel::warning, "link: %s -> %s",
                         drv::rflex::health_name(m_last_health), drv::rflex::health_name(health));
         m_last_health = health;
+    }
+    if (m_state == MissionState::navigating && (health != Health::ok || m_link.bumped())) {
+        char reason[sizeof m_reason];
+        (void)std::snprintf(reason, sizeof reason, "%s", health != Health::ok ? "link not ok while navigating" : "bumped while navigating");
+        stop(reason);
+        drv::log_printf(drv::LogLevel::warning, "navigation ended: %s", reason);
+        return;
     }
     if (m_state == MissionState::localizing && (health != Health::ok || m_link.bumped())) {
         m_localization.abort(health != Health::ok ? "link not ok while revolving" : "bumped while revolving");
@@ -387,6 +490,8 @@ void Firmware::task_control(void* self) {
     auto& firmware = *static_cast<Firmware*>(self);
     if (firmware.m_state == MissionState::localizing) {
         firmware.step_localization(hal::clock_now_us());
+    } else if (firmware.m_state == MissionState::navigating) {
+        firmware.step_navigation(hal::clock_now_us());
     } else if (firmware.m_state == MissionState::driving) {
         // Re-asserted every control cycle: the link streams the latest wish.
         firmware.m_link.command_velocity(firmware.m_drive_v_mps, firmware.m_drive_omega_radps);
@@ -396,13 +501,21 @@ void Firmware::task_control(void* self) {
 size_t Firmware::format_status(char* out, size_t capacity) const {
     const app::localization::Pose2 pose = world_pose();
     const Health health = m_link.health();
+    char goal_x[16] = "-";
+    char goal_y[16] = "-";
+    if (m_goal_set) {
+        (void)std::snprintf(goal_x, sizeof goal_x, "%.3f", m_goal.x_m);
+        (void)std::snprintf(goal_y, sizeof goal_y, "%.3f", m_goal.y_m);
+    }
     const int n = std::snprintf(
         out, capacity,
-        "state=%s x=%.3f y=%.3f theta=%.2f pose=%s goal_x=- goal_y=- v=%.3f omega=%.3f controller=none "
+        "state=%s x=%.3f y=%.3f theta=%.2f pose=%s goal_x=%s goal_y=%s v=%.3f omega=%.3f controller=%s "
         "battery_v=%.2f link=%s link_state=%s brake=%s camera=%s reason=%s",
         mission_state_name(m_state), pose.x_m, pose.y_m, pose.theta_rad * kRadToDeg,
-        m_pose_known ? "known" : "odometry",
-        m_link.commanded_v_mps(), m_link.commanded_omega_radps(), m_link.battery_v(), contract_link_word(health),
+        m_pose_known ? "known" : "odometry", goal_x, goal_y,
+        m_link.commanded_v_mps(), m_link.commanded_omega_radps(),
+        m_state == MissionState::navigating ? app::nav::controller_text(m_last_nav.controller) : "none",
+        m_link.battery_v(), contract_link_word(health),
         drv::rflex::health_name(health), m_link.brake_engaged() ? "on" : "off",
         drv::camera::camera_state_name(m_camera.state()), m_reason);
     if (n < 0) {
@@ -450,10 +563,13 @@ void Firmware::handle_console_line(const char* line) {
         static void pose(void* self, double x_m, double y_m, double theta_rad) {
             static_cast<Firmware*>(self)->set_pose(app::localization::Pose2{x_m, y_m, theta_rad});
         }
+        static void goal(void* self, double x_m, double y_m) { static_cast<Firmware*>(self)->set_goal(x_m, y_m); }
+        static bool go(void* self, char* why, size_t capacity) { return static_cast<Firmware*>(self)->go(why, capacity); }
     };
     const ConsoleTarget target{Target::status,     Target::stats,    Target::quit,    Target::drive,
                                Target::stop,       Target::estop,    Target::release, Target::set,
-                               Target::parameters, Target::localize, Target::pose,    this};
+                               Target::parameters, Target::localize, Target::pose,    Target::goal,
+                               Target::go,         this};
     const size_t length = console_execute(target, line, g_console_reply, sizeof g_console_reply);
     (void)hal::console_write(g_console_reply, length);
 }

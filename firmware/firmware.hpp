@@ -14,6 +14,7 @@
 #include "console/line_reader.hpp"
 #include "localization/self_localization.hpp"
 #include "localization/tape_finder.hpp"
+#include "nav/navigator.hpp"
 #include "fw_options.hpp"
 #include "hal/serial.hpp"
 #include "parameters.hpp"
@@ -27,6 +28,8 @@ enum class MissionState : unsigned char {
     idle,      //!< waiting for a command
     driving,     //!< manual drive (console `drive V OMEGA`)
     localizing,  //!< revolving to find the tapes, then fixing the pose (thesis chapter 4)
+    navigating,  //!< driving to the goal with the VFH controllers (thesis chapter 5)
+    arrived,     //!< at the goal (within the law's stop radius)
     stopped,   //!< stopped by a command, a bump, a stale link or a fault; `reason` says which
 };
 
@@ -95,6 +98,14 @@ public:
     //! The pipeline's result of the last fix attempt.
     const app::localization::TapeFinderResult& last_fix() const { return m_last_fix; }
 
+    //! The console's `goal X Y` (world metres) and `go` (needs a pose and a
+    //! goal, an ok link; refused with the reason otherwise).
+    void set_goal(double x_m, double y_m);
+    bool go(char* why, size_t why_capacity);
+    bool goal_set() const { return m_goal_set; }
+    //! The navigator's output of the last control cycle.
+    const app::nav::NavOutput& last_nav() const { return m_last_nav; }
+
     const Parameters& parameters() const { return m_parameters; }
     //! The console's `set`: live parameters only, range-checked.
     bool set_parameter(const char* key, const char* value, char* why, size_t why_capacity);
@@ -111,6 +122,7 @@ private:
     void handle_console_line(const char* line);
     void enforce_safety();
     void step_localization(uint64_t now_us);
+    void step_navigation(uint64_t now_us);
 
     FirmwareSetup m_setup;
     Parameters m_parameters;
@@ -135,6 +147,10 @@ private:
     bool m_pose_known;
     app::localization::Pose2 m_world_at_fix;
     app::localization::Pose2 m_odometry_at_fix;
+    bool m_goal_set;
+    app::nav::Point2 m_goal;
+    app::nav::NavOutput m_last_nav;
+    uint64_t m_last_nav_us;
 };
 
 }  // namespace fw

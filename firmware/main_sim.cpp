@@ -8,9 +8,9 @@
 // console, self-localization. Without --known-start the firmware localizes
 // on the tapes as soon as the link and the camera are up, and the result
 // line reports its error against the truth; with it the firmware is handed
-// the true start pose. Navigation to the goal arrives with the next issue:
-// until then a run ends at --max-time as a timeout, or at once as
-// localization_failed.
+// the true start pose. Then it navigates to the world's goal with the
+// thesis' VFH controllers; the run ends at the goal, at a collision, at
+// --max-time (a timeout), or at once as localization_failed.
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -109,6 +109,9 @@ fw::Parameters g_parameters;  // the thesis' defaults, then the --config file
 struct Mission {
     uint64_t end_us;
     bool wants_localization;
+    bool navigation_started = false;
+    bool arrived = false;
+    bool collided = false;
     bool localization_started = false;
     bool localization_done = false;
     bool localization_failed = false;
@@ -137,6 +140,22 @@ struct Mission {
                 m.localization_failed = true;
                 return true;  // the robot stays stopped: nothing more to simulate
             }
+        }
+        // With a pose and the world's goal: navigate (thesis chapter 5).
+        if (!m.navigation_started && g_world.has_goal && g_firmware.pose_known() &&
+            g_firmware.state() != fw::MissionState::localizing &&
+            g_firmware.link().health() == drv::rflex::Health::ok) {
+            char why[128];
+            g_firmware.set_goal(g_world.goal_x_m, g_world.goal_y_m);
+            m.navigation_started = g_firmware.go(why, sizeof why);
+        }
+        if (g_robot.robot().collisions() > 0) {
+            m.collided = true;
+            return true;
+        }
+        if (m.navigation_started && g_firmware.state() == fw::MissionState::arrived) {
+            m.arrived = true;
+            return true;
         }
         return hal::clock_now_us() >= m.end_us;
     }
@@ -247,10 +266,14 @@ int main(int argc, char** argv) {
 
     const sim::RobotSim& robot = g_robot.robot();
     const bool localization_failed = !options.known_start && !mission.localization_done;
-    const char* result = localization_failed ? "localization_failed" : "timeout";
+    const char* result = localization_failed ? "localization_failed"
+                         : mission.collided  ? "collision"
+                         : mission.arrived   ? "goal"
+                                             : "timeout";
     const char* note = localization_failed ? (mission.localization_started ? g_firmware.localization().reason()
                                                                            : "the link or the camera never came up")
-                                           : "navigation to the goal is not in this build yet";
+                       : !g_world.has_goal ? "the world has no goal"
+                                           : g_firmware.stop_reason();
     if (stopped_by_operator) {
         note = "stopped by the operator";
     }

@@ -113,6 +113,9 @@ public:
     const vision::HoughPoint* points() const { return m_points; }
     int point_count() const { return m_point_count; }
     const vision::HoughAccumulator& hough() const { return m_hough; }
+    //! The camera model's per-pixel top-view cells (built by configure()),
+    //! shared with the blue-obstacle pipeline.
+    const vision::FrameTopViewTable& topview_table() const { return m_table; }
     const TapeFinderConfig& config() const { return m_config; }
 
 private:

@@ -57,6 +57,21 @@ struct FakeFirmware {
         ++self.localizations;
         return true;
     }
+    double goal_x = 0, goal_y = 0;
+    int goes = 0;
+    static void goal(void* context, double x, double y) {
+        static_cast<FakeFirmware*>(context)->goal_x = x;
+        static_cast<FakeFirmware*>(context)->goal_y = y;
+    }
+    static bool go(void* context, char* why, size_t capacity) {
+        auto& self = *static_cast<FakeFirmware*>(context);
+        if (self.goal_x == 0 && self.goal_y == 0) {
+            snprintf(why, capacity, "no goal: set one with 'goal X Y'");
+            return false;
+        }
+        ++self.goes;
+        return true;
+    }
     static void pose(void* context, double x, double y, double theta) {
         auto& self = *static_cast<FakeFirmware*>(context);
         self.pose_x = x;
@@ -72,7 +87,8 @@ TEST_GROUP(ConsoleCommands) {
     fw::ConsoleTarget target{FakeFirmware::status,  FakeFirmware::stats, FakeFirmware::quit,
                              FakeFirmware::drive,   FakeFirmware::stop,  FakeFirmware::estop,
                              FakeFirmware::release, FakeFirmware::set,   FakeFirmware::get_parameters,
-                             FakeFirmware::localize, FakeFirmware::pose, &firmware};
+                             FakeFirmware::localize, FakeFirmware::pose, FakeFirmware::goal,
+                             FakeFirmware::go,      &firmware};
     char big_reply[8192];
     char reply[4096];
     std::string run(const char* line) {
@@ -199,4 +215,20 @@ TEST(ConsoleCommands, PoseTakesMetresAndDegrees) {
 TEST(ConsoleCommands, PoseWithoutThreeNumbersIsAnErrorAndChangesNothing) {
     STRCMP_EQUAL("error: usage: pose X Y THETA (m, m, degrees)\n", run("pose 1 2").c_str());
     DOUBLES_EQUAL(0.0, firmware.pose_x, 0.0);
+}
+
+TEST(ConsoleCommands, GoalTakesWorldMetres) {
+    STRCMP_EQUAL("ok: goal x=4.500 y=3.000\n", run("goal 4.5 3").c_str());
+    DOUBLES_EQUAL(4.5, firmware.goal_x, 0.0);
+}
+
+TEST(ConsoleCommands, GoWithoutAGoalIsRefusedWithTheReason) {
+    STRCMP_EQUAL("error: go refused: no goal: set one with 'goal X Y'\n", run("go").c_str());
+    LONGS_EQUAL(0, firmware.goes);
+}
+
+TEST(ConsoleCommands, GoStartsNavigation) {
+    run("goal 1 1");
+    STRCMP_EQUAL("ok: navigating\n", run("go").c_str());
+    LONGS_EQUAL(1, firmware.goes);
 }
