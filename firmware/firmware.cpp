@@ -131,6 +131,10 @@ bool Firmware::start(const FirmwareSetup& setup, const Parameters& parameters) {
     }
     app::nav::NavigatorConfig nav_config;
     nav_config.vision_enabled = camera_config.enabled;
+    // Beyond the thesis, measured to be needed: without it the square
+    // window's far cells (a room's wall behind the goal) block the target
+    // and the robot circles short of the goal.
+    nav_config.ignore_beyond_goal = true;
     g_navigator.configure(nav_config);
 
     // Budgets: what each task may take on the robot's PC before it is worth

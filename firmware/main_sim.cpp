@@ -273,9 +273,17 @@ int main(int argc, char** argv) {
     const char* note = localization_failed ? (mission.localization_started ? g_firmware.localization().reason()
                                                                            : "the link or the camera never came up")
                        : !g_world.has_goal ? "the world has no goal"
+                       : mission.arrived   ? "arrived"
                                            : g_firmware.stop_reason();
     if (stopped_by_operator) {
         note = "stopped by the operator";
+    }
+    // The true distance left to the goal when the run ended.
+    char goal_distance[32] = "null";
+    if (g_world.has_goal) {
+        const sim::Pose end = robot.true_pose();
+        (void)std::snprintf(goal_distance, sizeof goal_distance, "%.3f",
+                            std::hypot(g_world.goal_x_m - end.x_m, g_world.goal_y_m - end.y_m));
     }
     char localization[160] = "null";
     if (mission.localization_done) {
@@ -288,11 +296,11 @@ int main(int argc, char** argv) {
     print_json_string(base_name(options.world_path));
     std::printf(", \"result\": \"%s\", \"time_s\": %.2f, \"path_m\": %.3f, \"min_clearance_m\": %.3f, "
                 "\"collisions\": %lu, \"cycles\": %llu, \"overruns\": %lu, \"localization\": %s, "
-                "\"heap_allocations_after_init\": %llu, \"note\": ",
+                "\"heap_allocations_after_init\": %llu, \"goal_distance_m\": %s, \"note\": ",
                 result, time_s, g_robot.path_m(), robot.min_clearance_m(),
                 static_cast<unsigned long>(robot.collisions()), static_cast<unsigned long long>(g_firmware.control_cycles()),
                 static_cast<unsigned long>(stats.overruns), localization,
-                static_cast<unsigned long long>(allocations_after_init));
+                static_cast<unsigned long long>(allocations_after_init), goal_distance);
     print_json_string(note);
     std::printf("}\n");
     hal::log_sink_close();

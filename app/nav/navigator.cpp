@@ -74,6 +74,11 @@ NavOutput Navigator::step(const NavInput& input) {
 
     out.theta_target_rad = target_direction_rad(pose, input.goal);
     out.distance_to_goal_m = distance_m(pose, input.goal);
+    if (config_.ignore_beyond_goal) {
+        const double limit_m = std::hypot(input.goal.x_m - pose.x_m, input.goal.y_m - pose.y_m) + config_.goal_margin_m;
+        sonar_vfh_.set_distance_limit(limit_m);
+        vision_vfh_.set_distance_limit(limit_m);
+    }
     out.sonar = config_.sonar_enabled
                     ? sonar_vfh_.update(sonar_grid_, pose.x_m, pose.y_m, pose.theta_rad, out.theta_target_rad)
                     : steering_at_target(out.theta_target_rad);

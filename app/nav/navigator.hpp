@@ -44,6 +44,10 @@ struct NavigatorConfig {
     VfhConfig vision_vfh;  //!< threshold 40,000 (section 5.5)
     bool sonar_enabled = true;
     bool vision_enabled = true;
+    //! Option beyond the thesis (off: the thesis' method): obstacles farther
+    //! than the goal plus the robot's radius do not count (Vfh::set_distance_limit).
+    bool ignore_beyond_goal = false;
+    double goal_margin_m = 0.26;
 
     // ---- Speed options (the thesis' future work; off by default) ----
     //! VFH's speed law: v x (1 - min(h_c, h_m) / h_m), h_c the smoothed

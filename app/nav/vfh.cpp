@@ -231,7 +231,7 @@ void Vfh::polar_histogram_from(const HistogramGrid& grid, int robot_ix, int robo
         const uint8_t* row = grid.storage_row(robot_iy + j);
         for (int i = -kHalfWindow; i <= kHalfWindow; ++i, ++t) {
             const uint8_t c = row[HistogramGrid::storage_column(robot_ix + i)];
-            if (c == 0) {
+            if (c == 0 || weight_[t] < min_weight_) {
                 continue;
             }
             // Eq. 5.5: m = c^2 (a - b d); eq. 5.8: h_k = sum of m in sector k.
@@ -245,6 +245,14 @@ void Vfh::polar_histogram_from(const HistogramGrid& grid, int robot_ix, int robo
             }
         }
     }
+}
+
+void Vfh::set_distance_limit(double max_distance_m) {
+    // a - b d >= a - b d_limit  <=>  d <= d_limit: compare weights, no square
+    // root per cell. The weight is clamped at 0 beyond d_max, so a limit past
+    // the window changes nothing.
+    const double a = config_.b_per_m * kWindowMaxDistance_m;
+    min_weight_ = max_distance_m < 0.0 ? -1.0 : a - config_.b_per_m * max_distance_m;
 }
 
 Steering Vfh::update(const HistogramGrid& grid, double x_m, double y_m, double heading_rad, double target_rad) {

@@ -165,6 +165,13 @@ public:
     //! steering rule.
     Steering update(const HistogramGrid& grid, double x_m, double y_m, double heading_rad, double target_rad);
 
+    //! Option beyond the thesis: cells farther than `max_distance_m` from the
+    //! robot add nothing to the polar histogram (the navigator passes the
+    //! goal's distance plus the robot's radius, so what lies beyond the goal
+    //! cannot block the way to it; the square window's corners reach 2.3 m).
+    //! A negative value, the default, keeps the whole window (the thesis).
+    void set_distance_limit(double max_distance_m);
+
     const double* polar_histogram() const { return h_; }      //!< h_k, eq. 5.8
     const double* smoothed_histogram() const { return hs_; }  //!< h^_k, eq. 5.9
     const bool* blocked_sectors() const { return blocked_; }
@@ -180,6 +187,7 @@ private:
     void polar_histogram_from(const HistogramGrid& grid, int robot_ix, int robot_iy);
 
     VfhConfig config_;
+    double min_weight_ = -1.0;  // cells whose a - b d is below this are past the distance limit
     double weight_[kWindowCellCount];  //!< a - b d per window cell (0 for the centre)
     uint8_t sector_[kWindowCellCount];  //!< eq. 5.7 per window cell
     uint8_t first_sector_[kWindowCellCount];  //!< enlargement: first sector covered

@@ -369,3 +369,23 @@ TEST(NavVfh, FreesABetweenSectorThatWasNeverBlockedWithHysteresis) {
     g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, deg(180.0));
     CHECK_FALSE(g_vfh.blocked_sectors()[0]);
 }
+
+TEST(NavVfh, CountsEveryWindowCellWithoutADistanceLimit) {
+    put(15, 0, 10);  // 1.5 m ahead
+    g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, deg(180.0));
+    CHECK(g_vfh.polar_histogram()[0] > 0.0);
+}
+
+TEST(NavVfh, IgnoresCellsBeyondTheDistanceLimit) {
+    put(15, 0, 10);  // 1.5 m ahead: beyond a 1.0 m limit
+    put(5, 18, 10);  // (0.5, 1.8) m: 1.87 m away, beyond it too
+    put(0, 8, 10);   // 0.8 m along 90 degrees: within it
+    g_vfh.set_distance_limit(1.0);
+    g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, deg(180.0));
+    DOUBLES_EQUAL(0.0, g_vfh.polar_histogram()[0], 0.0);
+    // m = 100 x (226.27417 - 80) for the near cell, alone in sector 18 (90 degrees).
+    DOUBLES_EQUAL(100.0 * (226.27417 - 80.0), g_vfh.polar_histogram()[18], 1e-3);
+    g_vfh.set_distance_limit(-1.0);  // back to the thesis' whole window
+    g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, deg(180.0));
+    CHECK(g_vfh.polar_histogram()[0] > 0.0);
+}
