@@ -131,10 +131,11 @@ bool Firmware::start(const FirmwareSetup& setup, const Parameters& parameters) {
     }
     app::nav::NavigatorConfig nav_config;
     nav_config.vision_enabled = camera_config.enabled;
-    // Beyond the thesis, measured to be needed: without it the square
-    // window's far cells (a room's wall behind the goal) block the target
-    // and the robot circles short of the goal.
-    nav_config.ignore_beyond_goal = true;
+    // The best method adds what was measured to be needed beyond the thesis:
+    // without it the square window's far cells (a room's wall behind the
+    // goal) block the target and the robot circles short of the goal (on the
+    // ten worlds of tools/worlds: seed reaches 0, best 6).
+    nav_config.ignore_beyond_goal = setup.best_method;
     g_navigator.configure(nav_config);
 
     // Budgets: what each task may take on the robot's PC before it is worth

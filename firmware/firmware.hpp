@@ -40,6 +40,9 @@ struct FirmwareSetup {
     const char* console;      //!< "stdio", a tty path, or nullptr for no console
     CameraKind camera_kind;
     const char* camera_path;
+    //! false: the thesis' navigation exactly as written (b21r-sim --method
+    //! seed); true: the project's best measured configuration (see start()).
+    bool best_method = true;
 };
 
 class Firmware {

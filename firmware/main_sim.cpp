@@ -243,7 +243,8 @@ int main(int argc, char** argv) {
     }
 
     const fw::FirmwareSetup setup{"sim:rflex", options.console_stdio ? "stdio" : nullptr,
-                                  camera_on ? fw::CameraKind::v4l2 : fw::CameraKind::none, "sim:camera"};
+                                  camera_on ? fw::CameraKind::v4l2 : fw::CameraKind::none, "sim:camera",
+                                  options.method == fw::NavMethod::best};
     if (!g_firmware.start(setup, g_parameters)) {
         return kExitDeviceError;
     }

@@ -51,6 +51,16 @@ TEST(SimNavigation, AvoidsAShortObstacleOnlyTheCameraSees) {
     check_reaches_the_goal(sim("tools/worlds/scenarios/camera_only_short.world", true));
 }
 
+TEST(SimNavigation, TheSeedMethodCirclesShortOfAGoalNearAWall) {
+    // The thesis' VFH exactly: the room's wall behind the goal blocks the
+    // target sector, so the robot never arrives (the baseline best improves on).
+    const support::CommandResult r = support::run_command(
+        {support::bin_path("b21r-sim"), "tools/worlds/empty.world", "--known-start", "--method", "seed", "--max-time", "80"},
+        60000);
+    CHECK_TRUE_TEXT(r.out.find("\"result\": \"timeout\"") != std::string::npos, r.out.c_str());
+    DOUBLES_EQUAL(0.0, json_number(r.out, "collisions"), 0.0);
+}
+
 TEST(SimNavigation, AvoidsAGlassPaneTheCameraCannotSee) {
     check_reaches_the_goal(sim("tools/worlds/scenarios/glass_pane.world", true));
 }
