@@ -457,10 +457,15 @@ Result parse_header(const uint8_t* data, size_t size, Header* header_out) {
     return result;
 }
 
-Result decode_rgb(const uint8_t* data, size_t size, Header* header_out, uint8_t* rgb_out,
-                  size_t capacity_bytes) {
+namespace {
+
+// The raster of either decoder, pixel by pixel, each handed to `store`.
+// One pass front to back: decode_rgb relies on it to decode in place.
+template <typename Store>
+Result decode_raster(const uint8_t* data, size_t size, Header* header_out, uint32_t channels_out,
+                     size_t capacity_bytes, Store store) {
     uint32_t line = 1;
-    Result result = begin_decode(data, size, header_out, 3, capacity_bytes, &line);
+    Result result = begin_decode(data, size, header_out, channels_out, capacity_bytes, &line);
     if (!result.ok()) {
         return result;
     }
@@ -475,34 +480,26 @@ Result decode_rgb(const uint8_t* data, size_t size, Header* header_out, uint8_t*
         if (!reader.next(&pixel, &result)) {
             return result;
         }
-        rgb_out[3 * i] = pixel.r;
-        rgb_out[3 * i + 1] = pixel.g;
-        rgb_out[3 * i + 2] = pixel.b;
+        store(i, pixel);
     }
     return result;
 }
 
+}  // namespace
+
+Result decode_rgb(const uint8_t* data, size_t size, Header* header_out, uint8_t* rgb_out,
+                  size_t capacity_bytes) {
+    return decode_raster(data, size, header_out, 3, capacity_bytes, [rgb_out](size_t i, const Pixel& pixel) {
+        rgb_out[3 * i] = pixel.r;
+        rgb_out[3 * i + 1] = pixel.g;
+        rgb_out[3 * i + 2] = pixel.b;
+    });
+}
+
 Result decode_gray(const uint8_t* data, size_t size, Header* header_out, uint8_t* out,
                    size_t capacity_bytes) {
-    uint32_t line = 1;
-    Result result = begin_decode(data, size, header_out, 1, capacity_bytes, &line);
-    if (!result.ok()) {
-        return result;
-    }
-    RasterReader reader(data, size, *header_out);
-    reader.set_line(line);
-    if (!reader.check_raw_length(&result)) {
-        return result;
-    }
-    const size_t pixels = static_cast<size_t>(header_out->width) * header_out->height;
-    for (size_t i = 0; i < pixels; ++i) {
-        Pixel pixel{};
-        if (!reader.next(&pixel, &result)) {
-            return result;
-        }
-        out[i] = pixel.level;
-    }
-    return result;
+    return decode_raster(data, size, header_out, 1, capacity_bytes,
+                         [out](size_t i, const Pixel& pixel) { out[i] = pixel.level; });
 }
 
 size_t encoded_size_max(Format format, uint32_t width, uint32_t height) {

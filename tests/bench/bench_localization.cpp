@@ -98,10 +98,9 @@ void bench_pipeline() {
     app::vision::OrthogonalPair pair{};
     const int kRepeats = 15;
     const int kCalls = 200;
-    // Each stage is timed on its own, repeating it on the same input; the
-    // stages that modify their input in place (thinning) redo its producer
-    // outside the timed region is not possible here, so thin is timed with
-    // the dilation that feeds it and the dilation's own time subtracted.
+    // Each stage is timed on its own, repeated on the same input. Thinning
+    // works in place, so it is timed together with the dilation that
+    // refills its input, and the dilation's own time is subtracted.
     const double classify_us = bench::median_ns_per_call(kRepeats, kCalls, [&] { counts = g_finder.stage_classify(g_frame.view()); }) / 1000.0;
     const double dilate_us = bench::median_ns_per_call(kRepeats, kCalls, [&] { g_finder.stage_dilate(); }) / 1000.0;
     const double dilate_thin_us = bench::median_ns_per_call(kRepeats, kCalls, [&] {
