@@ -182,7 +182,10 @@ bool Firmware::start(const FirmwareSetup& setup, const Parameters& parameters) {
     app::nav::NavigatorConfig nav_config;
     if (setup.best_method) {
         apply_best_method(&nav_config);
-        // The camera's view of the floor: the image's corners projected.
+    }
+    {
+        // The camera's view of the floor, for its floor model (best, or
+        // nav.opt.camera_floor on the seed): the image's corners projected.
         const app::vision::ThesisCamera camera(parameters.camera);
         const double rows = static_cast<double>(parameters.camera.rows), cols = static_cast<double>(parameters.camera.cols);
         const app::vision::FloorPoint corners[4] = {camera.pixel_to_floor(rows, 1.0), camera.pixel_to_floor(rows, cols),
@@ -198,6 +201,7 @@ bool Firmware::start(const FirmwareSetup& setup, const Parameters& parameters) {
         apply_sonar_model(&nav_config);
     }
     nav_config.camera_clears_floor = nav_config.camera_clears_floor || nav.opt_camera_floor;
+    nav_config.camera_doubt_m = nav_config.camera_clears_floor ? nav.camera_doubt_m : 0.0;
     if (nav.opt_planner) {
         apply_planner(&nav_config);
     }
@@ -210,6 +214,11 @@ bool Firmware::start(const FirmwareSetup& setup, const Parameters& parameters) {
     nav_config.vision_vfh.hysteresis = nav_config.vision_vfh.hysteresis || nav.opt_hysteresis;
     nav_config.slow_near_obstacles = nav_config.slow_near_obstacles || nav.opt_slow_near;
     nav_config.slow_when_turning = nav_config.slow_when_turning || nav.opt_slow_turning;
+    nav_config.sonar_vfh.mask = nav_config.sonar_vfh.mask || nav.opt_mask;
+    nav_config.vision_vfh.mask = nav_config.vision_vfh.mask || nav.opt_mask;
+    nav_config.sonar_vfh.cost_selection = nav_config.sonar_vfh.cost_selection || nav.opt_cost;
+    nav_config.vision_vfh.cost_selection = nav_config.vision_vfh.cost_selection || nav.opt_cost;
+    nav_config.fuse_densities = nav_config.fuse_densities || nav.opt_fuse;
     if (nav.cruise_mps > 0.0) {
         nav_config.law.cruise_speed_mps = nav.cruise_mps;
     }

@@ -90,6 +90,9 @@ const ParamSpec kTable[] = {
      FW_PARAM_FIELD(nav.sonar_threshold), Storage::f64},
     {"nav.vision_threshold", ParamKind::real, 1, 1e7, 1, false, "", "the vision VFH's valley threshold (section 5.5)",
      FW_PARAM_FIELD(nav.vision_threshold), Storage::f64},
+    {"nav.camera_doubt_m", ParamKind::real, 0, 0.5, 1, false, "m",
+     "unseen cells this near a partly seen blue base are obstacles (camera floor model; 0 off)",
+     FW_PARAM_FIELD(nav.camera_doubt_m), Storage::f64},
     // The options beyond the thesis, each on top of the method (README, "Navigation").
     {"nav.opt.beyond_goal", ParamKind::flag, 0, 1, 1, false, "", "option: cells beyond the goal do not block it",
      FW_PARAM_FIELD(nav.opt_beyond_goal), Storage::boolean},
@@ -109,6 +112,12 @@ const ParamSpec kTable[] = {
      FW_PARAM_FIELD(nav.opt_slow_near), Storage::boolean},
     {"nav.opt.slow_turning", ParamKind::flag, 0, 1, 1, false, "", "option: slower when turning",
      FW_PARAM_FIELD(nav.opt_slow_turning), Storage::boolean},
+    {"nav.opt.mask", ParamKind::flag, 0, 1, 1, false, "", "option: VFH+ masked histogram (turning circles at speed)",
+     FW_PARAM_FIELD(nav.opt_mask), Storage::boolean},
+    {"nav.opt.cost", ParamKind::flag, 0, 1, 1, false, "", "option: VFH+ direction cost instead of the nearest valley",
+     FW_PARAM_FIELD(nav.opt_cost), Storage::boolean},
+    {"nav.opt.fuse", ParamKind::flag, 0, 1, 1, false, "", "option: both controllers' densities in one mask",
+     FW_PARAM_FIELD(nav.opt_fuse), Storage::boolean},
 };
 
 #undef FW_PARAM_FIELD

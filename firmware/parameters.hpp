@@ -38,6 +38,10 @@ struct NavParameters {
     double k_w_per_s = 1.6;          //!< k_w of eq. 5.2 (section 5.5)
     double sonar_threshold = 70000;  //!< the sonar VFH's valley threshold (section 5.5)
     double vision_threshold = 40000; //!< the vision VFH's (section 5.5)
+    //! With the camera's floor model (best, or opt_camera_floor): cells this
+    //! near a blue base the camera saw cut by its view's edge are obstacles
+    //! until it has seen them bare (NavigatorConfig::camera_doubt_m); 0 off.
+    double camera_doubt_m = 0.3;
     //! The options beyond the thesis, one by one, on top of the method (so
     //! each can be measured against the seed method alone; best has them all
     //! but enlarge, hysteresis, slow_near and slow_turning, which it does
@@ -51,6 +55,9 @@ struct NavParameters {
     bool opt_hysteresis = false;   //!< VFH+ two-threshold hysteresis
     bool opt_slow_near = false;    //!< VFH's speed law near obstacles
     bool opt_slow_turning = false; //!< slower when turning
+    bool opt_mask = false;         //!< VFH+ masked histogram: headings out of reach at speed are blocked
+    bool opt_cost = false;         //!< VFH+ direction cost (target, heading, previous choice)
+    bool opt_fuse = false;         //!< one blocked mask from both controllers' normalised densities
 };
 
 struct Parameters {

@@ -316,6 +316,7 @@ int VisionGridUpdater::clear_floor(HistogramGrid& grid, HistogramGrid& floor, co
                 const double cross = (wx[n] - wx[k]) * (py - wy[k]) - (wy[n] - wy[k]) * (px - wx[k]);
                 inside = cross >= 0.5 * kCellSize_m * edge_m[k];
             }
+            in_view_[dy * last_size_ + dx] = inside ? 1 : 0;
             if (!inside) {
                 continue;
             }
@@ -329,6 +330,65 @@ int VisionGridUpdater::clear_floor(HistogramGrid& grid, HistogramGrid& floor, co
         }
     }
     return seen;
+}
+
+int VisionGridUpdater::mark_doubt_beside_blue(HistogramGrid& grid, const HistogramGrid& floor,
+                                              const HistogramGrid* sonar, const VisionGridConfig& config,
+                                              const CameraFootprint& footprint, double radius_m, uint8_t level,
+                                              double robot_x_m, double robot_y_m, double heading_rad,
+                                              double keep_clear_m) {
+    FW_ASSERT(radius_m >= 0.0 && radius_m <= 0.5);
+    const int reach = static_cast<int>(radius_m / kCellSize_m + 1e-9);  // cells; at most 5
+    const int reach2 = reach * reach;
+    const double keep2 = keep_clear_m * keep_clear_m;
+    // The view's far edge, ahead of the robot (corners 2 and 3 are the far ones).
+    const double far_ahead_m = std::fmin(footprint.corners[2].x_m, footprint.corners[3].x_m);
+    const double c = std::cos(heading_rad), s = std::sin(heading_rad);
+    int raised = 0;
+    for (int dy = 0; dy < last_size_; ++dy) {
+        for (int dx = 0; dx < last_size_; ++dx) {
+            if (counts_[dy * last_size_ + dx] <= config.min_points_exclusive) {
+                continue;
+            }
+            if (sonar != nullptr) {
+                bool echoed = false;
+                for (int ey = -1; ey <= 1 && !echoed; ++ey) {
+                    for (int ex = -1; ex <= 1 && !echoed; ++ex) {
+                        echoed = sonar->at(last_low_ix_ + dx + ex, last_low_iy_ + dy + ey) > 0;
+                    }
+                }
+                if (echoed) {
+                    continue;
+                }
+            }
+            // A blue cell: its neighbours within the radius (a disc of cells).
+            for (int ny = dy - reach; ny <= dy + reach; ++ny) {
+                for (int nx = dx - reach; nx <= dx + reach; ++nx) {
+                    const int ox = nx - dx, oy = ny - dy;
+                    if (ox * ox + oy * oy > reach2) {
+                        continue;
+                    }
+                    // Outside the frame's square: unknown whether in view (the
+                    // far edge reaches beyond the square ahead), and far off.
+                    if (nx < 0 || nx >= last_size_ || ny < 0 || ny >= last_size_ ||
+                        in_view_[ny * last_size_ + nx] != 0) {
+                        continue;  // or seen this frame: blue (counted) or bare (cleared)
+                    }
+                    const int ix = last_low_ix_ + nx, iy = last_low_iy_ + ny;
+                    if (floor.at(ix, iy) != 0 || grid.at(ix, iy) >= level) {
+                        continue;
+                    }
+                    const double rx = cell_centre_m(ix) - robot_x_m, ry = cell_centre_m(iy) - robot_y_m;
+                    if (rx * rx + ry * ry < keep2 || rx * c + ry * s > far_ahead_m) {
+                        continue;
+                    }
+                    grid.set(ix, iy, level);
+                    ++raised;
+                }
+            }
+        }
+    }
+    return raised;
 }
 
 }  // namespace nav

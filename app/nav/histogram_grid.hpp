@@ -204,11 +204,36 @@ public:
     int clear_floor(HistogramGrid& grid, HistogramGrid& floor, const VisionGridConfig& config,
                     const CameraFootprint& footprint, double robot_x_m, double robot_y_m, double heading_rad);
 
+    //! Option beyond the thesis (issue 6's camera-only obstacles), after
+    //! clear_floor() of the same frame: the forward camera sees a short blue
+    //! base (one the sonar ring passes over) only where it lies inside the
+    //! view, and nothing within 0.77 m of the robot's centre or beside it, so
+    //! the unseen rest of a base cut by the view's edge may lie nearer than
+    //! its seen cells. Every cell within radius_m of a cell with blue in this
+    //! frame that the camera did not see this frame and has never seen bare
+    //! (`floor` 0) is raised to `level` (the planner's and the safety layer's
+    //! camera threshold): an obstacle in doubt, until the camera looks at it
+    //! (clear_floor then drops it as bare floor, or it stays blue). Only
+    //! cells beside or below the view: one beyond its far edge is seen before
+    //! the robot, driving on, can reach it (a doubt there would only hide the
+    //! way ahead from the plan). Cells within keep_clear_m of the robot's
+    //! centre are never raised: the robot stands on them. A blue cell with
+    //! a sonar echo in or next to it (`sonar` certainty at least 1; null: no
+    //! sonar) is a tall obstacle the sonar ring maps itself, and raises
+    //! nothing. Returns the cells raised.
+    int mark_doubt_beside_blue(HistogramGrid& grid, const HistogramGrid& floor, const HistogramGrid* sonar,
+                               const VisionGridConfig& config, const CameraFootprint& footprint, double radius_m,
+                               uint8_t level, double robot_x_m, double robot_y_m, double heading_rad,
+                               double keep_clear_m);
+
 private:
     int last_size_ = 0;  // the square of the last add_frame()
     int last_low_ix_ = 0;
     int last_low_iy_ = 0;
     uint8_t counts_[kMaxVisionWindowCells * kMaxVisionWindowCells] = {};
+    //! Per cell of the last square: 1 when clear_floor() found its centre
+    //! inside the camera's view (seen this frame, blue or bare).
+    uint8_t in_view_[kMaxVisionWindowCells * kMaxVisionWindowCells] = {};
 };
 
 }  // namespace nav

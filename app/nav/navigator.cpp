@@ -34,6 +34,27 @@ Controller fuse_steering(const Steering& sonar, bool sonar_enabled, const Steeri
     return Controller::sonar;
 }
 
+Controller fuse_densities(const Vfh& sonar, const Vfh& vision, double target_rad, double heading_rad,
+                          double previous_rad, bool cost, Steering* fused) {
+    bool blocked[kSectors];
+    const bool* sonar_blocked = sonar.steering_sectors();
+    const bool* vision_blocked = vision.steering_sectors();
+    for (int k = 0; k < kSectors; ++k) {
+        blocked[k] = sonar_blocked[k] || vision_blocked[k];
+    }
+    const VfhConfig& rule = sonar.config();
+    *fused = cost ? select_steering_by_cost(blocked, target_rad, heading_rad, previous_rad, rule.s_max,
+                                            DirectionCost{rule.cost_target, rule.cost_heading, rule.cost_previous})
+                  : select_steering(blocked, target_rad, heading_rad, rule.s_max);
+    const int k_targ = sector_of(target_rad);
+    if (!blocked[k_targ]) {
+        return Controller::none;
+    }
+    const double sonar_share = sonar.smoothed_histogram()[k_targ] / rule.threshold;
+    const double vision_share = vision.smoothed_histogram()[k_targ] / vision.config().threshold;
+    return vision_share > sonar_share ? Controller::vision : Controller::sonar;
+}
+
 Navigator::Navigator() { configure(NavigatorConfig{}); }
 
 void Navigator::configure(const NavigatorConfig& config) {
@@ -58,6 +79,8 @@ void Navigator::reset() {
     have_planned_ = false;
     last_planned_ = false;
     last_relaxed_ = false;
+    last_v_mps_ = 0.0;
+    fused_previous_rad_ = -1.0;
     cycles_since_progress_ = 0;
     best_distance_m_ = 1e300;
     planner_.forget_path();
@@ -146,6 +169,12 @@ NavOutput Navigator::step(const NavInput& input) {
         if (config_.camera_clears_floor) {
             (void)vision_updater_.clear_floor(vision_grid_, floor_grid_, config_.vision, config_.camera_footprint,
                                               pose.x_m, pose.y_m, pose.theta_rad);
+            if (config_.camera_doubt_m > 0.0) {
+                (void)vision_updater_.mark_doubt_beside_blue(
+                    vision_grid_, floor_grid_, config_.sonar_enabled ? &sonar_grid_ : nullptr, config_.vision,
+                    config_.camera_footprint, config_.camera_doubt_m,
+                    config_.planner.vision_occupied, pose.x_m, pose.y_m, pose.theta_rad, config_.robot_radius_m);
+            }
         }
     }
 
@@ -193,6 +222,12 @@ NavOutput Navigator::step(const NavInput& input) {
         sonar_vfh_.set_distance_limit(limit_m);
         vision_vfh_.set_distance_limit(limit_m);
     }
+    if (config_.sonar_vfh.mask || config_.vision_vfh.mask) {
+        // The tightest turn at the speed commanded last cycle (VfhConfig::mask).
+        const double radius_m = config_.law.max_omega_radps > 0.0 ? last_v_mps_ / config_.law.max_omega_radps : 0.0;
+        sonar_vfh_.set_turn_radius(radius_m);
+        vision_vfh_.set_turn_radius(radius_m);
+    }
     out.sonar = config_.sonar_enabled
                     ? sonar_vfh_.update(sonar_grid_, pose.x_m, pose.y_m, pose.theta_rad, out.theta_target_rad)
                     : steering_at_target(out.theta_target_rad);
@@ -201,8 +236,18 @@ NavOutput Navigator::step(const NavInput& input) {
                      : steering_at_target(out.theta_target_rad);
     out.sonar_deviation_rad = angle_diff_rad(out.sonar.theta_star_rad, out.theta_target_rad);
     out.vision_deviation_rad = angle_diff_rad(out.vision.theta_star_rad, out.theta_target_rad);
-    out.controller = fuse_steering(out.sonar, config_.sonar_enabled, out.vision, config_.vision_enabled,
-                                   out.theta_target_rad, &out.theta_star_rad);
+    bool fused_blocked = false;
+    if (config_.fuse_densities && config_.sonar_enabled && config_.vision_enabled) {
+        Steering fused{};
+        out.controller = fuse_densities(sonar_vfh_, vision_vfh_, out.theta_target_rad, pose.theta_rad,
+                                        fused_previous_rad_, config_.sonar_vfh.cost_selection, &fused);
+        fused_blocked = fused.kind == SteerKind::blocked;
+        fused_previous_rad_ = fused_blocked ? -1.0 : fused.theta_star_rad;
+        out.theta_star_rad = fused.theta_star_rad;
+    } else {
+        out.controller = fuse_steering(out.sonar, config_.sonar_enabled, out.vision, config_.vision_enabled,
+                                       out.theta_target_rad, &out.theta_star_rad);
+    }
 
     out.arrived = goal_reached(config_.law, out.distance_to_goal_m);
     if (config_.use_planner && !config_.vfh_follows_plan) {
@@ -213,11 +258,13 @@ NavOutput Navigator::step(const NavInput& input) {
     }
     // With the safety layer, a VFH controller that sees no free sector is
     // not a reason to stop: the layer stops the robot where it must.
-    out.blocked = !config_.safety_layer && ((config_.sonar_enabled && out.sonar.kind == SteerKind::blocked) ||
+    out.blocked = !config_.safety_layer && (fused_blocked ||
+                                            (config_.sonar_enabled && out.sonar.kind == SteerKind::blocked) ||
                                             (config_.vision_enabled && out.vision.kind == SteerKind::blocked));
     if (out.arrived || out.blocked || out.stuck) {
         out.v_mps = 0.0;
         out.omega_radps = 0.0;
+        last_v_mps_ = 0.0;
         return out;
     }
     out.omega_radps = navigation_law_omega_radps(config_.law, pose.theta_rad, out.theta_star_rad);
@@ -263,6 +310,7 @@ NavOutput Navigator::step(const NavInput& input) {
         v = error_rad > config_.turn_in_place_rad ? 0.0 : v * std::cos(error_rad);
     }
     out.v_mps = v;
+    last_v_mps_ = v;
     return out;
 }
 

@@ -67,6 +67,17 @@ struct NavigatorConfig {
     //! needs the footprint (the firmware projects the image's corners).
     bool camera_clears_floor = false;
     CameraFootprint camera_footprint{};
+    //! With camera_clears_floor: cells this near a blue cell of the frame,
+    //! unseen this frame and never seen bare, are obstacles in doubt
+    //! (VisionGridUpdater::mark_doubt_beside_blue); 0 is off. Not the
+    //! robot's own cells (within robot_radius_m of its centre).
+    double camera_doubt_m = 0.0;
+    double robot_radius_m = 0.26;
+    //! Option (issue 8 item 3): one blocked mask for both controllers, a
+    //! sector blocked when either's is (fuse_densities()), steered by the
+    //! sonar controller's rule (its cost_selection and s_max), instead of
+    //! the thesis' larger-deviation choice between two steering angles.
+    bool fuse_densities = false;
     //! Follow a global plan on the fused grids (planner.hpp): theta_t* becomes
     //! the direction of the plan's waypoint instead of the goal's.
     bool use_planner = false;
@@ -154,6 +165,18 @@ struct NavOutput {
 Controller fuse_steering(const Steering& sonar, bool sonar_enabled, const Steering& vision, bool vision_enabled,
                          double target_rad, double* theta_star_rad);
 
+//! The fusion option beyond the thesis (NavigatorConfig::fuse_densities):
+//! a sector is blocked when either controller's smoothed density, over its
+//! own threshold, reaches 1 (the per-sector maximum of the normalised
+//! densities; each controller's hysteresis and mask included: its
+//! steering_sectors()); the steering rule (`cost`: VFH+'s direction cost
+//! with `previous_rad`, else the thesis' nearest valley) runs on that one
+//! mask. Writes the steering; returns the controller whose normalised
+//! density in the target's sector is the larger (none when the target's
+//! sector is free), for the telemetry's "which controller steered".
+Controller fuse_densities(const Vfh& sonar, const Vfh& vision, double target_rad, double heading_rad,
+                          double previous_rad, bool cost, Steering* fused);
+
 class Navigator {
 public:
     Navigator();
@@ -192,6 +215,8 @@ private:
     bool have_planned_ = false;  // since reset(): the first cycle plans at once
     bool last_planned_ = false;
     bool last_relaxed_ = false;
+    double last_v_mps_ = 0.0;            // the last command: the mask's turning radius
+    double fused_previous_rad_ = -1.0;  // fuse_densities with the cost rule: its previous choice
     int cycles_since_progress_ = 0;
     double best_distance_m_ = 1e300;
 };

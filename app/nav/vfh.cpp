@@ -179,6 +179,56 @@ Steering select_steering(const bool* blocked, double target_rad, double heading_
     return steering;
 }
 
+Steering select_steering_by_cost(const bool* blocked, double target_rad, double heading_rad, double previous_rad,
+                                 int s_max, const DirectionCost& cost) {
+    FW_ASSERT(s_max >= 1 && s_max <= kSectors);
+    Steering steering{wrap_2pi(target_rad), SteerKind::blocked, sector_of(target_rad), Valley{0, 0}, -1};
+    Valley valleys[kMaxValleys];
+    const int count = find_valleys(blocked, valleys, kMaxValleys);
+    if (count == 0) {
+        return steering;
+    }
+    const auto cost_of = [&](double c_rad) {
+        double g = cost.target * std::fabs(angle_diff_rad(c_rad, target_rad)) +
+                   cost.heading * std::fabs(angle_diff_rad(c_rad, heading_rad));
+        if (previous_rad >= 0.0) {
+            g += cost.previous * std::fabs(angle_diff_rad(c_rad, previous_rad));
+        }
+        return g;
+    };
+    double best_cost = 0.0;
+    bool found = false;
+    const auto consider = [&](double c_rad, SteerKind kind, const Valley& valley, int near_sector) {
+        const double g = cost_of(c_rad);
+        if (!found || g < best_cost - 1e-12) {
+            found = true;
+            best_cost = g;
+            steering.theta_star_rad = wrap_2pi(c_rad);
+            steering.kind = kind;
+            steering.valley = valley;
+            steering.near_sector = near_sector;
+        }
+    };
+    const int k_targ = steering.target_sector;
+    for (int v = 0; v < count; ++v) {
+        const Valley& valley = valleys[v];
+        const int end = wrap_sector(valley.start + valley.width - 1);
+        if (ccw_steps(valley.start, k_targ) < valley.width) {
+            consider(target_rad, SteerKind::target_free, valley, -1);
+        }
+        if (valley.width >= kSectors) {
+            continue;  // the whole circle is free: the target is the only candidate
+        }
+        if (valley.width >= s_max) {
+            consider(valley_steering_rad(valley, true, s_max), SteerKind::wide_valley, valley, valley.start);
+            consider(valley_steering_rad(valley, false, s_max), SteerKind::wide_valley, valley, end);
+        } else {
+            consider(valley_steering_rad(valley, true, s_max), SteerKind::narrow_valley, valley, valley.start);
+        }
+    }
+    return steering;
+}
+
 Vfh::Vfh() { configure(VfhConfig{}); }
 
 void Vfh::configure(const VfhConfig& config) {
@@ -219,6 +269,52 @@ void Vfh::reset() {
         h_[k] = 0.0;
         hs_[k] = 0.0;
         blocked_[k] = false;
+        steering_blocked_[k] = false;
+    }
+    previous_theta_rad_ = -1.0;
+}
+
+void Vfh::set_turn_radius(double radius_m) { turn_radius_m_ = std::fmax(0.0, radius_m); }
+
+// The VFH+ mask (VfhConfig::mask): the limits of the headings reachable on
+// the turning circles, relative to the heading, then every sector outside
+// them is blocked. A cell's direction needs one atan2, and only cells that
+// bar a turn need it (those within reach of a circle).
+void Vfh::mask_turns(const HistogramGrid& grid, int robot_ix, int robot_iy, double heading_rad) {
+    const double r = turn_radius_m_;
+    const double reach_m = r + config_.robot_radius_m + config_.safety_margin_m;
+    const double reach2 = reach_m * reach_m;
+    const double c = std::cos(heading_rad), s = std::sin(heading_rad);
+    // The turning circles' centres, robot frame rotated to the world: right
+    // (r sin, -r cos) and left (-r sin, r cos) of the heading.
+    const double right_x = r * s, right_y = -r * c, left_x = -r * s, left_y = r * c;
+    // Relative to the heading; out of the circle's range until a cell bars a side.
+    double limit_left_rad = 2.0 * kPi, limit_right_rad = -2.0 * kPi;
+    for (int j = -kHalfWindow; j <= kHalfWindow; ++j) {
+        const uint8_t* row = grid.storage_row(robot_iy + j);
+        const double y = kCellSize_m * j;
+        for (int i = -kHalfWindow; i <= kHalfWindow; ++i) {
+            if ((i == 0 && j == 0) || row[HistogramGrid::storage_column(robot_ix + i)] < config_.mask_certainty) {
+                continue;
+            }
+            const double x = kCellSize_m * i;
+            const bool bars_right = (x - right_x) * (x - right_x) + (y - right_y) * (y - right_y) < reach2;
+            const bool bars_left = (x - left_x) * (x - left_x) + (y - left_y) * (y - left_y) < reach2;
+            if (!bars_right && !bars_left) {
+                continue;
+            }
+            const double relative_rad = angle_diff_rad(std::atan2(y, x), heading_rad);
+            if (relative_rad >= 0.0 && bars_left) {
+                limit_left_rad = std::fmin(limit_left_rad, relative_rad);
+            }
+            if (relative_rad <= 0.0 && bars_right) {
+                limit_right_rad = std::fmax(limit_right_rad, relative_rad);
+            }
+        }
+    }
+    for (int k = 0; k < kSectors; ++k) {
+        const double relative_rad = angle_diff_rad((k + 0.5) * kSectorWidth_rad, heading_rad);
+        steering_blocked_[k] = blocked_[k] || relative_rad >= limit_left_rad || relative_rad <= limit_right_rad;
     }
 }
 
@@ -271,8 +367,19 @@ Steering Vfh::update(const HistogramGrid& grid, double x_m, double y_m, double h
             blocked_[k] = false;
         }
         // else (hysteresis only): keep last cycle's state.
+        steering_blocked_[k] = blocked_[k];
     }
-    return select_steering(blocked_, target_rad, heading_rad, config_.s_max);
+    if (config_.mask) {
+        mask_turns(grid, robot_ix, robot_iy, heading_rad);
+    }
+    if (!config_.cost_selection) {
+        return select_steering(steering_blocked_, target_rad, heading_rad, config_.s_max);
+    }
+    const Steering steering =
+        select_steering_by_cost(steering_blocked_, target_rad, heading_rad, previous_theta_rad_, config_.s_max,
+                                DirectionCost{config_.cost_target, config_.cost_heading, config_.cost_previous});
+    previous_theta_rad_ = steering.kind == SteerKind::blocked ? -1.0 : steering.theta_star_rad;
+    return steering;
 }
 
 }  // namespace nav

@@ -107,6 +107,28 @@ struct VfhConfig {
     //! threshold; in between it keeps last cycle's state.
     bool hysteresis = false;
     double hysteresis_low_fraction = 0.6;
+    //! VFH+ masked polar histogram (issue 8 item 2; Ulrich and Borenstein,
+    //! 1998): at speed v the robot turns on circles of radius r = v /
+    //! omega_max to either side (Vfh::set_turn_radius); a cell of certainty
+    //! mask_certainty or more closer than r + robot_radius + safety_margin to
+    //! the left circle's centre bars every heading left of the cell's own
+    //! direction, and likewise on the right. Masked sectors are blocked for
+    //! the steering rule (not for the hysteresis state). A synchro drive at
+    //! rest (r = 0) masks only behind cells inside its own enlarged radius.
+    bool mask = false;
+    uint8_t mask_certainty = 4;
+    //! VFH+ direction cost (issue 8 item 3) instead of the valley nearest
+    //! the target: the candidates are the target direction when its sector
+    //! is free, a wide valley's two directions S_max / 2 in from its borders
+    //! and a narrow valley's middle; the one with the least
+    //! cost_target |c - target| + cost_heading |c - heading| +
+    //! cost_previous |c - previous choice| wins (angles on the circle, in
+    //! radians). 5, 2, 2 are the VFH+ paper's goal-oriented weights
+    //! (mu_1 > mu_2 + mu_3).
+    bool cost_selection = false;
+    double cost_target = 5.0;
+    double cost_heading = 2.0;
+    double cost_previous = 2.0;
 };
 
 enum class SteerKind : uint8_t {
@@ -146,6 +168,20 @@ int find_valleys(const bool* blocked, Valley* valleys, int max_valleys);
 //! The steering rule of section 5.3.2 on a blocked mask (see the header).
 Steering select_steering(const bool* blocked, double target_rad, double heading_rad, int s_max);
 
+//! The weights of the VFH+ direction cost (VfhConfig::cost_selection).
+struct DirectionCost {
+    double target;
+    double heading;
+    double previous;
+};
+
+//! The VFH+ rule on a blocked mask: the candidate of least cost (see
+//! VfhConfig::cost_selection). `previous_rad` < 0: no previous choice (its
+//! term is left out). Ties go to the candidate found first
+//! (counterclockwise from the first valley).
+Steering select_steering_by_cost(const bool* blocked, double target_rad, double heading_rad, double previous_rad,
+                                 int s_max, const DirectionCost& cost);
+
 //! One VFH controller: its tables, its polar histograms and (for the
 //! hysteresis option) its last blocked mask. About 16 KB; the firmware keeps
 //! it static.
@@ -172,9 +208,16 @@ public:
     //! A negative value, the default, keeps the whole window (the thesis).
     void set_distance_limit(double max_distance_m);
 
+    //! With the mask option: the radius of the tightest turn at the robot's
+    //! speed, v / omega_max, for the next update() (0 until set).
+    void set_turn_radius(double radius_m);
+
     const double* polar_histogram() const { return h_; }      //!< h_k, eq. 5.8
     const double* smoothed_histogram() const { return hs_; }  //!< h^_k, eq. 5.9
     const bool* blocked_sectors() const { return blocked_; }
+    //! What the steering rule saw: blocked_sectors(), plus the mask option's
+    //! sectors out of reach at the robot's speed.
+    const bool* steering_sectors() const { return steering_blocked_; }
     //! The smoothed density in the sector of a direction.
     double density_at(double angle_rad) const { return hs_[sector_of(angle_rad)]; }
     //! The table entries of a window cell at offset (i, j) cells from the
@@ -185,6 +228,7 @@ public:
 private:
     static int table_index(int i, int j) { return (j + kHalfWindow) * kWindowCells + (i + kHalfWindow); }
     void polar_histogram_from(const HistogramGrid& grid, int robot_ix, int robot_iy);
+    void mask_turns(const HistogramGrid& grid, int robot_ix, int robot_iy, double heading_rad);
 
     VfhConfig config_;
     double min_weight_ = -1.0;  // cells whose a - b d is below this are past the distance limit
@@ -195,6 +239,9 @@ private:
     double h_[kSectors];
     double hs_[kSectors];
     bool blocked_[kSectors];
+    bool steering_blocked_[kSectors];
+    double turn_radius_m_ = 0.0;
+    double previous_theta_rad_ = -1.0;  // the cost rule's previous choice (-1: none yet)
 };
 
 }  // namespace nav

@@ -203,3 +203,67 @@ TEST(Navigator, SlowsWhileTurningWhenTheOptionIsOn) {
     DOUBLES_EQUAL(0.082213, g_nav.step(input_at(10.0)).v_mps, 1e-6);
     DOUBLES_EQUAL(0.02, g_nav.step(input_at(90.0)).v_mps, 1e-12);
 }
+
+// ---- One mask from both controllers (issue 8 item 3) ----
+
+
+namespace {
+app::nav::HistogramGrid g_sonar_grid;
+app::nav::HistogramGrid g_vision_grid;
+app::nav::Vfh g_sonar_vfh;
+app::nav::Vfh g_vision_vfh;
+}  // namespace
+
+// The robot at (5.05, 5.05) heading east; each grid with its own
+// controller (sonar threshold 70,000, vision 40,000).
+TEST_GROUP(NavDensityFusion) {
+    Steering fused{};
+    void setup() override {
+        for (app::nav::HistogramGrid* grid : {&g_sonar_grid, &g_vision_grid}) {
+            grid->configure(app::nav::GridConfig{});
+            grid->clear();
+            grid->recenter(5.05, 5.05);
+        }
+        g_sonar_vfh.configure(app::nav::VfhConfig{});
+        app::nav::VfhConfig vision;
+        vision.threshold = 40000.0;
+        g_vision_vfh.configure(vision);
+    }
+    Controller fuse(double target_deg) {
+        (void)g_sonar_vfh.update(g_sonar_grid, 5.05, 5.05, 0.0, deg(target_deg));
+        (void)g_vision_vfh.update(g_vision_grid, 5.05, 5.05, 0.0, deg(target_deg));
+        return app::nav::fuse_densities(g_sonar_vfh, g_vision_vfh, deg(target_deg), 0.0, -1.0, false, &fused);
+    }
+};
+
+TEST(NavDensityFusion, BlocksASectorEitherSensorBlocks) {
+    g_sonar_grid.set(55, 50, 50);   // 0.5 m ahead: the sonar blocks 340-25 deg
+    g_vision_grid.set(50, 55, 50);  // 0.5 m left: the camera (its lower threshold) blocks 65-120 deg
+    (void)fuse(0.0);
+    // The thesis' nearest valley on the union: 25 deg is the near border, but
+    // only 25-65 deg lies between the two (8 sectors: narrow), so its middle.
+    CHECK_TRUE(fused.kind == SteerKind::narrow_valley);
+    DOUBLES_EQUAL(deg(45.0), fused.theta_star_rad, 1e-12);
+}
+
+TEST(NavDensityFusion, NamesTheSensorThatBlocksTheTarget) {
+    g_vision_grid.set(55, 50, 50);
+    CHECK_TRUE(fuse(0.0) == Controller::vision);
+    g_vision_grid.set(55, 50, 0);
+    g_sonar_grid.set(55, 50, 50);
+    CHECK_TRUE(fuse(0.0) == Controller::sonar);
+}
+
+TEST(NavDensityFusion, NamesNoControllerWhenTheTargetIsFree) {
+    g_sonar_grid.set(55, 50, 50);
+    CHECK_TRUE(fuse(180.0) == Controller::none);
+    CHECK_TRUE(fused.kind == SteerKind::target_free);
+}
+
+TEST(NavDensityFusion, NormalisesEachDensityByItsOwnThreshold) {
+    // c = 20 at 0.3 m: h^ = 6/11 x 400 x 196.27 = 42,823 in sector 0, over
+    // vision's 40,000 and under the sonar's 70,000.
+    g_vision_grid.set(53, 50, 20);
+    g_sonar_grid.set(53, 50, 20);
+    CHECK_TRUE(fuse(0.0) == Controller::vision);
+}

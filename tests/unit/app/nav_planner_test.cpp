@@ -339,6 +339,81 @@ TEST(NavCameraFloor, ResetsTheFloorCountOfACellWithBlueInIt) {
     LONGS_EQUAL(1, g_vision.at(61, 50));
 }
 
+// The camera's doubt beside a partly seen blue base: six blue points put a
+// cell at 0.9 m ahead, just inside the footprint's near edge (0.8 m).
+namespace {
+void see_blue_at(app::nav::VisionGridUpdater& updater, const app::nav::VisionGridConfig& config,
+                 const app::nav::CameraFootprint& footprint, double x_m, double y_m) {
+    static app::nav::FloorPoint blue[6];
+    for (auto& p : blue) {
+        p = app::nav::FloorPoint{x_m, y_m};
+    }
+    (void)updater.add_frame(g_vision, config, 5.05, 5.05, blue, 6);
+    (void)updater.clear_floor(g_vision, g_sonar, config, footprint, 5.05, 5.05, 0.0);
+}
+constexpr double kDoubt_m = 0.3;
+constexpr uint8_t kDoubtLevel = 2;
+constexpr double kRobotRadius_m = 0.26;
+}  // namespace
+
+TEST(NavCameraFloor, MarksUnseenCellsBesideABlueCellAtTheViewsEdgeAsObstacles) {
+    see_blue_at(updater, config, footprint, 5.95, 5.05);  // cell (59, 50), in view
+    CHECK_TRUE(updater.mark_doubt_beside_blue(g_vision, g_sonar, nullptr, config, footprint, kDoubt_m, kDoubtLevel, 5.05,
+                                              5.05, 0.0, kRobotRadius_m) > 0);
+    LONGS_EQUAL(kDoubtLevel, g_vision.at(58, 50));  // 0.8 m ahead: out of view
+    LONGS_EQUAL(kDoubtLevel, g_vision.at(56, 50));  // 0.3 m from the blue cell
+    LONGS_EQUAL(0, g_vision.at(55, 50));            // 0.4 m: beyond the doubt
+}
+
+TEST(NavCameraFloor, DoesNotDoubtACellTheCameraHasSeenBare) {
+    g_sonar.set(58, 50, 1);  // the floor grid: seen bare once
+    see_blue_at(updater, config, footprint, 5.95, 5.05);
+    (void)updater.mark_doubt_beside_blue(g_vision, g_sonar, nullptr, config, footprint, kDoubt_m, kDoubtLevel, 5.05, 5.05, 0.0,
+                                         kRobotRadius_m);
+    LONGS_EQUAL(0, g_vision.at(58, 50));
+}
+
+TEST(NavCameraFloor, LeavesTheCellsInViewThisFrameAsTheCameraSawThem) {
+    static app::nav::FloorPoint blue[12];  // two neighbouring blue cells in view, (59, 50) and (60, 50)
+    for (int k = 0; k < 12; ++k) {
+        blue[k] = app::nav::FloorPoint{k < 6 ? 5.95 : 6.05, 5.05};
+    }
+    (void)updater.add_frame(g_vision, config, 5.05, 5.05, blue, 12);
+    (void)updater.clear_floor(g_vision, g_sonar, config, footprint, 5.05, 5.05, 0.0);
+    (void)updater.mark_doubt_beside_blue(g_vision, g_sonar, nullptr, config, footprint, kDoubt_m, kDoubtLevel, 5.05, 5.05, 0.0,
+                                         kRobotRadius_m);
+    LONGS_EQUAL(1, g_vision.at(60, 50));  // one frame's blue, not raised to the doubt's level
+}
+
+TEST(NavCameraFloor, DoesNotDoubtCellsBeyondTheViewsFarEdge) {
+    // Cell (64, 57): 1.4 m ahead, 0.7 m left, just inside the view's left
+    // edge (0.76 m there); the far edge is 1.5 m ahead.
+    see_blue_at(updater, config, footprint, 6.45, 5.75);
+    (void)updater.mark_doubt_beside_blue(g_vision, g_sonar, nullptr, config, footprint, kDoubt_m, kDoubtLevel, 5.05, 5.05, 0.0,
+                                         kRobotRadius_m);
+    LONGS_EQUAL(0, g_vision.at(66, 57));            // 1.6 m ahead: seen before the robot can get there
+    LONGS_EQUAL(kDoubtLevel, g_vision.at(64, 59));  // 0.9 m left: beside the view
+}
+
+TEST(NavCameraFloor, DoesNotDoubtBesideABlueCellTheSonarEchoesFrom) {
+    static HistogramGrid sonar;  // a tall blue obstacle: the ring maps it
+    sonar.clear();
+    sonar.recenter(5.05, 5.05);
+    sonar.set(60, 51, 1);  // next to the blue cell (59, 50)
+    see_blue_at(updater, config, footprint, 5.95, 5.05);
+    (void)updater.mark_doubt_beside_blue(g_vision, g_sonar, &sonar, config, footprint, kDoubt_m, kDoubtLevel, 5.05,
+                                         5.05, 0.0, kRobotRadius_m);
+    LONGS_EQUAL(0, g_vision.at(58, 50));
+}
+
+TEST(NavCameraFloor, NeverDoubtsTheCellsTheRobotStandsOn) {
+    see_blue_at(updater, config, footprint, 5.35, 5.05);  // cell (53, 50), 0.3 m ahead, below the view
+    (void)updater.mark_doubt_beside_blue(g_vision, g_sonar, nullptr, config, footprint, kDoubt_m, kDoubtLevel, 5.05, 5.05, 0.0,
+                                         kRobotRadius_m);
+    LONGS_EQUAL(0, g_vision.at(51, 50));            // 0.1 m from the robot's centre
+    LONGS_EQUAL(kDoubtLevel, g_vision.at(54, 50));  // 0.4 m: beside the blue, unseen
+}
+
 TEST(NavSafetyLayer, SaysStuckWhenNoPlanReachesTheGoalForLong) {
     app::nav::NavigatorConfig config = safety_config();
     config.use_planner = true;

@@ -389,3 +389,137 @@ TEST(NavVfh, IgnoresCellsBeyondTheDistanceLimit) {
     g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, deg(180.0));
     CHECK(g_vfh.polar_histogram()[0] > 0.0);
 }
+
+// ---- VFH+ masked polar histogram (issue 8 item 2) ----
+// The robot heading east (0) turning on circles of 1 m: their centres are
+// 1 m to its left and right, and a cell bars a turn within 1 m + 0.26 m +
+// 0.05 m of a centre.
+
+TEST(NavVfh, MasksTheHeadingsLeftOfACellThatBarsTheLeftTurn) {
+    VfhConfig config;
+    config.mask = true;
+    g_vfh.configure(config);
+    put(5, 5, 10);  // (0.5, 0.5) m: 0.71 m from the left centre, 1.58 m from the right; below the threshold
+    g_vfh.set_turn_radius(1.0);
+    g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, 0.0);
+    CHECK_FALSE(g_vfh.blocked_sectors()[9]);
+    CHECK_TRUE(g_vfh.steering_sectors()[9]);    // 45-50 deg: left of the cell's 45 deg
+    CHECK_FALSE(g_vfh.steering_sectors()[8]);   // 40-45 deg: reachable
+    CHECK_FALSE(g_vfh.steering_sectors()[63]);  // 315-320 deg: the right turn is free
+}
+
+TEST(NavVfh, MasksTheHeadingsRightOfACellThatBarsTheRightTurn) {
+    VfhConfig config;
+    config.mask = true;
+    g_vfh.configure(config);
+    put(5, -5, 10);  // (0.5, -0.5) m: the mirror image
+    g_vfh.set_turn_radius(1.0);
+    g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, 0.0);
+    CHECK_TRUE(g_vfh.steering_sectors()[62]);   // 310-315 deg: right of the cell's 315 deg
+    CHECK_FALSE(g_vfh.steering_sectors()[63]);  // 315-320 deg
+    CHECK_FALSE(g_vfh.steering_sectors()[9]);
+}
+
+TEST(NavVfh, MasksNothingAtRestForACellOutsideTheRobotsOwnRadius) {
+    VfhConfig config;
+    config.mask = true;
+    g_vfh.configure(config);
+    put(5, 5, 10);
+    g_vfh.set_turn_radius(0.0);  // a synchro drive at rest turns on the spot
+    g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, 0.0);
+    for (int k = 0; k < kSectors; ++k) {
+        CHECK_FALSE(g_vfh.steering_sectors()[k]);
+    }
+}
+
+TEST(NavVfh, IgnoresCellsBelowTheMaskCertainty) {
+    VfhConfig config;
+    config.mask = true;
+    config.mask_certainty = 11;
+    g_vfh.configure(config);
+    put(5, 5, 10);
+    g_vfh.set_turn_radius(1.0);
+    g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, 0.0);
+    CHECK_FALSE(g_vfh.steering_sectors()[9]);
+}
+
+TEST(NavVfh, MasksNothingWhenTheOptionIsOff) {
+    put(5, 5, 10);
+    g_vfh.set_turn_radius(1.0);
+    g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, 0.0);
+    CHECK_FALSE(g_vfh.steering_sectors()[9]);
+}
+
+TEST(NavVfh, SteersWithinTheReachableHeadingsWhenMasked) {
+    // The target at 90 deg is free in the histogram but out of reach past
+    // the cell at 45 deg: the wide valley's right end, 45 deg, less S_max / 2.
+    VfhConfig config;
+    config.mask = true;
+    g_vfh.configure(config);
+    put(5, 5, 10);
+    g_vfh.set_turn_radius(1.0);
+    const Steering s = g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, deg(90.0));
+    CHECK_TRUE(s.kind == SteerKind::wide_valley);
+    DOUBLES_EQUAL(deg(0.0), app::nav::wrap_pi(s.theta_star_rad), 1e-12);
+}
+
+// ---- VFH+ direction cost (issue 8 item 3) ----
+
+namespace {
+const app::nav::DirectionCost kCost{5.0, 2.0, 2.0};
+}
+
+TEST(NavVfh, CostTakesTheTargetWhenItsSectorIsFree) {
+    block(mask, 10, 20);
+    const Steering s = app::nav::select_steering_by_cost(mask, deg(33.3), 0.0, -1.0, 18, kCost);
+    CHECK_TRUE(s.kind == SteerKind::target_free);
+    DOUBLES_EQUAL(deg(33.3), s.theta_star_rad, 1e-12);
+}
+
+TEST(NavVfh, CostWeighsTheHeadingAgainstTheTarget) {
+    // Blocked 0-50 deg, target 40 deg. The nearest valley border says 95
+    // deg; with the heading at 300 deg the other side, 315 deg, costs
+    // 5 x 85 + 2 x 15 = 455 deg against 5 x 55 + 2 x 155 = 585.
+    block(mask, 0, 9);
+    DOUBLES_EQUAL(deg(95.0), app::nav::select_steering(mask, deg(40.0), deg(300.0), 18).theta_star_rad, 1e-12);
+    const Steering s = app::nav::select_steering_by_cost(mask, deg(40.0), deg(300.0), -1.0, 18, kCost);
+    CHECK_TRUE(s.kind == SteerKind::wide_valley);
+    DOUBLES_EQUAL(deg(315.0), s.theta_star_rad, 1e-12);
+}
+
+TEST(NavVfh, CostKeepsThePreviousChoiceBetweenTwoEqualWays) {
+    // An obstacle dead ahead (340-20 deg blocked), target and heading 0:
+    // 65 and 295 deg cost the same but for the previous choice.
+    block(mask, 68, 3);
+    DOUBLES_EQUAL(deg(295.0), app::nav::select_steering_by_cost(mask, 0.0, 0.0, deg(295.0), 18, kCost).theta_star_rad,
+                  1e-12);
+    DOUBLES_EQUAL(deg(65.0), app::nav::select_steering_by_cost(mask, 0.0, 0.0, deg(65.0), 18, kCost).theta_star_rad,
+                  1e-12);
+}
+
+TEST(NavVfh, CostSteersThroughTheMiddleOfANarrowValley) {
+    block(mask, 30, 19);  // free 100-150 deg only
+    const Steering s = app::nav::select_steering_by_cost(mask, 0.0, 0.0, -1.0, 18, kCost);
+    CHECK_TRUE(s.kind == SteerKind::narrow_valley);
+    DOUBLES_EQUAL(deg(125.0), s.theta_star_rad, 1e-12);
+}
+
+TEST(NavVfh, CostReportsBlockedWhenNoSectorIsFree) {
+    block(mask, 0, 71);
+    CHECK_TRUE(app::nav::select_steering_by_cost(mask, 0.0, 0.0, -1.0, 18, kCost).kind == SteerKind::blocked);
+}
+
+TEST(NavVfh, RemembersItsChoiceForTheNextCycleWithTheCostRule) {
+    // A capped cell 0.5 m dead ahead blocks 340-25 deg; the wide valley's
+    // candidates are 70 and 295 deg. Heading 0: 295 costs 5 x 65 + 2 x 65 =
+    // 455 against 490. Then heading 10 deg: alone, 70 would cost 470 against
+    // 475, but the previous choice adds 2 x 135 deg to it: 295 stays.
+    VfhConfig config;
+    config.cost_selection = true;
+    g_vfh.configure(config);
+    put(5, 0, 50);
+    DOUBLES_EQUAL(deg(295.0), g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, 0.0).theta_star_rad, 1e-12);
+    DOUBLES_EQUAL(deg(295.0), g_vfh.update(g_grid, kRobot_m, kRobot_m, deg(10.0), 0.0).theta_star_rad, 1e-12);
+    g_vfh.reset();  // no previous choice
+    DOUBLES_EQUAL(deg(70.0), g_vfh.update(g_grid, kRobot_m, kRobot_m, deg(10.0), 0.0).theta_star_rad, 1e-12);
+}
