@@ -70,10 +70,14 @@ class Parser {
     bool parse_line(int line, const std::vector<std::string>& tokens);
     //! Reads between min and max numbers from tokens[first..]; the rest must be
     //! attributes when `attributes` is non-null, else nothing.
+    //! `mover`, when non-null, also takes the mover's own attributes (speed,
+    //! mode, delay) and must be given its speed.
     bool numbers_and_attributes(int line, const std::vector<std::string>& tokens, size_t first, size_t min_count,
                                 size_t max_count, const char* usage, double* numbers, size_t* count,
-                                Attributes* attributes);
-    bool parse_attribute(int line, const std::string& token, Attributes* attributes, unsigned* seen_mask);
+                                Attributes* attributes, Mover* mover = nullptr);
+    bool parse_attribute(int line, const std::string& token, Attributes* attributes, unsigned* seen_mask,
+                         Mover* mover);
+    bool parse_mover(int line, const std::vector<std::string>& tokens);
     bool load_grid(int line, const std::string& file, double resolution_m, double ox_m, double oy_m,
                    const Attributes& attributes);
 
@@ -100,7 +104,8 @@ bool Parser::fail(int line, const char* format, ...) {
     return false;
 }
 
-bool Parser::parse_attribute(int line, const std::string& token, Attributes* attributes, unsigned* seen_mask) {
+bool Parser::parse_attribute(int line, const std::string& token, Attributes* attributes, unsigned* seen_mask,
+                             Mover* mover) {
     const size_t eq = token.find('=');
     const std::string name = token.substr(0, eq);
     const std::string value = token.substr(eq + 1);
@@ -135,6 +140,37 @@ bool Parser::parse_attribute(int line, const std::string& token, Attributes* att
         } else {
             return fail(line, "surface=%s: unknown value (matte, smooth or glass)", value.c_str());
         }
+    } else if (mover != nullptr && name == "speed") {
+        bit = 8u;
+        double v = 0.0;
+        if (!parse_double(value, &v)) {
+            return fail(line, "speed=%s: not a number", value.c_str());
+        }
+        if (!(v > 0.0) || v > kMaxMoverSpeed_mps) {
+            return fail(line, "speed=%s out of range (0 < speed <= %g m/s)", value.c_str(), kMaxMoverSpeed_mps);
+        }
+        mover->speed_mps = v;
+    } else if (mover != nullptr && name == "mode") {
+        bit = 16u;
+        if (value == "bounce") {
+            mover->mode = MoverMode::bounce;
+        } else if (value == "loop") {
+            mover->mode = MoverMode::loop;
+        } else {
+            return fail(line, "mode=%s: unknown value (bounce or loop)", value.c_str());
+        }
+    } else if (mover != nullptr && name == "delay") {
+        bit = 32u;
+        double d = 0.0;
+        if (!parse_double(value, &d)) {
+            return fail(line, "delay=%s: not a number", value.c_str());
+        }
+        if (!(d >= 0.0)) {
+            return fail(line, "delay=%s out of range (must be >= 0 s)", value.c_str());
+        }
+        mover->delay_s = d;
+    } else if (mover != nullptr) {
+        return fail(line, "unknown attribute '%s' (height, base, surface, speed, mode or delay)", name.c_str());
     } else {
         return fail(line, "unknown attribute '%s' (height, base or surface)", name.c_str());
     }
@@ -147,7 +183,7 @@ bool Parser::parse_attribute(int line, const std::string& token, Attributes* att
 
 bool Parser::numbers_and_attributes(int line, const std::vector<std::string>& tokens, size_t first, size_t min_count,
                                     size_t max_count, const char* usage, double* numbers, size_t* count,
-                                    Attributes* attributes) {
+                                    Attributes* attributes, Mover* mover) {
     size_t n = 0;
     size_t i = first;
     for (; i < tokens.size(); ++i) {
@@ -182,9 +218,12 @@ bool Parser::numbers_and_attributes(int line, const std::vector<std::string>& to
             }
             return fail(line, "unexpected '%s' (attributes are NAME=VALUE; usage: %s)", t.c_str(), usage);
         }
-        if (!parse_attribute(line, t, attributes, &seen)) {
+        if (!parse_attribute(line, t, attributes, &seen, mover)) {
             return false;
         }
+    }
+    if (mover != nullptr && (seen & 8u) == 0) {
+        return fail(line, "missing speed=V (usage: %s)", usage);
     }
     *count = n;
     return true;
@@ -301,6 +340,9 @@ bool Parser::parse_line(int line, const std::vector<std::string>& tokens) {
         }
         return load_grid(line, tokens[1], v[0], v[1], v[2], attributes);
     }
+    if (keyword == "mover") {
+        return parse_mover(line, tokens);
+    }
     if (keyword == "start") {
         constexpr const char* kUsage = "start X Y THETA";
         if (m_start.seen) {
@@ -327,7 +369,82 @@ bool Parser::parse_line(int line, const std::vector<std::string>& tokens) {
         m_goal = LineItem{line, true};
         return true;
     }
-    return fail(line, "unknown keyword '%s' (world, bounds, tape, box, circle, grid, start, goal)", keyword.c_str());
+    return fail(line, "unknown keyword '%s' (world, bounds, tape, box, circle, grid, mover, start, goal)", keyword.c_str());
+}
+
+bool Parser::parse_mover(int line, const std::vector<std::string>& tokens) {
+    constexpr const char* kCircleUsage = "mover circle R path X1 Y1 X2 Y2 [X Y ...] speed=V [mode=bounce|loop] "
+                                         "[delay=S] [ATTR...]";
+    constexpr const char* kBoxUsage = "mover box SX SY [YAW] path X1 Y1 X2 Y2 [X Y ...] speed=V "
+                                      "[mode=bounce|loop] [delay=S] [ATTR...]";
+    if (tokens.size() < 2) {
+        return fail(line, "missing shape: circle or box (usage: %s)", kCircleUsage);
+    }
+    Mover mover;
+    mover.line = line;
+    const char* usage = kCircleUsage;
+    if (tokens[1] == "circle") {
+        mover.shape = MoverShape::circle;
+    } else if (tokens[1] == "box") {
+        mover.shape = MoverShape::box;
+        usage = kBoxUsage;
+    } else {
+        return fail(line, "unknown mover shape '%s' (circle or box)", tokens[1].c_str());
+    }
+    size_t path_at = 2;
+    while (path_at < tokens.size() && tokens[path_at] != "path") {
+        ++path_at;
+    }
+    if (path_at == tokens.size()) {
+        return fail(line, "missing 'path' (usage: %s)", usage);
+    }
+    // The shape's numbers: between the shape word and 'path'.
+    const std::vector<std::string> head(tokens.begin(), tokens.begin() + static_cast<long>(path_at));
+    double v[3] = {};
+    size_t n = 0;
+    if (mover.shape == MoverShape::circle) {
+        if (!numbers_and_attributes(line, head, 2, 1, 1, usage, v, &n, nullptr)) {
+            return false;
+        }
+        if (!(v[0] > 0.0)) {
+            return fail(line, "mover radius %g out of range (must be > 0 m)", v[0]);
+        }
+        mover.radius_m = v[0];
+    } else {
+        if (!numbers_and_attributes(line, head, 2, 2, 3, usage, v, &n, nullptr)) {
+            return false;
+        }
+        if (!(v[0] > 0.0) || !(v[1] > 0.0)) {
+            return fail(line, "mover box size %g x %g out of range (both must be > 0 m)", v[0], v[1]);
+        }
+        mover.sx_m = v[0];
+        mover.sy_m = v[1];
+        mover.yaw_rad = n == 3 ? v[2] * kRadiansPerDegree : 0.0;
+    }
+    // The waypoints, then the attributes.
+    double points[kMaxTokens] = {};
+    if (!numbers_and_attributes(line, tokens, path_at + 1, 4, kMaxTokens, usage, points, &n, &mover.attributes,
+                                &mover)) {
+        return false;  // fewer than two waypoints is "missing number"
+    }
+    if (n % 2 != 0) {
+        return fail(line, "path: %zu numbers, not X Y pairs (usage: %s)", n, usage);
+    }
+    for (size_t k = 0; k < n; k += 2) {
+        mover.path.push_back(Waypoint{points[k], points[k + 1]});
+    }
+    const size_t count = mover.path.size();
+    for (size_t k = 0; k + 1 < count; ++k) {
+        if (mover.path[k].x_m == mover.path[k + 1].x_m && mover.path[k].y_m == mover.path[k + 1].y_m) {
+            return fail(line, "path: waypoints %zu and %zu are the same point", k + 1, k + 2);
+        }
+    }
+    if (mover.mode == MoverMode::loop && count > 2 && mover.path[0].x_m == mover.path[count - 1].x_m &&
+        mover.path[0].y_m == mover.path[count - 1].y_m) {
+        return fail(line, "path: the last waypoint repeats the first (a loop closes itself)");
+    }
+    m_out->movers.push_back(mover);
+    return true;
 }
 
 // ---- PGM (netpbm P2 and P5) ------------------------------------------------------
@@ -576,6 +693,13 @@ bool Parser::run(const char* text, size_t length) {
     if (m_out->has_goal && (m_out->goal_x_m <= b.xmin_m || m_out->goal_x_m >= b.xmax_m ||
                             m_out->goal_y_m <= b.ymin_m || m_out->goal_y_m >= b.ymax_m)) {
         return fail(m_goal.line, "goal (%g, %g) is outside the bounds", m_out->goal_x_m, m_out->goal_y_m);
+    }
+    for (const Mover& mover : m_out->movers) {
+        for (const Waypoint& p : mover.path) {
+            if (p.x_m <= b.xmin_m || p.x_m >= b.xmax_m || p.y_m <= b.ymin_m || p.y_m >= b.ymax_m) {
+                return fail(mover.line, "mover waypoint (%g, %g) is outside the bounds", p.x_m, p.y_m);
+            }
+        }
     }
     return true;
 }

@@ -1,6 +1,18 @@
 //! \file world.hpp
 //! World files, format v1 (CONTRACTS.md section 4): the room, its floor tapes
-//! and obstacles, the robot's start pose and its goal.
+//! and obstacles, the robot's start pose and its goal; and the project's
+//! addition (CONTRACTS.md section 6, README "World files"), obstacles that
+//! move:
+//!
+//!     mover circle R path X1 Y1 X2 Y2 [X Y ...] speed=V [mode=bounce|loop] [delay=S] [ATTR...]
+//!     mover box SX SY [YAW] path X1 Y1 X2 Y2 [X Y ...] speed=V [mode=bounce|loop] [delay=S] [ATTR...]
+//!
+//! The shape's centre starts on the first waypoint, waits there `delay`
+//! seconds (default 0), then travels the waypoints' polyline at the constant
+//! `speed` (0 < V <= 2 m/s): back and forth (`bounce`, the default) or round
+//! the closed polygon (`loop`). A box keeps its yaw (it translates). The
+//! attributes are the static items' (height, base, surface), with their
+//! meaning for the sonar and the camera. The motion itself is mover.hpp's.
 //!
 //! Parsed once at start-up, so the World may allocate (std::vector); nothing
 //! of the simulation's hot path touches it afterwards (RobotSim copies what it
@@ -58,6 +70,34 @@ struct Circle {
     Attributes attributes;
 };
 
+enum class MoverShape : uint8_t { circle, box, };
+//! bounce: to the last waypoint and back the same way, over and over; loop:
+//! from the last waypoint straight on to the first, round and round.
+enum class MoverMode : uint8_t { bounce, loop, };
+
+struct Waypoint {
+    double x_m = 0.0;
+    double y_m = 0.0;
+};
+
+//! An obstacle that moves (the project's world item; see the file comment).
+struct Mover {
+    MoverShape shape = MoverShape::circle;
+    double radius_m = 0.0;           //!< circle
+    double sx_m = 0.0, sy_m = 0.0;   //!< box: full size along its own x and y
+    double yaw_rad = 0.0;            //!< box: CCW from the world's +x, fixed while it moves
+    std::vector<Waypoint> path;      //!< the centre's way: at least two points, no two consecutive alike
+    double speed_mps = 0.0;          //!< along the path, constant; 0 < speed <= kMaxMoverSpeed_mps
+    MoverMode mode = MoverMode::bounce;
+    double delay_s = 0.0;            //!< waits on the first waypoint this long before it sets off
+    Attributes attributes;
+    int line = 0;                    //!< the file line it came from (messages)
+};
+
+//! Faster than a brisk walk is beyond what the scenarios need, and keeps a
+//! mover's 1 ms step (2 mm) within the bump panels' 2 mm travel.
+constexpr double kMaxMoverSpeed_mps = 2.0;
+
 struct WorldPose {
     double x_m = 0.0;
     double y_m = 0.0;
@@ -69,6 +109,7 @@ struct World {
     std::vector<Tape> tapes;
     std::vector<Box> boxes;       //!< the file's boxes, then every grid's rectangles
     std::vector<Circle> circles;
+    std::vector<Mover> movers;    //!< the project's moving obstacles, in file order
     WorldPose start;
     bool has_goal = false;
     double goal_x_m = 0.0;

@@ -143,6 +143,66 @@ TEST(WorldFile, ReadsACircleWithAttributes) {
     DOUBLES_EQUAL(0.5, w.circles[0].attributes.height_m, kTol);
 }
 
+TEST(WorldFile, ReadsAMovingCircleWithItsPathSpeedAndDefaults) {
+    sim::World w;
+    sim::WorldError e;
+    CHECK_TRUE_TEXT(parse(kHead + "mover circle 0.3 path 1 2 4 2 speed=0.5\n", &w, &e), e.message);
+    LONGS_EQUAL(1, w.movers.size());
+    const sim::Mover& m = w.movers[0];
+    CHECK(m.shape == sim::MoverShape::circle);
+    DOUBLES_EQUAL(0.3, m.radius_m, kTol);
+    LONGS_EQUAL(2, m.path.size());
+    DOUBLES_EQUAL(1.0, m.path[0].x_m, kTol);
+    DOUBLES_EQUAL(2.0, m.path[0].y_m, kTol);
+    DOUBLES_EQUAL(4.0, m.path[1].x_m, kTol);
+    DOUBLES_EQUAL(0.5, m.speed_mps, kTol);
+    CHECK(m.mode == sim::MoverMode::bounce);
+    DOUBLES_EQUAL(0.0, m.delay_s, kTol);
+    DOUBLES_EQUAL(1.0, m.attributes.height_m, kTol);
+    CHECK(m.attributes.base == sim::BaseColour::plain);
+    LONGS_EQUAL(4, m.line);
+    CHECK_TRUE(w.circles.empty());  // a mover is not a static circle
+}
+
+TEST(WorldFile, ReadsAMovingBoxWithYawModeDelayAndTheStaticItemsAttributes) {
+    sim::World w;
+    sim::WorldError e;
+    CHECK_TRUE_TEXT(parse(kHead + "mover box 0.4 0.6 30 path 1 1 5 1 5 5 speed=1.2 mode=loop delay=2.5 "
+                                  "height=0.2 base=blue surface=smooth\n",
+                          &w, &e),
+                    e.message);
+    const sim::Mover& m = w.movers[0];
+    CHECK(m.shape == sim::MoverShape::box);
+    DOUBLES_EQUAL(0.4, m.sx_m, kTol);
+    DOUBLES_EQUAL(0.6, m.sy_m, kTol);
+    DOUBLES_EQUAL(kPi / 6, m.yaw_rad, kTol);
+    LONGS_EQUAL(3, m.path.size());
+    DOUBLES_EQUAL(5.0, m.path[2].y_m, kTol);
+    CHECK(m.mode == sim::MoverMode::loop);
+    DOUBLES_EQUAL(2.5, m.delay_s, kTol);
+    DOUBLES_EQUAL(0.2, m.attributes.height_m, kTol);
+    CHECK(m.attributes.base == sim::BaseColour::blue);
+    CHECK(m.attributes.surface == sim::Surface::smooth);
+}
+
+TEST(WorldFile, ReadsAMovingBoxWithoutAYawAndAttributesInAnyOrder) {
+    sim::World w;
+    sim::WorldError e;
+    CHECK_TRUE_TEXT(parse(kHead + "mover box 0.4 0.6 path 1 1 2 2 base=blue speed=2 mode=bounce\n", &w, &e), e.message);
+    DOUBLES_EQUAL(0.0, w.movers[0].yaw_rad, kTol);
+    DOUBLES_EQUAL(2.0, w.movers[0].speed_mps, kTol);  // the limit itself is allowed
+    CHECK(w.movers[0].mode == sim::MoverMode::bounce);
+}
+
+TEST(WorldFile, TheMoversOwnAttributesAreUnknownToTheStaticItems) {
+    sim::World w;
+    sim::WorldError e;
+    CHECK_FALSE(parse(kHead + "circle 2 2 0.3 speed=1\n", &w, &e));
+    STRCMP_CONTAINS("t.world:4: unknown attribute 'speed' (height, base or surface)", e.message);
+    CHECK_FALSE(parse(kHead + "box 2 2 1 1 mode=loop\n", &w, &e));
+    STRCMP_CONTAINS("unknown attribute 'mode'", e.message);
+}
+
 TEST(WorldFile, AcceptsItemsInAnyOrderAfterTheHeader) {
     sim::World w;
     sim::WorldError e;
@@ -212,6 +272,40 @@ const ErrorCase kErrorCases[] = {
     {"world v1\nbounds 0 0 6 6 7\nstart 1 1 0\n", 2, "extra number '7'", true},
     {"world v1\nbounds 0 0 6 6\nstart 1 1\n", 3, "missing number", true},
     {"world v1\nbounds 0 0 6 6\nstart 1 1 0 surface=glass\n", 3, "unexpected 'surface=glass'", true},
+    // Movers (the project's addition).
+    {"mover\n", 4, "missing shape", false},
+    {"mover disc 0.3 path 1 1 2 2 speed=1\n", 4, "unknown mover shape 'disc'", false},
+    {"mover circle 0.3 1 1 2 2 speed=1\n", 4, "missing 'path'", false},
+    {"mover circle path 1 1 2 2 speed=1\n", 4, "missing number", false},
+    {"mover circle 0.3 0.4 path 1 1 2 2 speed=1\n", 4, "extra number '0.4'", false},
+    {"mover circle 0 path 1 1 2 2 speed=1\n", 4, "mover radius 0 out of range", false},
+    {"mover circle r path 1 1 2 2 speed=1\n", 4, "bad number 'r'", false},
+    {"mover box 0.4 path 1 1 2 2 speed=1\n", 4, "missing number", false},
+    {"mover box 0.4 -1 path 1 1 2 2 speed=1\n", 4, "mover box size", false},
+    {"mover box 0.4 0.4 0 9 path 1 1 2 2 speed=1\n", 4, "extra number '9'", false},
+    {"mover circle 0.3 height=1 path 1 1 2 2 speed=1\n", 4, "unexpected 'height=1'", false},
+    {"mover circle 0.3 path 1 1 speed=1\n", 4, "missing number: 2 given, 4 needed", false},
+    {"mover circle 0.3 path 1 1 2 speed=1\n", 4, "missing number: 3 given", false},
+    {"mover circle 0.3 path 1 1 2 2 3 speed=1\n", 4, "path: 5 numbers, not X Y pairs", false},
+    {"mover circle 0.3 path 1 1 2 x speed=1\n", 4, "bad number 'x'", false},
+    {"mover circle 0.3 path 1 1 2 2\n", 4, "missing speed=V", false},
+    {"mover circle 0.3 path 1 1 2 2 height=1\n", 4, "missing speed=V", false},
+    {"mover circle 0.3 path 1 1 2 2 speed=0\n", 4, "speed=0 out of range (0 < speed <= 2 m/s)", false},
+    {"mover circle 0.3 path 1 1 2 2 speed=-1\n", 4, "speed=-1 out of range", false},
+    {"mover circle 0.3 path 1 1 2 2 speed=2.5\n", 4, "speed=2.5 out of range", false},
+    {"mover circle 0.3 path 1 1 2 2 speed=fast\n", 4, "speed=fast: not a number", false},
+    {"mover circle 0.3 path 1 1 2 2 speed=1 speed=2\n", 4, "given twice", false},
+    {"mover circle 0.3 path 1 1 2 2 speed=1 mode=pingpong\n", 4, "mode=pingpong: unknown value", false},
+    {"mover circle 0.3 path 1 1 2 2 speed=1 delay=-1\n", 4, "delay=-1 out of range", false},
+    {"mover circle 0.3 path 1 1 2 2 speed=1 delay=soon\n", 4, "delay=soon: not a number", false},
+    {"mover circle 0.3 path 1 1 2 2 speed=1 colour=red\n", 4,
+     "unknown attribute 'colour' (height, base, surface, speed, mode or delay)", false},
+    {"mover circle 0.3 path 1 1 2 2 speed=1 height=0\n", 4, "height=0 out of range", false},
+    {"mover circle 0.3 path 1 1 2 2 speed=1 4\n", 4, "number '4' after the attributes", false},
+    {"mover circle 0.3 path 1 1 1 1 speed=1\n", 4, "waypoints 1 and 2 are the same point", false},
+    {"mover circle 0.3 path 1 1 2 2 3 1 1 1 speed=1 mode=loop\n", 4, "the last waypoint repeats the first",
+     false},
+    {"mover circle 0.3 path 1 1 7 1 speed=1\n", 4, "mover waypoint (7, 1) is outside the bounds", false},
 };
 }  // namespace
 
