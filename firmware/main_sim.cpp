@@ -331,10 +331,11 @@ int main(int argc, char** argv) {
     std::printf("{\"world\": ");
     print_json_string(base_name(options.world_path));
     std::printf(", \"result\": \"%s\", \"time_s\": %.2f, \"path_m\": %.3f, \"min_clearance_m\": %.3f, "
-                "\"collisions\": %lu, \"cycles\": %llu, \"overruns\": %lu, \"localization\": %s, "
+                "\"collisions\": %lu, \"struck\": %lu, \"cycles\": %llu, \"overruns\": %lu, \"localization\": %s, "
                 "\"heap_allocations_after_init\": %llu, \"goal_distance_m\": %s, \"note\": ",
                 result, time_s, g_robot.path_m(), robot.min_clearance_m(),
-                static_cast<unsigned long>(robot.collisions()), static_cast<unsigned long long>(g_firmware.control_cycles()),
+                static_cast<unsigned long>(robot.collisions()), static_cast<unsigned long>(robot.struck()),
+                static_cast<unsigned long long>(g_firmware.control_cycles()),
                 static_cast<unsigned long>(stats.overruns), localization,
                 static_cast<unsigned long long>(allocations_after_init), goal_distance);
     print_json_string(note);

@@ -178,7 +178,7 @@ bool CameraRenderer::init(const World& world, const CameraRenderConfig& config, 
     // camera, CONTRACTS 4, so it is left out), then the tapes, the last one
     // laid first (on top).
     m_shapes.clear();
-    m_shapes.reserve(world.boxes.size() + world.circles.size() + world.tapes.size());
+    m_shapes.reserve(world.movers.size() + world.boxes.size() + world.circles.size() + world.tapes.size());
     auto add_rectangle = [this](Material material, double cx, double cy, double yaw, double half_u, double half_v) {
         Shape shape{};
         shape.circle = false;
@@ -200,6 +200,35 @@ bool CameraRenderer::init(const World& world, const CameraRenderConfig& config, 
     auto base_material = [](const Attributes& a) {
         return a.base == BaseColour::blue ? Material::blue_base : Material::plain_base;
     };
+    auto add_circle = [this](Material material, double cx, double cy, double radius) {
+        Shape shape{};
+        shape.circle = true;
+        shape.material = material;
+        shape.cx = cx;
+        shape.cy = cy;
+        shape.radius = radius;
+        shape.xmin = cx - radius;
+        shape.xmax = cx + radius;
+        shape.ymin = cy - radius;
+        shape.ymax = cy + radius;
+        m_shapes.push_back(shape);
+    };
+    // Movers first: a moving obstacle lies over whatever it passes.
+    m_mover_shapes.clear();
+    for (const Mover& mover : world.movers) {
+        if (mover.attributes.surface == Surface::glass) {
+            m_mover_shapes.push_back(kNotDrawn);
+            continue;
+        }
+        m_mover_shapes.push_back(static_cast<uint32_t>(m_shapes.size()));
+        const double x = mover.path.empty() ? 0.0 : mover.path[0].x_m;
+        const double y = mover.path.empty() ? 0.0 : mover.path[0].y_m;
+        if (mover.shape == MoverShape::box) {
+            add_rectangle(base_material(mover.attributes), x, y, mover.yaw_rad, 0.5 * mover.sx_m, 0.5 * mover.sy_m);
+        } else {
+            add_circle(base_material(mover.attributes), x, y, mover.radius_m);
+        }
+    }
     for (const Box& box : world.boxes) {
         if (box.attributes.surface == Surface::glass) {
             continue;
@@ -210,17 +239,7 @@ bool CameraRenderer::init(const World& world, const CameraRenderConfig& config, 
         if (circle.attributes.surface == Surface::glass) {
             continue;
         }
-        Shape shape{};
-        shape.circle = true;
-        shape.material = base_material(circle.attributes);
-        shape.cx = circle.cx_m;
-        shape.cy = circle.cy_m;
-        shape.radius = circle.radius_m;
-        shape.xmin = circle.cx_m - circle.radius_m;
-        shape.xmax = circle.cx_m + circle.radius_m;
-        shape.ymin = circle.cy_m - circle.radius_m;
-        shape.ymax = circle.cy_m + circle.radius_m;
-        m_shapes.push_back(shape);
+        add_circle(base_material(circle.attributes), circle.cx_m, circle.cy_m, circle.radius_m);
     }
     for (size_t t = world.tapes.size(); t-- > 0;) {
         const Tape& tape = world.tapes[t];
@@ -246,6 +265,21 @@ bool CameraRenderer::init(const World& world, const CameraRenderConfig& config, 
     reseed(config.seed);
     set_illumination(config.light);
     return true;
+}
+
+void CameraRenderer::set_mover_position(size_t k, double x_m, double y_m) {
+    if (k >= m_mover_shapes.size() || m_mover_shapes[k] == kNotDrawn) {
+        return;
+    }
+    Shape& shape = m_shapes[m_mover_shapes[k]];
+    const double dx = x_m - shape.cx;
+    const double dy = y_m - shape.cy;
+    shape.cx = x_m;
+    shape.cy = y_m;
+    shape.xmin += dx;
+    shape.xmax += dx;
+    shape.ymin += dy;
+    shape.ymax += dy;
 }
 
 void CameraRenderer::reseed(uint64_t seed) {

@@ -19,6 +19,9 @@
 //!   where tapes overlap, the later one in the file lies on top): red or
 //!   green (eqs. 4.1, 4.2);
 //! * else the floor, a light grey with a slight speckle fixed to the floor.
+//! Obstacles that move (world.hpp's movers) are drawn as the others are, at
+//! the place set_mover_position() last gave them (their first waypoint
+//! after init), above every other obstacle and tape.
 //! Obstacle bodies are NOT drawn in 3-D. A real camera sees an obstacle's
 //! sides rise above its footprint and hide the floor behind it; here the
 //! floor behind an obstacle stays visible, and the obstacle shows only as a
@@ -113,6 +116,11 @@ public:
     //! +x). `out` must be 160x120 (any stride). Advances the noise stream.
     void render(double x_m, double y_m, double heading_rad, const app::vision::RgbView& out);
 
+    //! Puts mover k (the world's order) with its centre at (x, y); its
+    //! shape, yaw and colour are the world's. A glass mover is not drawn.
+    void set_mover_position(size_t k, double x_m, double y_m);
+    size_t mover_count() const { return m_mover_shapes.size(); }
+
     void set_illumination(const Illumination& light);
     const Illumination& illumination() const { return m_light; }
     //! Restarts the noise stream: the same calls then give the same frames.
@@ -182,7 +190,10 @@ private:
     std::vector<double> m_row_band_corners;  //!< per band: 4 corner points (robot frame), x then y
     std::vector<float> m_light_factor;       //!< per pixel: gain x (1 + gradient x s)
 
-    std::vector<Shape> m_shapes;             //!< obstacles first, then tapes, the later ones first
+    std::vector<Shape> m_shapes;             //!< movers, obstacles, then tapes, the later ones first
+    //! Per mover: its index in m_shapes, or kNotDrawn (glass).
+    std::vector<uint32_t> m_mover_shapes;
+    static constexpr uint32_t kNotDrawn = 0xFFFFFFFFu;
     std::vector<uint32_t> m_frame_shapes;    //!< scratch: the shapes near the view this frame
     std::vector<uint32_t> m_band_shapes;     //!< scratch: those near the current band of rows
     std::vector<int8_t> m_speckle;           //!< the floor's speckle table

@@ -93,6 +93,7 @@ bool FrameWriter::poll(uint64_t now_us) {
 }
 
 bool FrameWriter::write_frame(uint32_t sequence) {
+    sync_movers(&m_renderer, *m_robot);
     if (!render_robot_view(&m_renderer, m_robot->true_pose(), m_rgb, sizeof m_rgb)) {
         ++m_counters.errors;
         return false;

@@ -32,6 +32,76 @@ double segment_distance(double px, double py, double ax, double ay, double bx, d
 
 void Geometry::add_primitive(const Primitive& p) { m_primitives.push_back(p); }
 
+namespace {
+
+Primitive box_primitive(double cx, double cy, double sx, double sy, double yaw, const Attributes& a) {
+    Primitive p;
+    p.kind = Primitive::Kind::polygon;
+    p.closed = true;
+    p.vertex_count = 4;
+    const double c = std::cos(yaw);
+    const double s = std::sin(yaw);
+    const double hx[4] = {-0.5, 0.5, 0.5, -0.5};  // counter-clockwise corners
+    const double hy[4] = {-0.5, -0.5, 0.5, 0.5};
+    for (int i = 0; i < 4; ++i) {
+        const double lx = hx[i] * sx;
+        const double ly = hy[i] * sy;
+        p.vx[i] = cx + c * lx - s * ly;
+        p.vy[i] = cy + s * lx + c * ly;
+    }
+    p.height_m = a.height_m;
+    p.smooth = a.surface != Surface::matte;
+    p.glass = a.surface == Surface::glass;
+    return p;
+}
+
+Primitive circle_primitive(double cx, double cy, double r, const Attributes& a) {
+    Primitive p;
+    p.kind = Primitive::Kind::circle;
+    p.cx = cx;
+    p.cy = cy;
+    p.radius = r;
+    p.height_m = a.height_m;
+    p.smooth = a.surface != Surface::matte;
+    p.glass = a.surface == Surface::glass;
+    return p;
+}
+
+// A polygon's bounding circle: about the mean of its vertices.
+void bound_polygon(Primitive* p) {
+    double sx = 0.0, sy = 0.0;
+    for (int i = 0; i < p->vertex_count; ++i) {
+        sx += p->vx[i];
+        sy += p->vy[i];
+    }
+    p->cx = sx / p->vertex_count;
+    p->cy = sy / p->vertex_count;
+    p->radius = 0.0;
+    for (int i = 0; i < p->vertex_count; ++i) {
+        p->radius = std::max(p->radius, hypot2(p->vx[i] - p->cx, p->vy[i] - p->cy));
+    }
+}
+
+}  // namespace
+
+void Geometry::set_mover_position(size_t k, double x_m, double y_m) {
+    const Primitive& shape = m_mover_shapes[k];
+    Primitive& p = m_primitives[m_first_mover + k];
+    p.cx = shape.cx + x_m;
+    p.cy = shape.cy + y_m;
+    for (int i = 0; i < shape.vertex_count; ++i) {
+        p.vx[i] = shape.vx[i] + x_m;
+        p.vy[i] = shape.vy[i] + y_m;
+    }
+}
+
+Clearance Geometry::mover_clearance(size_t k, double x_m, double y_m) const {
+    const Primitive& p = m_primitives[m_first_mover + k];
+    Clearance result{0.0, 0.0, 0.0, p.height_m, true};
+    result.distance_m = primitive_distance(p, x_m, y_m, &result.point_x_m, &result.point_y_m);
+    return result;
+}
+
 void Geometry::init(const World& world) {
     m_primitives.clear();
     const Bounds& b = world.bounds;
@@ -50,51 +120,16 @@ void Geometry::init(const World& world) {
         add_primitive(p);
     }
     for (const Box& box : world.boxes) {
-        Primitive p;
-        p.kind = Primitive::Kind::polygon;
-        p.closed = true;
-        p.vertex_count = 4;
-        const double c = std::cos(box.yaw_rad);
-        const double s = std::sin(box.yaw_rad);
-        const double hx[4] = {-0.5, 0.5, 0.5, -0.5};  // counter-clockwise corners
-        const double hy[4] = {-0.5, -0.5, 0.5, 0.5};
-        for (int i = 0; i < 4; ++i) {
-            const double lx = hx[i] * box.sx_m;
-            const double ly = hy[i] * box.sy_m;
-            p.vx[i] = box.cx_m + c * lx - s * ly;
-            p.vy[i] = box.cy_m + s * lx + c * ly;
-        }
-        p.height_m = box.attributes.height_m;
-        p.smooth = box.attributes.surface != Surface::matte;
-        p.glass = box.attributes.surface == Surface::glass;
-        add_primitive(p);
+        add_primitive(box_primitive(box.cx_m, box.cy_m, box.sx_m, box.sy_m, box.yaw_rad, box.attributes));
     }
     for (const Circle& circle : world.circles) {
-        Primitive p;
-        p.kind = Primitive::Kind::circle;
-        p.cx = circle.cx_m;
-        p.cy = circle.cy_m;
-        p.radius = circle.radius_m;
-        p.height_m = circle.attributes.height_m;
-        p.smooth = circle.attributes.surface != Surface::matte;
-        p.glass = circle.attributes.surface == Surface::glass;
-        add_primitive(p);
+        add_primitive(circle_primitive(circle.cx_m, circle.cy_m, circle.radius_m, circle.attributes));
     }
     // Bounding circles of the polygons, and the grid's extent.
     double x0 = b.xmin_m, y0 = b.ymin_m, x1 = b.xmax_m, y1 = b.ymax_m;
     for (Primitive& p : m_primitives) {
         if (p.kind == Primitive::Kind::polygon) {
-            double sx = 0.0, sy = 0.0;
-            for (int i = 0; i < p.vertex_count; ++i) {
-                sx += p.vx[i];
-                sy += p.vy[i];
-            }
-            p.cx = sx / p.vertex_count;
-            p.cy = sy / p.vertex_count;
-            p.radius = 0.0;
-            for (int i = 0; i < p.vertex_count; ++i) {
-                p.radius = std::max(p.radius, hypot2(p.vx[i] - p.cx, p.vy[i] - p.cy));
-            }
+            bound_polygon(&p);
         }
         x0 = std::min(x0, p.cx - p.radius);
         y0 = std::min(y0, p.cy - p.radius);
@@ -151,6 +186,22 @@ void Geometry::init(const World& world) {
                 m_items[fill[static_cast<size_t>(j * m_nx + i)]++] = static_cast<uint32_t>(k);
             }
         }
+    }
+    // The movers: after everything the grid holds, at their first waypoints.
+    m_first_mover = m_primitives.size();
+    m_mover_shapes.clear();
+    for (const Mover& mover : world.movers) {
+        Primitive shape = mover.shape == MoverShape::box
+                              ? box_primitive(0.0, 0.0, mover.sx_m, mover.sy_m, mover.yaw_rad, mover.attributes)
+                              : circle_primitive(0.0, 0.0, mover.radius_m, mover.attributes);
+        if (shape.kind == Primitive::Kind::polygon) {
+            bound_polygon(&shape);
+        }
+        m_mover_shapes.push_back(shape);
+        add_primitive(shape);
+        const double start_x = mover.path.empty() ? 0.0 : mover.path[0].x_m;
+        const double start_y = mover.path.empty() ? 0.0 : mover.path[0].y_m;
+        set_mover_position(m_mover_shapes.size() - 1, start_x, start_y);
     }
     m_stamp.assign(m_primitives.size(), 0);
     m_stamp_value = 0;
@@ -220,6 +271,17 @@ Clearance Geometry::nearest(double x_m, double y_m, double cap_m) const {
     const double outside_y = std::max(0.0, std::max(gy0 - y_m, y_m - gy1));
     const double outside = hypot2(outside_x, outside_y);
     double best = 1e300;
+    for (size_t k = m_first_mover; k < m_primitives.size(); ++k) {
+        const Primitive& p = m_primitives[k];
+        double qx = 0.0, qy = 0.0;
+        const double d = primitive_distance(p, x_m, y_m, &qx, &qy);
+        if (d < best) {
+            best = d;
+            result.point_x_m = qx;
+            result.point_y_m = qy;
+            result.height_m = p.height_m;
+        }
+    }
     const int max_ring = std::max(m_nx, m_ny);
     for (int k = 0; k <= max_ring; ++k) {
         // Everything outside rings 0..k-1 is at least (k-1) cells away.
@@ -277,23 +339,30 @@ void Geometry::gather(double x_m, double y_m, double reach_m) {
                 continue;
             }
             m_stamp[index] = m_stamp_value;
-            const Primitive& p = m_primitives[index];
-            const double dx = p.cx - x_m;
-            const double dy = p.cy - y_m;
-            const double d = hypot2(dx, dy);
-            if (d - p.radius > reach_m) {
-                continue;
-            }
-            Candidate& c = m_candidates[m_candidate_count++];
-            c.index = index;
-            if (d <= p.radius * 1.0001) {
-                c.bearing_rad = 0.0;
-                c.half_width_rad = 4.0;  // all around: more than pi
-            } else {
-                c.bearing_rad = std::atan2(dy, dx);
-                c.half_width_rad = std::asin(p.radius / d);
-            }
+            add_candidate(index, x_m, y_m, reach_m);
         }
+    }
+    for (size_t k = m_first_mover; k < m_primitives.size(); ++k) {
+        add_candidate(static_cast<uint32_t>(k), x_m, y_m, reach_m);
+    }
+}
+
+void Geometry::add_candidate(uint32_t index, double x_m, double y_m, double reach_m) {
+    const Primitive& p = m_primitives[index];
+    const double dx = p.cx - x_m;
+    const double dy = p.cy - y_m;
+    const double d = hypot2(dx, dy);
+    if (d - p.radius > reach_m) {
+        return;
+    }
+    Candidate& c = m_candidates[m_candidate_count++];
+    c.index = index;
+    if (d <= p.radius * 1.0001) {
+        c.bearing_rad = 0.0;
+        c.half_width_rad = 4.0;  // all around: more than pi
+    } else {
+        c.bearing_rad = std::atan2(dy, dx);
+        c.half_width_rad = std::asin(p.radius / d);
     }
 }
 

@@ -23,6 +23,11 @@
 //! its angular interval as seen from the robot centre, and a sensor tests
 //! only candidates whose interval overlaps its wedge (every point of a radial
 //! sensor's wedge lies within alpha of its bearing as seen from the centre).
+//!
+//! Obstacles that move (world.hpp's movers) are primitives too, the last
+//! ones, at their current place (set_mover_position()); they stay out of the
+//! grid, which holds what never moves, and every query tests them one by
+//! one (a scene has a handful).
 #pragma once
 
 #include <cstddef>
@@ -83,6 +88,14 @@ class Geometry {
     void init(const World& world);
 
     size_t primitive_count() const { return m_primitives.size(); }
+    //! The movers, in the world's order: primitive(first_mover() + k) is mover k.
+    size_t mover_count() const { return m_primitives.size() - m_first_mover; }
+    size_t first_mover() const { return m_first_mover; }
+    //! Puts mover k's centre at (x, y) (its shape and yaw as the world gives them).
+    void set_mover_position(size_t k, double x_m, double y_m);
+    //! The distance from (x, y) to mover k alone (negative inside it), with
+    //! the nearest point of it.
+    Clearance mover_clearance(size_t k, double x_m, double y_m) const;
     const Primitive& primitive(size_t i) const { return m_primitives[i]; }
 
     //! Nearest obstacle to (x, y); exact when it is within `cap_m` of the
@@ -107,10 +120,13 @@ class Geometry {
         double half_width_rad;  //!< its angular half-width (>= pi: all around)
     };
     void add_primitive(const Primitive& p);
+    void add_candidate(uint32_t index, double x_m, double y_m, double reach_m);
     void cell_range(double x0, double y0, double x1, double y1, int* i0, int* j0, int* i1, int* j1) const;
     double primitive_distance(const Primitive& p, double x, double y, double* qx, double* qy) const;
 
     std::vector<Primitive> m_primitives;
+    size_t m_first_mover = 0;
+    std::vector<Primitive> m_mover_shapes;  //!< each mover's primitive centred on (0, 0)
     // Uniform grid, compressed rows: cell c holds m_items[m_cell_start[c] .. m_cell_start[c+1]).
     double m_origin_x = 0.0, m_origin_y = 0.0, m_cell_m = 0.5;
     int m_nx = 1, m_ny = 1;

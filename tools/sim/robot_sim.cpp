@@ -83,6 +83,12 @@ bool RobotSim::init(const World& world, const SimConfig& config, char* error, si
     }
     m_config = config;
     m_geometry.init(world);
+    m_movers = world.movers;
+    m_mover_travelled_m.assign(m_movers.size(), 0.0);
+    m_mover_at.clear();
+    for (const Mover& mover : m_movers) {
+        m_mover_at.push_back(sim::mover_position(mover, 0.0));
+    }
     const WorldPose& start = world.start;
     const Clearance at_start = m_geometry.nearest(start.x_m, start.y_m, 1e9);
     if (at_start.found && at_start.distance_m < config.robot_radius_m) {
@@ -138,6 +144,7 @@ bool RobotSim::init(const World& world, const SimConfig& config, char* error, si
     m_pressed = false;
     m_contact_x_m = m_contact_y_m = m_contact_height_m = 0.0;
     m_collisions = 0;
+    m_struck = 0;
     m_clearance = at_start.found ? at_start.distance_m - config.robot_radius_m : 1e9;
     m_min_clearance = m_clearance;
     m_counters = DeviceCounters{};
@@ -204,24 +211,36 @@ void RobotSim::step() {
         }
     }
 
+    // The movers first, against the robot where it is; then the robot's
+    // move, against the movers where they are now.
+    const bool standing = std::fabs(m_drive.speed_mps()) < kStandingSpeed_mps;
+    Clearance mover_contact{0.0, 0.0, 0.0, 0.0, false};
+    const bool held_up = !m_movers.empty() && move_movers(&mover_contact);
     const DriveStep planned = m_drive.plan(kStep_s);
     const bool moves = planned.new_x_m != m_drive.x_m() || planned.new_y_m != m_drive.y_m();
     bool blocked = false;
     Clearance contact{0.0, 0.0, 0.0, 0.0, false};
+    // Exact only where it matters: below the smallest clearance so far
+    // (for min_clearance_m) and near contact (for the bump panels).
+    const double cap_m = m_config.robot_radius_m + std::max(m_min_clearance, 2.0 * kBumpRelease_m);
     if (moves) {
-        // Exact only where it matters: below the smallest clearance so far
-        // (for min_clearance_m) and near contact (for the bump panels).
-        const double cap_m = m_config.robot_radius_m + std::max(m_min_clearance, 2.0 * kBumpRelease_m);
         contact = m_geometry.nearest(planned.new_x_m, planned.new_y_m, cap_m);
         blocked = contact.found && contact.distance_m < m_config.robot_radius_m;
         if (!blocked) {
             m_clearance = contact.found ? contact.distance_m - m_config.robot_radius_m : cap_m;
             m_min_clearance = std::min(m_min_clearance, m_clearance);
         }
+    } else if (!m_movers.empty()) {
+        // The world moved round a robot that did not.
+        contact = m_geometry.nearest(m_drive.x_m(), m_drive.y_m(), cap_m);
+        m_clearance = contact.found ? contact.distance_m - m_config.robot_radius_m : cap_m;
+        m_min_clearance = std::min(m_min_clearance, m_clearance);
     }
     m_drive.commit(planned, blocked);
-    if (moves || m_pressed) {
-        update_bumps(blocked, contact);
+    if (held_up && !blocked) {
+        update_bumps(true, mover_contact, standing);  // a mover pressed against the robot
+    } else if (moves || m_pressed || !m_movers.empty()) {
+        update_bumps(blocked, contact, false);
     }
     const long long turns = static_cast<long long>(std::floor((m_drive.twist_rad() + m_config.home_offset_rad) / kTwoPi));
     if (turns != m_home_turns) {
@@ -630,9 +649,39 @@ void RobotSim::send_ir_report() {
     ++m_counters.ir_reports;
 }
 
+// ---- movers --------------------------------------------------------------------------
+
+bool RobotSim::move_movers(Clearance* contact) {
+    const double now_s = static_cast<double>(m_time_us) / kMicrosecondsPerSecond;
+    const double x = m_drive.x_m();
+    const double y = m_drive.y_m();
+    bool held_up = false;
+    for (size_t k = 0; k < m_movers.size(); ++k) {
+        const Mover& mover = m_movers[k];
+        if (now_s <= mover.delay_s) {
+            continue;  // still waiting on its first waypoint
+        }
+        const double travelled = m_mover_travelled_m[k] + mover.speed_mps * kStep_s;
+        const MoverPoint next = sim::mover_position(mover, travelled);
+        m_geometry.set_mover_position(k, next.x_m, next.y_m);
+        const Clearance c = m_geometry.mover_clearance(k, x, y);
+        if (c.distance_m < m_config.robot_radius_m) {
+            // It would enter the robot: it stays where it was, touching.
+            const MoverPoint& at = m_mover_at[k];
+            m_geometry.set_mover_position(k, at.x_m, at.y_m);
+            *contact = m_geometry.mover_clearance(k, x, y);
+            held_up = true;
+            continue;
+        }
+        m_mover_travelled_m[k] = travelled;
+        m_mover_at[k] = next;
+    }
+    return held_up;
+}
+
 // ---- bumps ---------------------------------------------------------------------------
 
-void RobotSim::update_bumps(bool blocked, const Clearance& contact) {
+void RobotSim::update_bumps(bool blocked, const Clearance& contact, bool struck) {
     const bool was_pressed = m_pressed;
     if (blocked) {
         m_pressed = true;
@@ -647,7 +696,7 @@ void RobotSim::update_bumps(bool blocked, const Clearance& contact) {
         m_pressed = false;
     }
     if (m_pressed && !was_pressed) {
-        ++m_collisions;
+        ++(struck ? m_struck : m_collisions);
     }
     uint8_t masks[kBodyPanels + kBasePanels] = {};
     if (m_pressed) {

@@ -41,6 +41,20 @@
 //!   data) is the z-th quarter of the panel, clockwise. A panel stays
 //!   pressed until the clearance exceeds kBumpRelease_m. A DIO_REPORT goes
 //!   out on every change (press, zone change, release with data 0).
+//! * Movers (world.hpp's obstacles that move): each advances along its path
+//!   at its speed every physics step, on the virtual clock, before the
+//!   robot's own move; the sonar, the IR, the camera (sim_camera_source.hpp)
+//!   and the collision test see it where it is in that step. A mover never
+//!   passes through the robot: a step that would bring it within the
+//!   robot's radius is not taken, and it waits there, pressing the bump
+//!   panel at the contact, until the robot has moved off its way (movers
+//!   ignore the other obstacles and each other: the world's author keeps
+//!   their ways clear). Blame: a contact that begins while the robot
+//!   translates (faster than kStandingSpeed_mps) is one of collisions(),
+//!   whoever moved into whom, since a moving robot must keep clear of what
+//!   it can see coming; a mover that runs into a robot standing still
+//!   (turning on the spot included: a round synchro-drive body sweeps
+//!   nothing) is counted in struck(), not as the robot's collision.
 //! * Home index: a DIO_REPORT at 0x31 (data 1) whenever the enclosure's
 //!   twist relative to the base crosses a multiple of 360 deg (home = the
 //!   power-on alignment plus config.home_offset_rad).
@@ -60,8 +74,11 @@
 #include <cstddef>
 #include <cstdint>
 
+#include <vector>
+
 #include "faults.hpp"
 #include "geometry.hpp"
+#include "mover.hpp"
 #include "rflex_device_codec.hpp"
 #include "synchro_drive.hpp"
 #include "world.hpp"
@@ -84,6 +101,8 @@ constexpr double kBodyBumpHeight_m = 0.5;      //!< obstacles this tall also tou
 constexpr double kBumpRelease_m = 0.002;       //!< panel travel: released beyond this clearance
 constexpr int kIrSensors = 24;
 constexpr uint64_t kIrPeriod_us = 100000;
+//! Slower than this the robot is standing still when a mover meets it (robot_sim.hpp's blame rule).
+constexpr double kStandingSpeed_mps = 0.001;
 
 struct SimConfig {
     uint64_t seed = 1;
@@ -168,6 +187,11 @@ class RobotSim {
     Pose true_pose() const;
     double base_heading_rad() const { return m_base_heading; }
     uint32_t collisions() const { return m_collisions; }
+    //! Contacts a mover began with the robot standing still (not collisions()).
+    uint32_t struck() const { return m_struck; }
+    size_t mover_count() const { return m_movers.size(); }
+    //! Mover k's centre now.
+    MoverPoint mover_position(size_t k) const { return m_mover_at[k]; }
     double min_clearance_m() const { return m_min_clearance; }
     bool hang_up_due() const;
     DeviceCounters counters() const;
@@ -197,7 +221,10 @@ class RobotSim {
     void send_dio(uint8_t address, uint16_t data);
     void fire_sonar_group();
     void send_ir_report();
-    void update_bumps(bool blocked, const Clearance& contact);
+    void update_bumps(bool blocked, const Clearance& contact, bool struck);
+    //! Moves every mover one step; true with *contact filled in when one was
+    //! held up by the robot.
+    bool move_movers(Clearance* contact);
     double sonar_range_m(int sonar_index, bool with_noise);
     void malformed(uint32_t* counter) {
         ++*counter;
@@ -254,6 +281,12 @@ class RobotSim {
     bool m_pressed = false;
     double m_contact_x_m = 0.0, m_contact_y_m = 0.0, m_contact_height_m = 0.0;  // while pressed
     uint32_t m_collisions = 0;
+    uint32_t m_struck = 0;
+
+    // Movers: the world's, how far each has travelled, and where it is.
+    std::vector<Mover> m_movers;
+    std::vector<double> m_mover_travelled_m;
+    std::vector<MoverPoint> m_mover_at;
     double m_clearance = 0.0;  // body's clearance now
     double m_min_clearance = 0.0;
     DeviceCounters m_counters = {};

@@ -14,6 +14,13 @@ constexpr uint64_t kFailureStream = 4;  // and the capture failures
 
 }  // namespace
 
+void sync_movers(CameraRenderer* renderer, const RobotSim& robot) {
+    for (size_t k = 0; k < robot.mover_count(); ++k) {
+        const MoverPoint at = robot.mover_position(k);
+        renderer->set_mover_position(k, at.x_m, at.y_m);
+    }
+}
+
 bool render_robot_view(CameraRenderer* renderer, const Pose& pose, uint8_t* rgb, size_t bytes) {
     constexpr size_t kFrameBytes =
         static_cast<size_t>(app::vision::kFrameWidth) * static_cast<size_t>(app::vision::kFrameHeight) * 3u;
@@ -64,6 +71,7 @@ bool SimCameraSource::render(uint64_t, uint8_t* rgb, size_t bytes) {
     if (m_failure_rng.chance(m_failure_rate)) {
         return false;
     }
+    sync_movers(&m_renderer, *m_robot);
     if (!render_robot_view(&m_renderer, m_robot->true_pose(), rgb, bytes)) {
         return false;
     }

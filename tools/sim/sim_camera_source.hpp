@@ -57,6 +57,9 @@ private:
     uint32_t m_frames = 0;
 };
 
+//! Puts the renderer's movers where the robot's simulation has them now.
+void sync_movers(CameraRenderer* renderer, const RobotSim& robot);
+
 //! Renders the frame the robot's camera sees now into a caller's rgb24
 //! buffer (160 x 120 x 3 bytes, no padding); false when it is too small.
 bool render_robot_view(CameraRenderer* renderer, const Pose& pose, uint8_t* rgb, size_t bytes);

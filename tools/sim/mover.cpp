@@ -1,0 +1,58 @@
+// Where a moving obstacle is: see mover.hpp.
+#include "mover.hpp"
+
+#include <cmath>
+
+namespace sim {
+namespace {
+
+double segment_length(const Waypoint& a, const Waypoint& b) { return std::hypot(b.x_m - a.x_m, b.y_m - a.y_m); }
+
+// The polyline's length: open (first to last) or closed (back to the first).
+double path_length(const Mover& mover, bool closed) {
+    const size_t n = mover.path.size();
+    double length = 0.0;
+    for (size_t k = 0; k + 1 < n; ++k) {
+        length += segment_length(mover.path[k], mover.path[k + 1]);
+    }
+    if (closed && n > 1) {
+        length += segment_length(mover.path[n - 1], mover.path[0]);
+    }
+    return length;
+}
+
+}  // namespace
+
+double mover_cycle_m(const Mover& mover) {
+    return mover.mode == MoverMode::loop ? path_length(mover, true) : 2.0 * path_length(mover, false);
+}
+
+MoverPoint mover_position(const Mover& mover, double travelled_m) {
+    const size_t n = mover.path.size();
+    if (n == 0) {
+        return MoverPoint{0.0, 0.0};
+    }
+    const double cycle = mover_cycle_m(mover);
+    if (n == 1 || !(cycle > 0.0) || !(travelled_m > 0.0)) {
+        return MoverPoint{mover.path[0].x_m, mover.path[0].y_m};
+    }
+    double s = std::fmod(travelled_m, cycle);
+    const bool closed = mover.mode == MoverMode::loop;
+    if (!closed && s > 0.5 * cycle) {
+        s = cycle - s;  // on the way back: the same point as that far out
+    }
+    const size_t segments = closed ? n : n - 1;
+    for (size_t k = 0; k < segments; ++k) {
+        const Waypoint& a = mover.path[k];
+        const Waypoint& b = mover.path[(k + 1) % n];
+        const double length = segment_length(a, b);
+        if (s <= length || k + 1 == segments) {
+            const double t = length > 0.0 ? std::fmin(1.0, s / length) : 0.0;
+            return MoverPoint{a.x_m + t * (b.x_m - a.x_m), a.y_m + t * (b.y_m - a.y_m)};
+        }
+        s -= length;
+    }
+    return MoverPoint{mover.path[0].x_m, mover.path[0].y_m};  // not reached: the last segment returns
+}
+
+}  // namespace sim

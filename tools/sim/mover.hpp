@@ -1,0 +1,34 @@
+//! \file mover.hpp
+//! Where an obstacle that moves (world.hpp's Mover) is: its centre after it
+//! has travelled a given distance along its path.
+//!
+//! The motion is a pure function of the distance travelled, so the
+//! simulator's state for a mover is one number, advanced by speed x step on
+//! the virtual clock (deterministic, and replayed runs see the same world):
+//! * bounce: the polyline from the first waypoint to the last and back the
+//!   same way; one cycle is twice its length;
+//! * loop: the closed polygon, the last waypoint joined to the first; one
+//!   cycle is its perimeter.
+//! A mover that has been held up (it stops rather than pass through the
+//! robot: robot_sim.hpp) has travelled less than speed x time, and takes up
+//! its way from where it stopped.
+#pragma once
+
+#include "world.hpp"
+
+namespace sim {
+
+struct MoverPoint {
+    double x_m;
+    double y_m;
+};
+
+//! The length of one whole cycle of the mover's motion (metres, > 0 for a
+//! mover the parser accepted).
+double mover_cycle_m(const Mover& mover);
+
+//! The centre after `travelled_m` metres along the path from the first
+//! waypoint (negative counts as 0; any length wraps round the cycle).
+MoverPoint mover_position(const Mover& mover, double travelled_m);
+
+}  // namespace sim
