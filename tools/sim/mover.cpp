@@ -24,7 +24,12 @@ double path_length(const Mover& mover, bool closed) {
 }  // namespace
 
 double mover_cycle_m(const Mover& mover) {
-    return mover.mode == MoverMode::loop ? path_length(mover, true) : 2.0 * path_length(mover, false);
+    switch (mover.mode) {
+        case MoverMode::loop: return path_length(mover, true);
+        case MoverMode::once: return path_length(mover, false);
+        case MoverMode::bounce: break;
+    }
+    return 2.0 * path_length(mover, false);
 }
 
 MoverPoint mover_position(const Mover& mover, double travelled_m) {
@@ -36,9 +41,12 @@ MoverPoint mover_position(const Mover& mover, double travelled_m) {
     if (n == 1 || !(cycle > 0.0) || !(travelled_m > 0.0)) {
         return MoverPoint{mover.path[0].x_m, mover.path[0].y_m};
     }
+    if (mover.mode == MoverMode::once && travelled_m >= cycle) {
+        return MoverPoint{mover.path[n - 1].x_m, mover.path[n - 1].y_m};
+    }
     double s = std::fmod(travelled_m, cycle);
     const bool closed = mover.mode == MoverMode::loop;
-    if (!closed && s > 0.5 * cycle) {
+    if (mover.mode == MoverMode::bounce && s > 0.5 * cycle) {
         s = cycle - s;  // on the way back: the same point as that far out
     }
     const size_t segments = closed ? n : n - 1;

@@ -8,7 +8,9 @@
 //! * bounce: the polyline from the first waypoint to the last and back the
 //!   same way; one cycle is twice its length;
 //! * loop: the closed polygon, the last waypoint joined to the first; one
-//!   cycle is its perimeter.
+//!   cycle is its perimeter;
+//! * once: the polyline to the last waypoint, and there it stays; the
+//!   "cycle" is the polyline's length.
 //! A mover that has been held up (it stops rather than pass through the
 //! robot: robot_sim.hpp) has travelled less than speed x time, and takes up
 //! its way from where it stopped.
@@ -28,7 +30,8 @@ struct MoverPoint {
 double mover_cycle_m(const Mover& mover);
 
 //! The centre after `travelled_m` metres along the path from the first
-//! waypoint (negative counts as 0; any length wraps round the cycle).
+//! waypoint (negative counts as 0; any length wraps round the cycle, or
+//! stays at the end for `once`).
 MoverPoint mover_position(const Mover& mover, double travelled_m);
 
 }  // namespace sim

@@ -156,8 +156,10 @@ bool Parser::parse_attribute(int line, const std::string& token, Attributes* att
             mover->mode = MoverMode::bounce;
         } else if (value == "loop") {
             mover->mode = MoverMode::loop;
+        } else if (value == "once") {
+            mover->mode = MoverMode::once;
         } else {
-            return fail(line, "mode=%s: unknown value (bounce or loop)", value.c_str());
+            return fail(line, "mode=%s: unknown value (bounce, loop or once)", value.c_str());
         }
     } else if (mover != nullptr && name == "delay") {
         bit = 32u;
@@ -373,10 +375,10 @@ bool Parser::parse_line(int line, const std::vector<std::string>& tokens) {
 }
 
 bool Parser::parse_mover(int line, const std::vector<std::string>& tokens) {
-    constexpr const char* kCircleUsage = "mover circle R path X1 Y1 X2 Y2 [X Y ...] speed=V [mode=bounce|loop] "
+    constexpr const char* kCircleUsage = "mover circle R path X1 Y1 X2 Y2 [X Y ...] speed=V [mode=bounce|loop|once] "
                                          "[delay=S] [ATTR...]";
     constexpr const char* kBoxUsage = "mover box SX SY [YAW] path X1 Y1 X2 Y2 [X Y ...] speed=V "
-                                      "[mode=bounce|loop] [delay=S] [ATTR...]";
+                                      "[mode=bounce|loop|once] [delay=S] [ATTR...]";
     if (tokens.size() < 2) {
         return fail(line, "missing shape: circle or box (usage: %s)", kCircleUsage);
     }

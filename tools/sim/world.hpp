@@ -4,13 +4,14 @@
 //! addition (CONTRACTS.md section 6, README "World files"), obstacles that
 //! move:
 //!
-//!     mover circle R path X1 Y1 X2 Y2 [X Y ...] speed=V [mode=bounce|loop] [delay=S] [ATTR...]
-//!     mover box SX SY [YAW] path X1 Y1 X2 Y2 [X Y ...] speed=V [mode=bounce|loop] [delay=S] [ATTR...]
+//!     mover circle R path X1 Y1 X2 Y2 [X Y ...] speed=V [mode=bounce|loop|once] [delay=S] [ATTR...]
+//!     mover box SX SY [YAW] path X1 Y1 X2 Y2 [X Y ...] speed=V [mode=bounce|loop|once] [delay=S] [ATTR...]
 //!
 //! The shape's centre starts on the first waypoint, waits there `delay`
 //! seconds (default 0), then travels the waypoints' polyline at the constant
-//! `speed` (0 < V <= 2 m/s): back and forth (`bounce`, the default) or round
-//! the closed polygon (`loop`). A box keeps its yaw (it translates). The
+//! `speed` (0 < V <= 2 m/s): back and forth (`bounce`, the default), round
+//! the closed polygon (`loop`), or once to the last waypoint, where it
+//! stays (`once`). A box keeps its yaw (it translates). The
 //! attributes are the static items' (height, base, surface), with their
 //! meaning for the sonar and the camera. The motion itself is mover.hpp's.
 //!
@@ -72,8 +73,10 @@ struct Circle {
 
 enum class MoverShape : uint8_t { circle, box, };
 //! bounce: to the last waypoint and back the same way, over and over; loop:
-//! from the last waypoint straight on to the first, round and round.
-enum class MoverMode : uint8_t { bounce, loop, };
+//! from the last waypoint straight on to the first, round and round; once:
+//! to the last waypoint, and it stays there (a door that opens, a cart
+//! pushed out of the way).
+enum class MoverMode : uint8_t { bounce, loop, once, };
 
 struct Waypoint {
     double x_m = 0.0;

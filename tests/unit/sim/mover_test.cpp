@@ -64,6 +64,15 @@ TEST(MoverPath, LoopsRoundTheClosedPolygon) {
     DOUBLES_EQUAL(3.0, round.y_m, kTol);
 }
 
+TEST(MoverPath, GoesOnceToTheLastWaypointAndStaysThere) {
+    const sim::Mover m = mover_of("mover circle 0.2 path 2 3 6 3 6 6 speed=1 mode=once\n");
+    DOUBLES_EQUAL(7.0, sim::mover_cycle_m(m), kTol);
+    DOUBLES_EQUAL(4.5, sim::mover_position(m, 5.5).y_m, kTol);
+    const sim::MoverPoint end = sim::mover_position(m, 30.0);
+    DOUBLES_EQUAL(6.0, end.x_m, kTol);
+    DOUBLES_EQUAL(6.0, end.y_m, kTol);
+}
+
 TEST(MoverPath, ANegativeDistanceStaysOnTheFirstWaypoint) {
     const sim::Mover m = mover_of("mover circle 0.2 path 2 3 6 3 speed=1\n");
     DOUBLES_EQUAL(2.0, sim::mover_position(m, -1.0).x_m, kTol);

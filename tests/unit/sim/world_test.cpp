@@ -192,6 +192,8 @@ TEST(WorldFile, ReadsAMovingBoxWithoutAYawAndAttributesInAnyOrder) {
     DOUBLES_EQUAL(0.0, w.movers[0].yaw_rad, kTol);
     DOUBLES_EQUAL(2.0, w.movers[0].speed_mps, kTol);  // the limit itself is allowed
     CHECK(w.movers[0].mode == sim::MoverMode::bounce);
+    CHECK_TRUE_TEXT(parse(kHead + "mover circle 0.2 path 1 1 2 2 speed=1 mode=once\n", &w, &e), e.message);
+    CHECK(w.movers[0].mode == sim::MoverMode::once);
 }
 
 TEST(WorldFile, TheMoversOwnAttributesAreUnknownToTheStaticItems) {
