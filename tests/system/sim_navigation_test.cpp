@@ -1,8 +1,9 @@
 // Navigation as the whole firmware does it, in b21r-sim (the behaviour tests
 // of issues 6 and 8): the full mission in an empty room, the thesis'
 // experiments with the true start (one obstacle, sonar-only, camera-only,
-// glass, a gap of two diameters, a doorway, a corridor, a wall), and the
-// traps the thesis' method falls into (a U, a dead end).
+// glass, a gap of two diameters, a doorway, a corridor, a wall), the
+// traps the thesis' method falls into (a U, a dead end), and obstacles that
+// move (one crossing the way, one leaving a doorway).
 #include <CppUTest/TestHarness.h>
 
 #include <cmath>
@@ -181,6 +182,40 @@ TEST(SimNavigation, EscapesAUShapedTrap) {
 
 TEST(SimNavigation, BacksOutOfADeadEndCorridorTheSonarAloneSees) {
     check_reaches_the_goal(sim("tools/worlds/scenarios/dead_end.world", true));
+}
+
+TEST(SimNavigation, LetsAnObstacleCrossingTheWayPassWithoutTouchingItOrBeingRunInto) {
+    const support::CommandResult r = sim("tools/worlds/scenarios/mover_crossing.world", true);
+    check_reaches_the_goal(r);
+    DOUBLES_EQUAL(0.0, json_number(r.out, "struck"), 0.0);
+    // The crossing was in the way: the straight run takes 8.3 s.
+    CHECK_TRUE_TEXT(json_number(r.out, "time_s") > 9.0, r.out.c_str());
+}
+
+TEST(SimNavigation, GoesThroughADoorwayOnceTheObstacleSeenInItHasMovedAway) {
+    const std::string world = "tools/worlds/scenarios/mover_doorway.world";
+    const support::CommandResult r = sim(world, true);
+    check_reaches_the_goal(r);
+    DOUBLES_EQUAL(0.0, json_number(r.out, "struck"), 0.0);
+    // The same world with a cart that never leaves: the doorway is the only
+    // way, so the goal was reached because the grids cleared where it stood.
+    std::ifstream in(world);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string blocked = text.str();
+    const size_t at = blocked.find("delay=2 ");
+    CHECK_TRUE(at != std::string::npos);
+    blocked.replace(at, 8, "delay=1000 ");
+    char path[] = "/tmp/b21r-blocked-doorway-XXXXXX";
+    const int fd = mkstemp(path);
+    CHECK_TRUE(fd >= 0);
+    CHECK_EQUAL(static_cast<ssize_t>(blocked.size()), write(fd, blocked.data(), blocked.size()));
+    close(fd);
+    const support::CommandResult stays = support::run_command(
+        {support::bin_path("b21r-sim"), path, "--known-start", "--max-time", "60"}, 60000);
+    std::remove(path);
+    CHECK_TRUE_TEXT(stays.out.find("\"result\": \"goal\"") == std::string::npos, stays.out.c_str());
+    DOUBLES_EQUAL(0.0, json_number(stays.out, "collisions"), 0.0);
 }
 
 TEST(SimNavigation, TheSeedMethodIsCaughtByTheUShapedTrap) {
