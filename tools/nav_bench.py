@@ -70,6 +70,9 @@ def summarize(rows):
         "runs": n,
         "success_pct": 100.0 * len(goals) / n if n else 0.0,
         "collisions": sum(1 for r in rows if r["collisions"] > 0),
+        # Runs in which a mover ran into the robot standing still (b21r-sim's
+        # "struck": not the robot's collision, but not a clean run either).
+        "struck": sum(1 for r in rows if r.get("struck", 0) > 0),
         "timeouts": sum(1 for r in rows if r["result"] == "timeout"),
         "stuck": sum(1 for r in rows if r["result"] == "stuck"),
         "min_clearance_m": min((r["min_clearance_m"] for r in rows), default=0.0),
@@ -147,10 +150,10 @@ def main():
     def fmt(v, spec):
         return format(v, spec) if isinstance(v, (int, float)) else "-"
 
-    print(f"{'set/method':<24} {'runs':>5} {'success':>8} {'collide':>8} {'timeout':>8} {'stuck':>6} "
+    print(f"{'set/method':<24} {'runs':>5} {'success':>8} {'collide':>8} {'struck':>7} {'timeout':>8} {'stuck':>6} "
           f"{'speed':>6} {'t/t*@1':>7} {'path/L*':>8} {'min clr':>8}")
     for key, s in table.items():
-        print(f"{key:<24} {s['runs']:>5} {s['success_pct']:>7.1f}% {s['collisions']:>8} {s['timeouts']:>8} "
+        print(f"{key:<24} {s['runs']:>5} {s['success_pct']:>7.1f}% {s['collisions']:>8} {s['struck']:>7} {s['timeouts']:>8} "
               f"{s['stuck']:>6} {fmt(s.get('mean_speed_mps'), '6.2f')} {fmt(s.get('time_vs_shortest_at_1mps'), '7.1f')} "
               f"{fmt(s.get('path_vs_shortest'), '8.2f')} {s['min_clearance_m']:>8.3f}")
     failures = [r for r in rows if r["result"] != "goal" and r["family"] == "suite"]
