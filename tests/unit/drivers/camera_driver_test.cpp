@@ -122,6 +122,49 @@ TEST(CameraDriver, YuyvKnownValues) {
     CHECK_TRUE(near(out[0].b, 0, 2));
 }
 
+TEST(CameraDriver, AFrameAlready160x120IsConvertedPixelForPixelInEveryFormat) {
+    // A pattern with a different value in every pixel and channel, in rows
+    // padded past the width: each output pixel is its own source pixel.
+    constexpr uint32_t kWidth = 160, kHeight = 120, kPad = 16;
+    static app::vision::FrameImage image;
+    std::vector<uint8_t> bytes((kWidth * 3 + kPad) * kHeight, 0xEE);
+    auto value = [](uint32_t row, uint32_t col, uint32_t c) { return static_cast<uint8_t>(row * 7 + col * 3 + c * 101); };
+    for (uint32_t row = 0; row < kHeight; ++row)
+        for (uint32_t col = 0; col < kWidth; ++col)
+            for (uint32_t c = 0; c < 3; ++c) bytes[row * (kWidth * 3 + kPad) + col * 3 + c] = value(row, col, c);
+    const hal::CameraFormat rgb{kWidth, kHeight, kWidth * 3 + kPad, hal::PixelFormat::rgb24};
+    CHECK_TRUE(drv::camera::convert_frame(rgb, bytes.data(), bytes.size(), image.view()) == ConvertStatus::ok);
+    const hal::CameraFormat bgr{kWidth, kHeight, kWidth * 3 + kPad, hal::PixelFormat::bgr24};
+    static app::vision::FrameImage swapped;
+    CHECK_TRUE(drv::camera::convert_frame(bgr, bytes.data(), bytes.size(), swapped.view()) == ConvertStatus::ok);
+    for (uint32_t row = 0; row < kHeight; ++row) {
+        for (uint32_t col = 0; col < kWidth; ++col) {
+            const app::vision::Rgb p = image.pixels[row * kWidth + col];
+            const app::vision::Rgb q = swapped.pixels[row * kWidth + col];
+            LONGS_EQUAL(value(row, col, 0), p.r);
+            LONGS_EQUAL(value(row, col, 1), p.g);
+            LONGS_EQUAL(value(row, col, 2), p.b);
+            LONGS_EQUAL(value(row, col, 2), q.r);
+            LONGS_EQUAL(value(row, col, 0), q.b);
+        }
+    }
+    // YUYV: each pixel its own Y with its pair's U and V (BT.601, as above).
+    const hal::CameraFormat yuyv{kWidth, kHeight, kWidth * 2 + kPad, hal::PixelFormat::yuyv};
+    CHECK_TRUE(drv::camera::convert_frame(yuyv, bytes.data(), bytes.size(), image.view()) == ConvertStatus::ok);
+    auto clamp = [](int v) { return v < 0 ? 0 : (v >> 8) > 255 ? 255 : v >> 8; };
+    for (uint32_t row = 0; row < kHeight; ++row) {
+        const uint8_t* src = bytes.data() + row * (kWidth * 2 + kPad);
+        for (uint32_t col = 0; col < kWidth; ++col) {
+            const int c = 298 * (src[2 * col] - 16) + 128;
+            const int d = src[(col & ~1u) * 2 + 1] - 128, e = src[(col & ~1u) * 2 + 3] - 128;
+            const app::vision::Rgb p = image.pixels[row * kWidth + col];
+            LONGS_EQUAL(clamp(c + 409 * e), p.r);
+            LONGS_EQUAL(clamp(c - 100 * d - 208 * e), p.g);
+            LONGS_EQUAL(clamp(c + 516 * d), p.b);
+        }
+    }
+}
+
 TEST(CameraDriver, PaddedRowsAreSkipped) {
     // 0xEE padding must never leak into the image.
     fake::camera::set_format(hal::CameraFormat{160, 120, 480 + 64, hal::PixelFormat::rgb24});
