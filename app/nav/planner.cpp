@@ -57,11 +57,21 @@ void Planner::configure(const PlannerConfig& config) {
     const double camera_band_m = config.clearance_band_m + config.camera_only_extra_m;
     FW_ASSERT(camera_band_m <= kMaxStampRadius * kCellSize_m + 1e-9);
     stamp_radius_ = clamp_int(static_cast<int>(std::ceil(camera_band_m / kCellSize_m)), 0, kMaxStampRadius);
-    for (int d2 = 0; d2 <= kMaxStampRadius * kMaxStampRadius; ++d2) {
+    // Indexed by any squared distance the distance transform yields (0..255):
+    // nothing beyond the band's reach (stamp_radius_ cells), and for a
+    // relaxed plan's crossable cells relaxed_sonar_cost instead of impassable.
+    const int band2 = stamp_radius_ * stamp_radius_;
+    for (int d2 = 0; d2 < kStampTableSize; ++d2) {
         const double d_m = kCellSize_m * std::sqrt(static_cast<double>(d2));
-        stamp_by_distance2_[d2] = band_cost(d_m, config.lethal_radius_m, config.clearance_band_m,
-                                            config.clearance_cost_per_cell);
-        camera_stamp_by_distance2_[d2] = band_cost(d_m, camera_lethal_m, camera_band_m, config.clearance_cost_per_cell);
+        const bool inside = d2 <= band2;
+        stamp_by_distance2_[d2] = inside ? band_cost(d_m, config.lethal_radius_m, config.clearance_band_m,
+                                                     config.clearance_cost_per_cell)
+                                         : 0;
+        crossable_stamp_by_distance2_[d2] = stamp_by_distance2_[d2] == kImpassable
+                                                ? static_cast<uint8_t>(config.relaxed_sonar_cost)
+                                                : stamp_by_distance2_[d2];
+        camera_stamp_by_distance2_[d2] =
+            inside ? band_cost(d_m, camera_lethal_m, camera_band_m, config.clearance_cost_per_cell) : 0;
     }
     std::memset(obstacle_, 0, sizeof obstacle_);
     std::memset(cell_cost_, 0, sizeof cell_cost_);
@@ -91,6 +101,11 @@ uint32_t Planner::cost_to_goal(int ix, int iy) const {
     return local >= 0 ? cost_to_goal_[local] : kUnreached;
 }
 
+uint8_t Planner::cell_cost(int ix, int iy) const {
+    const int local = local_index(ix, iy);
+    return local >= 0 ? cell_cost_[local] : kImpassable;
+}
+
 void Planner::build_cost_map(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
                              bool relaxed, const HistogramGrid* floor_seen) {
     // Off the remembered path every cell costs off_path_cost; on it (three
@@ -113,7 +128,7 @@ void Planner::build_cost_map(const HistogramGrid& sonar, bool use_sonar, const H
     const int r = stamp_radius_;
     const int scan_y0 = clamp_int(region_y0_ - r, 0, kGridCells - 1), scan_y1 = clamp_int(region_y1_ + r, 0, kGridCells - 1);
     const int scan_x0 = clamp_int(region_x0_ - r, 0, kGridCells - 1), scan_x1 = clamp_int(region_x1_ + r, 0, kGridCells - 1);
-    bool any_crossable = false;
+    int cells_of_kind[4] = {0, 0, 0, 0};  // by obstacle_[] kind
     for (int ly = scan_y0; ly <= scan_y1; ++ly) {
         const int iy = origin_iy_ + ly;
         const uint8_t* sonar_row = sonar.storage_row(iy);
@@ -129,96 +144,89 @@ void Planner::build_cost_map(const HistogramGrid& sonar, bool use_sonar, const H
             const bool crossable = relaxed && !seen_by_camera &&
                                    (floor_row != nullptr ? floor_row[column] >= config_.relaxed_floor_frames
                                                          : sonar_row[column] < config_.relaxed_sonar_solid);
-            obstacle_[ly * kGridCells + lx] = crossable                       ? kCrossableObstacle
-                                              : seen_by_camera && sonar_row[column] == 0 ? kCameraOnlyObstacle
-                                                                                 : kSolidObstacle;
-            any_crossable = any_crossable || crossable;
+            const uint8_t kind = crossable                                  ? kCrossableObstacle
+                                 : seen_by_camera && sonar_row[column] == 0 ? kCameraOnlyObstacle
+                                                                            : kSolidObstacle;
+            obstacle_[ly * kGridCells + lx] = kind;
+            ++cells_of_kind[kind];
             ++obstacle_cells_;
         }
     }
-    stamp_distances(kSolidObstacle, kImpassable, stamp_by_distance2_, scan_x0, scan_x1, scan_y0, scan_y1);
-    stamp_distances(kCameraOnlyObstacle, kImpassable, camera_stamp_by_distance2_, scan_x0, scan_x1, scan_y0, scan_y1);
-    if (any_crossable) {
-        stamp_distances(kCrossableObstacle, static_cast<uint8_t>(config_.relaxed_sonar_cost), stamp_by_distance2_,
-                        scan_x0, scan_x1, scan_y0, scan_y1);
+    // A kind with no cell stamps nothing: its transform is skipped.
+    if (cells_of_kind[kSolidObstacle] > 0) {
+        stamp_distances(kSolidObstacle, stamp_by_distance2_, scan_y0, scan_y1);
+    }
+    if (cells_of_kind[kCameraOnlyObstacle] > 0) {
+        stamp_distances(kCameraOnlyObstacle, camera_stamp_by_distance2_, scan_y0, scan_y1);
+    }
+    if (cells_of_kind[kCrossableObstacle] > 0) {
+        stamp_distances(kCrossableObstacle, crossable_stamp_by_distance2_, scan_y0, scan_y1);
     }
 }
 
-// The band costs of one kind of obstacle cell, from the exact Euclidean
-// distance transform (Felzenszwalb and Huttenlocher's two passes of the 1-D
-// lower envelope of parabolas): every cell of the region gets the stamp's
-// cost at its distance to the nearest such cell, the cost at distance 0..r
-// looked up in the table configure() built. Linear in the cells scanned,
-// whatever the number of obstacles (a stamp per obstacle cell costs 289
-// cells each, 0.6 ms in dense clutter). Scratch: the search's heap arrays,
-// which the search re-initialises.
-void Planner::stamp_distances(uint8_t kind, uint8_t lethal, const uint8_t* cost_by_distance2, int scan_x0, int scan_x1,
-                              int scan_y0, int scan_y1) {
-    constexpr int kFar = 100;  // cells; squared, still inside int16's range after the row pass's sum cap
-    int16_t* column_distance = heap_;  // per cell: cells to the nearest `kind` cell in its column
-    for (int x = scan_x0; x <= scan_x1; ++x) {
-        int distance = kFar;
-        for (int y = scan_y0; y <= scan_y1; ++y) {
-            distance = obstacle_[y * kGridCells + x] == kind ? 0 : (distance < kFar ? distance + 1 : kFar);
-            column_distance[y * kGridCells + x] = static_cast<int16_t>(distance);
-        }
-        distance = kFar;
-        for (int y = scan_y1; y >= scan_y0; --y) {
-            distance = obstacle_[y * kGridCells + x] == kind ? 0 : (distance < kFar ? distance + 1 : kFar);
-            int16_t& d = column_distance[y * kGridCells + x];
-            if (distance < d) {
-                d = static_cast<int16_t>(distance);
-            }
+// The band costs of one kind of obstacle cell: every cell of the region gets
+// the stamp's cost at its exact Euclidean distance to the nearest such cell
+// (the cost by squared distance looked up in the table configure() built).
+// Only distances up to the band's reach r = stamp_radius_ cells matter, so
+// the transform is the bounded one, exact wherever it matters:
+// - down and up every column, the cells to the nearest `kind` cell in it,
+//   capped at r + 1 (a cap that only ever stands for "beyond the band");
+// - along each row, d2(x) = min over |dx| <= r of dx^2 + g(x + dx)^2: the
+//   nearest cell within the band has |dx| <= r, and every capped term is
+//   (r + 1)^2 or more, beyond the band, as the true distance is then.
+// Both passes run over whole 128-cell rows of bytes, which the compiler
+// turns into vector instructions; obstacle_[] is zero outside the scanned
+// box, so the columns beyond it only add "beyond the band". (It replaces
+// Felzenszwalb and Huttenlocher's lower envelope of parabolas, exact at any
+// distance but scalar, with a division per cell: 4x the time.) Scratch:
+// distance_scratch_.
+void Planner::stamp_distances(uint8_t kind, const uint8_t* cost_by_distance2, int scan_y0, int scan_y1) {
+    const int r = stamp_radius_;
+    const uint8_t cap = static_cast<uint8_t>(r + 1);
+    uint8_t* column_distance = distance_scratch_;
+    uint8_t run[kGridCells];
+    std::memset(run, cap, sizeof run);
+    for (int y = scan_y0; y <= scan_y1; ++y) {
+        const uint8_t* kinds = obstacle_ + y * kGridCells;
+        uint8_t* g = column_distance + y * kGridCells;
+        for (int x = 0; x < kGridCells; ++x) {
+            const uint8_t further = run[x] < cap ? static_cast<uint8_t>(run[x] + 1) : cap;
+            run[x] = kinds[x] == kind ? 0 : further;
+            g[x] = run[x];
         }
     }
-    const int n = scan_x1 - scan_x0 + 1;
-    const int band2 = stamp_radius_ * stamp_radius_;
-    int f[kGridCells];     // the row's squared column distances
-    int v[kGridCells];     // the envelope's parabolas (their apex positions)
-    double z[kGridCells + 1];  // where each parabola starts to be the lowest
+    std::memset(run, cap, sizeof run);
+    for (int y = scan_y1; y >= scan_y0; --y) {
+        const uint8_t* kinds = obstacle_ + y * kGridCells;
+        uint8_t* g = column_distance + y * kGridCells;
+        for (int x = 0; x < kGridCells; ++x) {
+            const uint8_t further = run[x] < cap ? static_cast<uint8_t>(run[x] + 1) : cap;
+            run[x] = kinds[x] == kind ? 0 : further;
+            g[x] = run[x] < g[x] ? run[x] : g[x];
+        }
+    }
+    // Squared column distances, padded with "beyond" past the window's edges.
+    uint8_t squared[kMaxStampRadius + kGridCells + kMaxStampRadius];
+    std::memset(squared, cap * cap, sizeof squared);
+    uint8_t* sq = squared + kMaxStampRadius;
+    uint8_t d2[kGridCells];
     for (int y = region_y0_; y <= region_y1_; ++y) {
-        for (int q = 0; q < n; ++q) {
-            const int g = column_distance[y * kGridCells + scan_x0 + q];
-            f[q] = g * g;
+        const uint8_t* g = column_distance + y * kGridCells;
+        for (int x = 0; x < kGridCells; ++x) {
+            sq[x] = static_cast<uint8_t>(g[x] * g[x]);  // <= 121
+            d2[x] = sq[x];
         }
-        int k = 0;
-        v[0] = 0;
-        z[0] = -1e30;
-        z[1] = 1e30;
-        for (int q = 1; q < n; ++q) {
-            double cut = 0.0;
-            for (;;) {
-                const int p = v[k];
-                cut = (static_cast<double>(f[q] + q * q) - static_cast<double>(f[p] + p * p)) / (2.0 * (q - p));
-                if (cut > z[k] || k == 0) {
-                    break;
-                }
-                --k;
+        for (int dx = 1; dx <= r; ++dx) {
+            const uint8_t add = static_cast<uint8_t>(dx * dx);
+            for (int x = 0; x < kGridCells; ++x) {
+                const uint8_t nearer = sq[x - dx] < sq[x + dx] ? sq[x - dx] : sq[x + dx];
+                const uint8_t candidate = static_cast<uint8_t>(nearer + add);  // <= 121 + 100
+                d2[x] = candidate < d2[x] ? candidate : d2[x];
             }
-            if (cut <= z[k] && k == 0) {
-                v[0] = q;
-                z[0] = -1e30;
-                z[1] = 1e30;
-                continue;
-            }
-            ++k;
-            v[k] = q;
-            z[k] = cut;
-            z[k + 1] = 1e30;
         }
-        k = 0;
         uint8_t* cost_row = cell_cost_ + y * kGridCells;
         for (int x = region_x0_; x <= region_x1_; ++x) {
-            const int q = x - scan_x0;
-            while (z[k + 1] < q) {
-                ++k;
-            }
-            const int d2 = (q - v[k]) * (q - v[k]) + f[v[k]];
-            if (d2 > band2) {
-                continue;
-            }
-            const uint8_t stamp = cost_by_distance2[d2];
-            const uint8_t cost = stamp == kImpassable ? lethal : stamp;
+            const uint8_t cost = cost_by_distance2[d2[x]];
             if (cost > cost_row[x]) {
                 cost_row[x] = cost;
             }
@@ -238,7 +246,8 @@ void Planner::run_search(int goal_local, int stop_local) {
     // A*: the heap is ordered by cost so far plus the octile distance to the
     // robot's cell (10 a straight step, 14 a diagonal one: never more than
     // the true cost, and consistent, so a settled cell's cost is final and
-    // the search may stop at the robot's cell).
+    // the search may stop at the robot's cell). Each heap slot keeps its
+    // cell's priority beside it (heap_key_), so a comparison is one load.
     const int stop_x = stop_local % kGridCells, stop_y = stop_local / kGridCells;
     auto priority = [&](int cell) {
         const int dx = std::abs(cell % kGridCells - stop_x), dy = std::abs(cell / kGridCells - stop_y);
@@ -246,53 +255,49 @@ void Planner::run_search(int goal_local, int stop_local) {
         return cost_to_goal_[cell] + static_cast<uint32_t>(kStraightStep) * static_cast<uint32_t>(hi) +
                static_cast<uint32_t>(kDiagonalStep - kStraightStep) * static_cast<uint32_t>(lo);
     };
-    auto less = [&](int a, int b) { return priority(a) < priority(b); };
-    auto sift_up = [&](int position) {
-        const int item = heap_[position];
-        while (position > 0) {
-            const int parent = (position - 1) / 2;
-            if (!less(item, heap_[parent])) {
-                break;
-            }
-            heap_[position] = heap_[parent];
-            heap_position_[heap_[position]] = static_cast<int16_t>(position);
-            position = parent;
-        }
+    auto place = [&](int position, int item, uint32_t key) {
         heap_[position] = static_cast<int16_t>(item);
+        heap_key_[position] = key;
         heap_position_[item] = static_cast<int16_t>(position);
     };
-    auto sift_down = [&](int position) {
-        const int item = heap_[position];
+    auto sift_up = [&](int position, int item, uint32_t key) {
+        while (position > 0) {
+            const int parent = (position - 1) / 2;
+            if (!(key < heap_key_[parent])) {
+                break;
+            }
+            place(position, heap_[parent], heap_key_[parent]);
+            position = parent;
+        }
+        place(position, item, key);
+    };
+    auto sift_down = [&](int position, int item, uint32_t key) {
         for (;;) {
             int child = 2 * position + 1;
             if (child >= heap_size_) {
                 break;
             }
-            if (child + 1 < heap_size_ && less(heap_[child + 1], heap_[child])) {
+            if (child + 1 < heap_size_ && heap_key_[child + 1] < heap_key_[child]) {
                 ++child;
             }
-            if (!less(heap_[child], item)) {
+            if (!(heap_key_[child] < key)) {
                 break;
             }
-            heap_[position] = heap_[child];
-            heap_position_[heap_[position]] = static_cast<int16_t>(position);
+            place(position, heap_[child], heap_key_[child]);
             position = child;
         }
-        heap_[position] = static_cast<int16_t>(item);
-        heap_position_[item] = static_cast<int16_t>(position);
+        place(position, item, key);
     };
 
     cost_to_goal_[goal_local] = 0;
-    heap_[0] = static_cast<int16_t>(goal_local);
-    heap_position_[goal_local] = 0;
+    place(0, goal_local, priority(goal_local));
     heap_size_ = 1;
     while (heap_size_ > 0) {
         const int current = heap_[0];
         heap_position_[current] = -1;
         --heap_size_;
         if (heap_size_ > 0) {
-            heap_[0] = heap_[heap_size_];
-            sift_down(0);
+            sift_down(0, heap_[heap_size_], heap_key_[heap_size_]);
         }
         ++settled_cells_;
         if (current == stop_local) {
@@ -301,6 +306,7 @@ void Planner::run_search(int goal_local, int stop_local) {
             break;
         }
         const int cx = current % kGridCells, cy = current / kGridCells;
+        const uint32_t current_cost = cost_to_goal_[current];
         for (const Step& st : kSteps) {
             const int nx = cx + st.dx, ny = cy + st.dy;
             if (nx < region_x0_ || nx > region_x1_ || ny < region_y0_ || ny > region_y1_) {
@@ -315,17 +321,16 @@ void Planner::run_search(int goal_local, int stop_local) {
                 (cell_cost_[cy * kGridCells + nx] == kImpassable || cell_cost_[ny * kGridCells + cx] == kImpassable)) {
                 continue;
             }
-            const uint32_t candidate = cost_to_goal_[current] + st.cost + cell_cost_[next];
+            const uint32_t candidate = current_cost + st.cost + cell_cost_[next];
             if (candidate >= cost_to_goal_[next]) {
                 continue;
             }
             cost_to_goal_[next] = candidate;
             if (heap_position_[next] < 0) {
-                heap_[heap_size_] = static_cast<int16_t>(next);
                 ++heap_size_;
-                sift_up(heap_size_ - 1);
+                sift_up(heap_size_ - 1, next, priority(next));
             } else {
-                sift_up(heap_position_[next]);
+                sift_up(heap_position_[next], next, priority(next));
             }
         }
     }
@@ -337,7 +342,6 @@ bool Planner::plan(const HistogramGrid& sonar, bool use_sonar, const HistogramGr
     FW_ASSERT(sonar.origin_ix() == vision.origin_ix() && sonar.origin_iy() == vision.origin_iy());
     origin_ix_ = sonar.origin_ix();
     origin_iy_ = sonar.origin_iy();
-    build_cost_map(sonar, use_sonar, vision, use_vision, relaxed, floor_seen);
 
     const int robot_lx = cell_index(robot_x_m) - origin_ix_;
     const int robot_ly = cell_index(robot_y_m) - origin_iy_;

@@ -37,7 +37,7 @@
 //! within lookahead_m that the robot can reach in a straight line without
 //! crossing an impassable cell.
 //!
-//! Memory: five arrays of one entry per window cell, 160 KB; the
+//! Memory: seven arrays of one entry per window cell, 240 KB; the
 //! firmware keeps the navigator (and this inside it) static. Bounded: each
 //! cell is settled once.
 #pragma once
@@ -117,6 +117,8 @@ public:
     bool occupied(int ix, int iy) const;  //!< inside the last plan's region
     //! Cost to the goal of a world cell in the last plan (kUnreached: none).
     uint32_t cost_to_goal(int ix, int iy) const;
+    //! The last plan's cost of entering a world cell (255: impassable), inside its region.
+    uint8_t cell_cost(int ix, int iy) const;
     int obstacle_cells() const { return obstacle_cells_; }
     int settled_cells() const { return settled_cells_; }
     //! Forgets the remembered path (a new goal).
@@ -141,10 +143,13 @@ private:
     int settled_cells_ = 0;
     // The disc each obstacle cell stamps: per offset, its cost (255 impassable).
     static constexpr int kMaxStampRadius = 10;  // cells: the widest band (camera-only, 0.95 m)
-    uint8_t stamp_by_distance2_[kMaxStampRadius * kMaxStampRadius + 1];  // the band's cost at squared distance d2 cells
-    uint8_t camera_stamp_by_distance2_[kMaxStampRadius * kMaxStampRadius + 1];  // the same, camera-only cells
-    void stamp_distances(uint8_t kind, uint8_t lethal, const uint8_t* cost_by_distance2, int scan_x0, int scan_x1,
-                         int scan_y0, int scan_y1);
+    // By squared distance in cells, 0 beyond the band's reach (stamp_radius_).
+    static constexpr int kStampTableSize = 256;
+    uint8_t stamp_by_distance2_[kStampTableSize];            // the band's cost at squared distance d2 cells
+    uint8_t crossable_stamp_by_distance2_[kStampTableSize];  // the same, relaxed_sonar_cost for impassable
+    uint8_t camera_stamp_by_distance2_[kStampTableSize];     // the same, camera-only cells
+    void stamp_distances(uint8_t kind, const uint8_t* cost_by_distance2, int scan_y0, int scan_y1);
+    uint8_t distance_scratch_[kPlannerCells];  // the transform's column distances
     int stamp_radius_ = 0;
     uint8_t obstacle_[kPlannerCells];
     uint8_t cell_cost_[kPlannerCells];  // 255 impassable, else the band cost
@@ -155,6 +160,7 @@ private:
     int path_length_ = 0;
     void remember_path();
     int16_t heap_[kPlannerCells];           // binary heap of local indices, ordered by cost_to_goal_
+    uint32_t heap_key_[kPlannerCells];      // the priority of the cell in each heap slot
     int16_t heap_position_[kPlannerCells];  // -1 not in the heap
     int heap_size_ = 0;
 };

@@ -3,6 +3,7 @@
 // (item 2).
 #include <CppUTest/TestHarness.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "nav/histogram_grid.hpp"
@@ -372,4 +373,116 @@ TEST(NavSafetyLayer, CreepsPastACellBetweenTheSqueezeAndTheSafetyRadius) {
     const app::nav::NavInput input{{5.05, 5.04, 0.0}, {8.05, 5.04}, nullptr, 0, nullptr, 0, false};
     const app::nav::NavOutput out = g_navigator.step(input);
     DOUBLES_EQUAL(config.squeeze_speed_mps, out.v_mps, 1e-9);
+}
+
+// ---- The cost map's transform against references ----
+
+namespace {
+
+struct TestRng {
+    uint64_t state;
+    uint32_t next() {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        return static_cast<uint32_t>(state >> 11);
+    }
+    int below(int n) { return static_cast<int>(next() % static_cast<uint32_t>(n)); }
+};
+
+// Clumps of sonar and camera cells (some of both, some sonar below the
+// relaxed plan's solid certainty) over a window centred on (x, y).
+void random_clutter(TestRng& rng, double x_m, double y_m, int clumps, HistogramGrid* floor) {
+    g_sonar.clear();
+    g_vision.clear();
+    centre_on(x_m, y_m);
+    if (floor != nullptr) {
+        floor->clear();
+        floor->recenter(x_m, y_m);
+    }
+    const int x0 = g_sonar.origin_ix(), y0 = g_sonar.origin_iy();
+    for (int k = 0; k < clumps; ++k) {
+        const int cx = x0 + rng.below(128), cy = y0 + rng.below(128);
+        const int w = 1 + rng.below(4), h = 1 + rng.below(4);
+        const int kind = rng.below(4);
+        for (int iy = cy; iy < cy + h; ++iy) {
+            for (int ix = cx; ix < cx + w; ++ix) {
+                if (kind != 1) g_sonar.set(ix, iy, static_cast<uint8_t>(kind == 3 ? 10 : 15));
+                if (kind >= 1) g_vision.set(ix, iy, 3);
+                if (floor != nullptr && rng.below(2) == 0) floor->set(ix, iy, 3);
+            }
+        }
+    }
+}
+
+// The band's cost at a distance (planner.hpp), written out again here.
+int reference_band_cost(double d_m, double lethal_m, double band_m, int cost_per_cell) {
+    if (d_m < lethal_m) return 255;
+    if (d_m >= band_m) return 0;
+    return static_cast<int>(std::lround((band_m - d_m) / (band_m - lethal_m) * cost_per_cell));
+}
+
+// A cell's cost from scratch: every obstacle cell of the window within the
+// widest band's reach (1 m here) tried, the largest stamp taken (no
+// remembered path, so no off-path cost).
+int reference_cell_cost(const PlannerConfig& c, int ix, int iy, bool relaxed) {
+    int cost = 0;
+    const int x0 = g_sonar.origin_ix(), y0 = g_sonar.origin_iy();
+    for (int oy = std::max(y0, iy - 10); oy <= std::min(y0 + 127, iy + 10); ++oy) {
+        for (int ox = std::max(x0, ix - 10); ox <= std::min(x0 + 127, ix + 10); ++ox) {
+            const uint8_t s = g_sonar.at(ox, oy), v = g_vision.at(ox, oy);
+            const bool by_sonar = s >= c.sonar_occupied, by_camera = v >= c.vision_occupied;
+            if (!by_sonar && !by_camera) continue;
+            const double d_m = kCellSize_m * std::sqrt(static_cast<double>((ox - ix) * (ox - ix) + (oy - iy) * (oy - iy)));
+            const bool camera_only = by_camera && s == 0;
+            const double extra_m = camera_only ? c.camera_only_extra_m : 0.0;
+            int stamp = reference_band_cost(d_m, c.lethal_radius_m + extra_m, c.clearance_band_m + extra_m,
+                                            c.clearance_cost_per_cell);
+            const bool crossable = relaxed && !by_camera && s < c.relaxed_sonar_solid;
+            if (crossable && stamp == 255) stamp = c.relaxed_sonar_cost;
+            cost = stamp > cost ? stamp : cost;
+        }
+    }
+    return cost;
+}
+
+}  // namespace
+
+TEST(NavPlanner, ItsCostMapEqualsOneComputedFromScratchOnRandomGrids) {
+    TestRng rng{0x9E3779B97F4A7C15ull};
+    for (int trial = 0; trial < 6; ++trial) {
+        PlannerConfig config;
+        config.camera_only_extra_m = trial % 2 == 0 ? 0.0 : 0.15;  // a wider band for the camera's cells
+        g_planner.configure(config);
+        random_clutter(rng, 5.05, 5.05, 40 + 30 * trial, nullptr);
+        const bool relaxed = trial >= 3;
+        (void)g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 7.05, relaxed, nullptr, true);
+        const int goal_ix = 80, goal_iy = 70;  // its cell costs 0 whatever is near
+        for (int iy = g_sonar.origin_iy(); iy < g_sonar.origin_iy() + 128; iy += 3) {
+            for (int ix = g_sonar.origin_ix(); ix < g_sonar.origin_ix() + 128; ix += 3) {
+                if (ix == goal_ix && iy == goal_iy) continue;
+                LONGS_EQUAL(reference_cell_cost(config, ix, iy, relaxed), g_planner.cell_cost(ix, iy));
+            }
+        }
+    }
+}
+
+TEST(NavPlanner, ItsCostMapInARegionEqualsTheWholeWindowsThere) {
+    // The region's transform scans the band's reach beyond the region, so
+    // its cells cost what the whole window's do.
+    TestRng rng{12345};
+    static Planner whole;
+    for (int trial = 0; trial < 4; ++trial) {
+        g_planner.configure(PlannerConfig{});
+        whole.configure(PlannerConfig{});
+        random_clutter(rng, 5.05, 5.05, 150, nullptr);
+        (void)g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 6.05, 5.55);
+        (void)whole.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 6.05, 5.55, false, nullptr, true);
+        // The region: 3 m round the robot's and the goal's cells.
+        for (int iy = 50 - 30; iy <= 55 + 30; ++iy) {
+            for (int ix = 50 - 30; ix <= 60 + 30; ++ix) {
+                LONGS_EQUAL(whole.cell_cost(ix, iy), g_planner.cell_cost(ix, iy));
+            }
+        }
+    }
 }
