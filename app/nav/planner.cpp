@@ -98,7 +98,7 @@ bool Planner::occupied(int ix, int iy) const {
 
 uint32_t Planner::cost_to_goal(int ix, int iy) const {
     const int local = local_index(ix, iy);
-    return local >= 0 ? cost_to_goal_[local] : kUnreached;
+    return local >= 0 && search_ran_ ? cost_to_goal_[local] : kUnreached;
 }
 
 uint8_t Planner::cell_cost(int ix, int iy) const {
@@ -383,7 +383,19 @@ bool Planner::plan(const HistogramGrid& sonar, bool use_sonar, const HistogramGr
         path_length_ = 0;
         return false;
     }
+    // The second and third tries (the whole window, the relaxed plan) come
+    // after a try that found no way, and fail most often: a search that
+    // fails settles every cell the goal can reach, the whole window's
+    // 12,000 in the walled lab, twice a plan. Whether the robot's cell can
+    // be reached at all is a cheaper question (costs do not matter to it),
+    // answered first for them; only when it can does the search run.
+    search_ran_ = false;
+    if (whole_window && !connected(goal_local, stop_local)) {
+        path_length_ = 0;
+        return false;
+    }
     run_search(goal_local, stop_local);
+    search_ran_ = true;
     if (cost_to_goal_[stop_local] == kUnreached) {
         path_length_ = 0;
         return false;
@@ -391,6 +403,60 @@ bool Planner::plan(const HistogramGrid& sonar, bool use_sonar, const HistogramGr
     robot_local_ = stop_local;
     remember_path();
     return true;
+}
+
+// Whether the search from goal_local would reach stop_local: the same moves
+// (8-connected inside the region, onto passable cells, no diagonal step past
+// an impassable corner), which join cells both ways, so two breadth-first
+// floods, one from each end, taking a cell in turn, answer it: yes when they
+// meet, no when either runs out of cells first (the robot's pocket or the
+// goal's walled box is all there is on that side). The work is at most
+// twice the smaller side's cells, a byte per cell. Scratch: the transform's
+// array as the marks, the heap's arrays as the two queues (the search that
+// may follow re-initialises them). settled_cells_ counts the cells flooded.
+bool Planner::connected(int goal_local, int stop_local) {
+    if (goal_local == stop_local) {
+        return true;
+    }
+    uint8_t* side = distance_scratch_;  // 0 not reached, 1 from the goal, 2 from the robot
+    std::memset(side, 0, kPlannerCells);
+    int16_t* queue[2] = {heap_, heap_position_};
+    int head[2] = {0, 0}, tail[2] = {1, 1};
+    queue[0][0] = static_cast<int16_t>(goal_local);
+    queue[1][0] = static_cast<int16_t>(stop_local);
+    side[goal_local] = 1;
+    side[stop_local] = 2;
+    settled_cells_ = 0;
+    for (;;) {
+        for (int k = 0; k < 2; ++k) {
+            if (head[k] == tail[k]) {
+                return false;
+            }
+            const int current = queue[k][head[k]++];
+            ++settled_cells_;
+            const int cx = current % kGridCells, cy = current / kGridCells;
+            const uint8_t mine = static_cast<uint8_t>(k + 1);
+            for (const Step& st : kSteps) {
+                const int nx = cx + st.dx, ny = cy + st.dy;
+                if (nx < region_x0_ || nx > region_x1_ || ny < region_y0_ || ny > region_y1_) {
+                    continue;
+                }
+                const int next = ny * kGridCells + nx;
+                if (side[next] == mine || cell_cost_[next] == kImpassable) {
+                    continue;
+                }
+                if (st.dx != 0 && st.dy != 0 &&
+                    (cell_cost_[cy * kGridCells + nx] == kImpassable || cell_cost_[ny * kGridCells + cx] == kImpassable)) {
+                    continue;
+                }
+                if (side[next] != 0) {
+                    return true;  // the other flood's cell
+                }
+                side[next] = mine;
+                queue[k][tail[k]++] = static_cast<int16_t>(next);
+            }
+        }
+    }
 }
 
 int Planner::nearest_passable(int local) const {

@@ -115,7 +115,8 @@ public:
 
     //! Whether a world cell was an obstacle in the last plan's fused grid.
     bool occupied(int ix, int iy) const;  //!< inside the last plan's region
-    //! Cost to the goal of a world cell in the last plan (kUnreached: none).
+    //! Cost to the goal of a world cell in the last plan (kUnreached: none,
+    //! and every cell after a plan whose robot cell the goal cannot reach).
     uint32_t cost_to_goal(int ix, int iy) const;
     //! The last plan's cost of entering a world cell (255: impassable), inside its region.
     uint8_t cell_cost(int ix, int iy) const;
@@ -129,6 +130,7 @@ private:
     void build_cost_map(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
                         bool relaxed, const HistogramGrid* floor_seen);
     void run_search(int goal_local, int stop_local);
+    bool connected(int goal_local, int stop_local);  // whether the search would reach stop_local
     int nearest_passable(int local) const;  // within 3 cells, in the region; -1 none
     int nearest_reached(int local) const;   // the lowest cost to go within 3 cells; -1 none
     bool line_passable(int from_local, int to_local) const;
@@ -140,7 +142,8 @@ private:
     int region_x0_ = 0, region_y0_ = 0, region_x1_ = kGridCells - 1, region_y1_ = kGridCells - 1;  // local cells
     int robot_local_ = -1;  // where the descent starts
     int obstacle_cells_ = 0;
-    int settled_cells_ = 0;
+    int settled_cells_ = 0;  // by the last plan's search (or its connectivity check, when that said no)
+    bool search_ran_ = false;  // the last plan ran its search: cost_to_goal_ is its result
     // The disc each obstacle cell stamps: per offset, its cost (255 impassable).
     static constexpr int kMaxStampRadius = 10;  // cells: the widest band (camera-only, 0.95 m)
     // By squared distance in cells, 0 beyond the band's reach (stamp_radius_).

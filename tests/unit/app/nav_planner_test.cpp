@@ -375,7 +375,7 @@ TEST(NavSafetyLayer, CreepsPastACellBetweenTheSqueezeAndTheSafetyRadius) {
     DOUBLES_EQUAL(config.squeeze_speed_mps, out.v_mps, 1e-9);
 }
 
-// ---- The cost map's transform against references ----
+// ---- The cost map's transform and the connectivity check against references ----
 
 namespace {
 
@@ -485,4 +485,40 @@ TEST(NavPlanner, ItsCostMapInARegionEqualsTheWholeWindowsThere) {
             }
         }
     }
+}
+
+TEST(NavPlanner, AWholeWindowPlanAnswersAsItsSearchAloneWouldOnRandomGrids) {
+    // The whole-window plan asks first whether the robot's cell can be
+    // reached at all; a region as large as the window does not ask, it
+    // searches. Both must agree on every grid, and on the waypoint.
+    TestRng rng{777};
+    static Planner searching;
+    PlannerConfig everything;
+    everything.region_margin_m = 12.8;
+    static HistogramGrid floor;
+    int found = 0, not_found = 0;
+    for (int trial = 0; trial < 60; ++trial) {
+        g_planner.configure(PlannerConfig{});
+        searching.configure(everything);
+        random_clutter(rng, 5.05, 5.05, 60 + 8 * trial, trial % 3 == 0 ? &floor : nullptr);
+        const double goal_x = 0.55 + 0.1 * rng.below(100), goal_y = 0.55 + 0.1 * rng.below(100);
+        const bool relaxed = trial % 2 == 1;
+        const HistogramGrid* floor_seen = trial % 3 == 0 ? &floor : nullptr;
+        const bool a = g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, goal_x, goal_y, relaxed, floor_seen, true);
+        const bool b = searching.plan(g_sonar, true, g_vision, true, 5.05, 5.05, goal_x, goal_y, relaxed, floor_seen);
+        CHECK_EQUAL(b, a);
+        if (a) {
+            ++found;
+            double ax = 0.0, ay = 0.0, bx = 0.0, by = 0.0;
+            CHECK_TRUE(g_planner.waypoint(5.05, 5.05, &ax, &ay));
+            CHECK_TRUE(searching.waypoint(5.05, 5.05, &bx, &by));
+            DOUBLES_EQUAL(bx, ax, 0.0);
+            DOUBLES_EQUAL(by, ay, 0.0);
+        } else {
+            ++not_found;
+        }
+    }
+    // The grids are both: ways found and none.
+    CHECK_TRUE(found >= 10);
+    CHECK_TRUE(not_found >= 10);
 }
