@@ -1,6 +1,7 @@
 // The histogram grids and their updates: see histogram_grid.hpp.
 #include "nav/histogram_grid.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -151,9 +152,37 @@ void clear_cone(HistogramGrid& grid, const SonarSample& sample, double half_angl
     const int y0 = cell_index(std::fmin(sample.sensor_y_m, far_y) - spread_m);
     const int y1 = cell_index(std::fmax(sample.sensor_y_m, far_y) + spread_m);
     const double reach2 = reach_m * reach_m;
+    // Each row meets the cone (a sector: the disc of the reach and the wedge
+    // between the two edges) in one interval of x. It is computed first,
+    // widened by a cell on each side for rounding, and only its cells are
+    // tested, with the exact test below: the same cells as the whole box's,
+    // a fifth of the tests for a cone across the grid's diagonal. The
+    // wedge's edges at +-half: inward normals n1 = (sin(a+h), -cos(a+h)) and
+    // n2 = (-sin(a-h), cos(a-h)); a point is inside when n . (ox, oy) >= 0.
+    const double sin_half = std::sin(half_angle_rad);
+    const double n1x = s * cos_half + c * sin_half, n1y = -(c * cos_half - s * sin_half);
+    const double n2x = -(s * cos_half - c * sin_half), n2y = c * cos_half + s * sin_half;
     for (int iy = y0; iy <= y1; ++iy) {
         const double oy = cell_centre_m(iy) - sample.sensor_y_m;
-        for (int ix = x0; ix <= x1; ++ix) {
+        const double half_chord2 = reach2 - oy * oy;
+        const double half_chord = half_chord2 > 0.0 ? std::sqrt(half_chord2) : 0.0;
+        double lo = -half_chord, hi = half_chord;
+        auto inside_edge = [&](double nx, double ny) {
+            if (std::fabs(nx) < 1e-9) {
+                return;  // an edge along the row: no bound on x from it
+            }
+            const double bound = -ny * oy / nx;
+            if (nx > 0.0) {
+                lo = std::fmax(lo, bound);
+            } else {
+                hi = std::fmin(hi, bound);
+            }
+        };
+        inside_edge(n1x, n1y);
+        inside_edge(n2x, n2y);
+        const int row_x0 = std::max(x0, cell_index(sample.sensor_x_m + lo) - 1);
+        const int row_x1 = std::min(x1, cell_index(sample.sensor_x_m + hi) + 1);
+        for (int ix = row_x0; ix <= row_x1; ++ix) {
             const double ox = cell_centre_m(ix) - sample.sensor_x_m;
             const double d2 = ox * ox + oy * oy;
             const double along = ox * c + oy * s;

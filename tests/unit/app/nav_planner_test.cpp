@@ -276,6 +276,51 @@ TEST(NavPlanner, ARelaxedPlanWithTheFloorGridCrossesOnlyWhatTheCameraSawBare) {
     CHECK_TRUE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, true, &floor));
 }
 
+TEST(NavSonarCone, ClearsExactlyTheCellsATestOfItsWholeBoundingBoxFindsOnRandomReadings) {
+    // The reference tests every cell of a box round the cone with the same
+    // test: centre nearer than the range less a cell, inside the half-angle.
+    static HistogramGrid expected;
+    uint64_t state = 0x2545F4914F6CDD1Dull;
+    auto uniform = [&state]() {
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        return static_cast<double>((state * 2685821657736338717ull) >> 11) * (1.0 / 9007199254740992.0);
+    };
+    config.clear_amount = 1;
+    for (int k = 0; k < 400; ++k) {
+        g_sonar.clear();
+        g_sonar.recenter(5.05, 5.05);
+        for (int iy = -15; iy < 115; ++iy) {
+            for (int ix = -15; ix < 115; ++ix) {
+                g_sonar.set(ix, iy, 40);
+            }
+        }
+        expected = g_sonar;
+        // Axes at any angle, the four axis-aligned ones among them.
+        const double axis = k < 4 ? k * kPi / 2.0 : 2.0 * kPi * uniform();
+        const app::nav::SonarSample sample{0.25 + 3.7 * uniform(), 4.0 + 2.0 * uniform(), 4.0 + 2.0 * uniform(), axis,
+                                           true};
+        (void)app::nav::add_sonar_readings(g_sonar, config, &sample, 1);
+        const double reach_m = sample.range_m - kCellSize_m;
+        const double c = std::cos(axis), s = std::sin(axis), cos_half = std::cos(config.cone_half_angle_rad);
+        const int hit_ix = app::nav::cell_index(sample.sensor_x_m + sample.range_m * c);
+        const int hit_iy = app::nav::cell_index(sample.sensor_y_m + sample.range_m * s);
+        for (int iy = 0; iy < 100; ++iy) {
+            for (int ix = 0; ix < 100; ++ix) {
+                const double ox = app::nav::cell_centre_m(ix) - sample.sensor_x_m;
+                const double oy = app::nav::cell_centre_m(iy) - sample.sensor_y_m;
+                const double d2 = ox * ox + oy * oy, along = ox * c + oy * s;
+                const bool in_cone = reach_m > 0.0 && !(d2 > reach_m * reach_m || along <= 0.0 ||
+                                                        along * along < cos_half * cos_half * d2);
+                int value = expected.at(ix, iy) - (in_cone ? 1 : 0);
+                if (ix == hit_ix && iy == hit_iy) value += g_sonar.config().increment;  // the echo's own cell
+                LONGS_EQUAL(value, g_sonar.at(ix, iy));
+            }
+        }
+    }
+}
+
 TEST(NavSonarCone, ASilentSonarClearsItsConeOutToTheNoEchoRangeWhenTheOptionIsOn) {
     config.clear_on_no_echo = true;
     config.no_echo_clear_range_m = 1.0;
