@@ -156,19 +156,13 @@ NavOutput Navigator::step(const NavInput& input) {
         if (cycles_since_plan_ >= config_.plan_period_cycles || !have_planned_) {
             have_planned_ = true;
             cycles_since_plan_ = 0;
-            last_relaxed_ = false;
             // The region round the robot and the goal, then the whole window,
             // then the relaxed plan of last resort (planner.hpp).
-            last_planned_ = planner_.plan(sonar_grid_, config_.sonar_enabled, vision_grid_, config_.vision_enabled,
-                                          pose.x_m, pose.y_m, input.goal.x_m, input.goal.y_m) ||
-                            planner_.plan(sonar_grid_, config_.sonar_enabled, vision_grid_, config_.vision_enabled,
-                                          pose.x_m, pose.y_m, input.goal.x_m, input.goal.y_m, false, nullptr, true);
-            if (!last_planned_) {
-                last_relaxed_ = planner_.plan(sonar_grid_, config_.sonar_enabled, vision_grid_, config_.vision_enabled,
-                                              pose.x_m, pose.y_m, input.goal.x_m, input.goal.y_m, true,
-                                              config_.camera_clears_floor ? &floor_grid_ : nullptr, true);
-                last_planned_ = last_relaxed_;
-            }
+            const Planner::Outcome plan = planner_.plan_with_fallbacks(
+                sonar_grid_, config_.sonar_enabled, vision_grid_, config_.vision_enabled, pose.x_m, pose.y_m,
+                input.goal.x_m, input.goal.y_m, config_.camera_clears_floor ? &floor_grid_ : nullptr, !last_planned_);
+            last_planned_ = plan.planned;
+            last_relaxed_ = plan.relaxed;
         }
         out.planned = last_planned_;
         out.relaxed_plan = last_relaxed_;

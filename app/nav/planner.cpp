@@ -141,9 +141,7 @@ void Planner::build_cost_map(const HistogramGrid& sonar, bool use_sonar, const H
             if (!seen_by_sonar && !seen_by_camera) {
                 continue;
             }
-            const bool crossable = relaxed && !seen_by_camera &&
-                                   (floor_row != nullptr ? floor_row[column] >= config_.relaxed_floor_frames
-                                                         : sonar_row[column] < config_.relaxed_sonar_solid);
+            const bool crossable = relaxed && !seen_by_camera && crossable_sonar_cell(sonar_row, floor_row, column);
             const uint8_t kind = crossable                                  ? kCrossableObstacle
                                  : seen_by_camera && sonar_row[column] == 0 ? kCameraOnlyObstacle
                                                                             : kSolidObstacle;
@@ -336,9 +334,63 @@ void Planner::run_search(int goal_local, int stop_local) {
     }
 }
 
+bool Planner::crossable_sonar_cell(const uint8_t* sonar_row, const uint8_t* floor_row, unsigned column) const {
+    return floor_row != nullptr ? floor_row[column] >= config_.relaxed_floor_frames
+                                : sonar_row[column] < config_.relaxed_sonar_solid;
+}
+
+bool Planner::any_crossable_cell(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision,
+                                 bool use_vision, const HistogramGrid* floor_seen) const {
+    if (!use_sonar) {
+        return false;
+    }
+    for (int ly = 0; ly < kGridCells; ++ly) {
+        const int iy = origin_iy_ + ly;
+        const uint8_t* sonar_row = sonar.storage_row(iy);
+        const uint8_t* vision_row = vision.storage_row(iy);
+        const uint8_t* floor_row = floor_seen != nullptr ? floor_seen->storage_row(iy) : nullptr;
+        for (unsigned column = 0; column < static_cast<unsigned>(kGridCells); ++column) {
+            if (sonar_row[column] >= config_.sonar_occupied && !(use_vision && vision_row[column] >= config_.vision_occupied) &&
+                crossable_sonar_cell(sonar_row, floor_row, column)) {
+                return true;
+            }
+        }
+    }
+    return false;
+}
+
+Planner::Outcome Planner::plan_with_fallbacks(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision,
+                                              bool use_vision, double robot_x_m, double robot_y_m, double goal_x_m,
+                                              double goal_y_m, const HistogramGrid* floor_seen, bool last_failed) {
+    // In a run of failed plans (a goal walled in) the region's try most
+    // likely fails too: then it asks first whether a way exists at all.
+    if (plan_try(sonar, use_sonar, vision, use_vision, robot_x_m, robot_y_m, goal_x_m, goal_y_m, false, nullptr, false,
+                 last_failed) ||
+        plan_try(sonar, use_sonar, vision, use_vision, robot_x_m, robot_y_m, goal_x_m, goal_y_m, false, nullptr, true,
+                 true)) {
+        return Outcome{true, false};
+    }
+    // The relaxed plan's map differs from the whole window's just built only
+    // by its crossable sonar cells (a kind of its own): with none, it is that
+    // map, which has just been found to hold no way, and nothing is redone.
+    if (!any_crossable_cell(sonar, use_sonar, vision, use_vision, floor_seen)) {
+        return Outcome{false, false};
+    }
+    const bool relaxed = plan_try(sonar, use_sonar, vision, use_vision, robot_x_m, robot_y_m, goal_x_m, goal_y_m, true,
+                                  floor_seen, true, true);
+    return Outcome{relaxed, relaxed};
+}
+
 bool Planner::plan(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
                    double robot_x_m, double robot_y_m, double goal_x_m, double goal_y_m, bool relaxed,
                    const HistogramGrid* floor_seen, bool whole_window) {
+    return plan_try(sonar, use_sonar, vision, use_vision, robot_x_m, robot_y_m, goal_x_m, goal_y_m, relaxed, floor_seen,
+                    whole_window, whole_window);
+}
+
+bool Planner::plan_try(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
+                       double robot_x_m, double robot_y_m, double goal_x_m, double goal_y_m, bool relaxed,
+                       const HistogramGrid* floor_seen, bool whole_window, bool ask_first) {
     FW_ASSERT(sonar.origin_ix() == vision.origin_ix() && sonar.origin_iy() == vision.origin_iy());
     origin_ix_ = sonar.origin_ix();
     origin_iy_ = sonar.origin_iy();
@@ -388,9 +440,10 @@ bool Planner::plan(const HistogramGrid& sonar, bool use_sonar, const HistogramGr
     // fails settles every cell the goal can reach, the whole window's
     // 12,000 in the walled lab, twice a plan. Whether the robot's cell can
     // be reached at all is a cheaper question (costs do not matter to it),
-    // answered first for them; only when it can does the search run.
+    // answered first for them (`ask_first`); only when it can does the
+    // search run.
     search_ran_ = false;
-    if (whole_window && !connected(goal_local, stop_local)) {
+    if (ask_first && !connected(goal_local, stop_local)) {
         path_length_ = 0;
         return false;
     }

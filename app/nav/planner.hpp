@@ -110,6 +110,21 @@ public:
               double robot_y_m, double goal_x_m, double goal_y_m, bool relaxed = false,
               const HistogramGrid* floor_seen = nullptr, bool whole_window = false);
 
+    //! The navigator's three tries, on the same grids, in order until one
+    //! reaches the robot: the region, the whole window, and the relaxed plan
+    //! (with `floor_seen`). Plans as those three plan() calls would, and
+    //! leaves the same plan behind, with less work where a try must fail:
+    //! `last_failed` (the previous call found no way) makes the region's try
+    //! ask first whether a way exists at all; the relaxed try is skipped when
+    //! no sonar cell is crossable (its map is then the whole window's).
+    struct Outcome {
+        bool planned;
+        bool relaxed;  //!< only the relaxed plan reached the robot
+    };
+    Outcome plan_with_fallbacks(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision,
+                                bool use_vision, double robot_x_m, double robot_y_m, double goal_x_m, double goal_y_m,
+                                const HistogramGrid* floor_seen, bool last_failed);
+
     //! After a successful plan: the point to steer at (see the header).
     bool waypoint(double robot_x_m, double robot_y_m, double* x_m, double* y_m) const;
 
@@ -130,6 +145,12 @@ private:
     void build_cost_map(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
                         bool relaxed, const HistogramGrid* floor_seen);
     void run_search(int goal_local, int stop_local);
+    bool plan_try(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
+                  double robot_x_m, double robot_y_m, double goal_x_m, double goal_y_m, bool relaxed,
+                  const HistogramGrid* floor_seen, bool whole_window, bool ask_first);
+    bool crossable_sonar_cell(const uint8_t* sonar_row, const uint8_t* floor_row, unsigned column) const;
+    bool any_crossable_cell(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
+                            const HistogramGrid* floor_seen) const;
     bool connected(int goal_local, int stop_local);  // whether the search would reach stop_local
     int nearest_passable(int local) const;  // within 3 cells, in the region; -1 none
     int nearest_reached(int local) const;   // the lowest cost to go within 3 cells; -1 none

@@ -567,3 +567,51 @@ TEST(NavPlanner, AWholeWindowPlanAnswersAsItsSearchAloneWouldOnRandomGrids) {
     CHECK_TRUE(found >= 10);
     CHECK_TRUE(not_found >= 10);
 }
+
+TEST(NavPlanner, ItsThreeTriesInOneCallPlanAsTheThreeCallsWouldOnRandomGrids) {
+    // The region, the whole window, the relaxed plan: plan_with_fallbacks
+    // against the same three plan() calls on a second planner, after a plan
+    // that found a way and after one that found none, with and without the
+    // floor grid; the same answer, the same relaxed flag, the same waypoint.
+    TestRng rng{4242};
+    static Planner three_calls;
+    static HistogramGrid floor;
+    int outcomes[3] = {0, 0, 0};  // none, planned, relaxed
+    for (int trial = 0; trial < 60; ++trial) {
+        g_planner.configure(PlannerConfig{});
+        three_calls.configure(PlannerConfig{});
+        const bool with_floor = trial % 2 == 0;
+        random_clutter(rng, 5.05, 5.05, trial % 3 == 1 ? 40 : 60 + 8 * trial, with_floor ? &floor : nullptr);
+        const HistogramGrid* floor_seen = with_floor ? &floor : nullptr;
+        double goal_x = 0.55 + 0.1 * rng.below(100), goal_y = 0.55 + 0.1 * rng.below(100);
+        if (trial % 3 == 1) {
+            // A wall of sonar cells seen a few times only, between the robot and a goal beyond it:
+            // only a relaxed plan crosses it (where the floor grid says so, when there is one).
+            goal_x = 7.55 + 0.1 * rng.below(40);
+            for (int iy = g_sonar.origin_iy(); iy < g_sonar.origin_iy() + 128; ++iy) {
+                g_sonar.set(65, iy, 10);
+                if (with_floor && iy % 4 != 0) floor.set(65, iy, 3);
+            }
+        }
+        const bool last_failed = trial % 3 != 0;
+        const Planner::Outcome one = g_planner.plan_with_fallbacks(g_sonar, true, g_vision, true, 5.05, 5.05, goal_x,
+                                                                   goal_y, floor_seen, last_failed);
+        bool relaxed = false;
+        bool planned = three_calls.plan(g_sonar, true, g_vision, true, 5.05, 5.05, goal_x, goal_y) ||
+                       three_calls.plan(g_sonar, true, g_vision, true, 5.05, 5.05, goal_x, goal_y, false, nullptr, true);
+        if (!planned) {
+            relaxed = three_calls.plan(g_sonar, true, g_vision, true, 5.05, 5.05, goal_x, goal_y, true, floor_seen, true);
+            planned = relaxed;
+        }
+        CHECK_EQUAL(planned, one.planned);
+        CHECK_EQUAL(relaxed, one.relaxed);
+        ++outcomes[!planned ? 0 : relaxed ? 2 : 1];
+        double ax = 0.0, ay = 0.0, bx = 0.0, by = 0.0;
+        CHECK_EQUAL(three_calls.waypoint(5.05, 5.05, &bx, &by), g_planner.waypoint(5.05, 5.05, &ax, &ay));
+        DOUBLES_EQUAL(bx, ax, 0.0);
+        DOUBLES_EQUAL(by, ay, 0.0);
+    }
+    CHECK_TRUE(outcomes[0] >= 5);
+    CHECK_TRUE(outcomes[1] >= 5);
+    CHECK_TRUE(outcomes[2] >= 5);
+}
