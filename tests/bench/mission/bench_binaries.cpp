@@ -121,11 +121,16 @@ void report_speed(const char* name, const std::string& arguments, int repeats) {
 
 void bench_sim_speed() {
     // The walled lab: long runs, so the process's start-up (world, renderer
-    // tables) weighs little; the open lab's mission is over in half a minute.
+    // tables) weighs little; the open lab's mission is over in 15 virtual
+    // seconds. The walled lab is the planner's worst world (a goal no plan
+    // reaches: ten seconds of failed plans before `stuck`); the lab's own
+    // mission, a goal reached, is the ordinary one, measured beside it.
     const std::string walled = walled_lab_world();
     if (walled.empty()) return;
-    report_speed("b21r-sim, no camera (--known-start --sensors sonar)",
+    report_speed("b21r-sim, no camera, walled lab (--known-start --sensors sonar)",
                  walled + " --known-start --sensors sonar --max-time 300", 5);
+    report_speed("b21r-sim, no camera, the lab's mission (goal reached)",
+                 "tools/worlds/lab.world --known-start --sensors sonar --max-time 300", 9);
     report_speed("b21r-sim, camera (localize, then navigate)", walled + " --max-time 300", 3);
     report_speed("b21r-sim, camera (--known-start, sensors both)", walled + " --known-start --max-time 300", 3);
     unlink(walled.c_str());
