@@ -37,7 +37,7 @@
 //! within lookahead_m that the robot can reach in a straight line without
 //! crossing an impassable cell.
 //!
-//! Memory: five arrays of one entry per window cell, 160 KB; the
+//! Memory: seven arrays of one entry per window cell, 240 KB; the
 //! firmware keeps the navigator (and this inside it) static. Bounded: each
 //! cell is settled once.
 #pragma once
@@ -110,13 +110,31 @@ public:
               double robot_y_m, double goal_x_m, double goal_y_m, bool relaxed = false,
               const HistogramGrid* floor_seen = nullptr, bool whole_window = false);
 
+    //! The navigator's three tries, on the same grids, in order until one
+    //! reaches the robot: the region, the whole window, and the relaxed plan
+    //! (with `floor_seen`). Plans as those three plan() calls would, and
+    //! leaves the same plan behind, with less work where a try must fail:
+    //! `last_failed` (the previous call found no way) makes the region's try
+    //! ask first whether a way exists at all; the relaxed try is skipped when
+    //! no sonar cell is crossable (its map is then the whole window's).
+    struct Outcome {
+        bool planned;
+        bool relaxed;  //!< only the relaxed plan reached the robot
+    };
+    Outcome plan_with_fallbacks(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision,
+                                bool use_vision, double robot_x_m, double robot_y_m, double goal_x_m, double goal_y_m,
+                                const HistogramGrid* floor_seen, bool last_failed);
+
     //! After a successful plan: the point to steer at (see the header).
     bool waypoint(double robot_x_m, double robot_y_m, double* x_m, double* y_m) const;
 
     //! Whether a world cell was an obstacle in the last plan's fused grid.
     bool occupied(int ix, int iy) const;  //!< inside the last plan's region
-    //! Cost to the goal of a world cell in the last plan (kUnreached: none).
+    //! Cost to the goal of a world cell in the last plan (kUnreached: none,
+    //! and every cell after a plan whose robot cell the goal cannot reach).
     uint32_t cost_to_goal(int ix, int iy) const;
+    //! The last plan's cost of entering a world cell (255: impassable), inside its region.
+    uint8_t cell_cost(int ix, int iy) const;
     int obstacle_cells() const { return obstacle_cells_; }
     int settled_cells() const { return settled_cells_; }
     //! Forgets the remembered path (a new goal).
@@ -127,6 +145,13 @@ private:
     void build_cost_map(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
                         bool relaxed, const HistogramGrid* floor_seen);
     void run_search(int goal_local, int stop_local);
+    bool plan_try(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
+                  double robot_x_m, double robot_y_m, double goal_x_m, double goal_y_m, bool relaxed,
+                  const HistogramGrid* floor_seen, bool whole_window, bool ask_first);
+    bool crossable_sonar_cell(const uint8_t* sonar_row, const uint8_t* floor_row, unsigned column) const;
+    bool any_crossable_cell(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
+                            const HistogramGrid* floor_seen) const;
+    bool connected(int goal_local, int stop_local);  // whether the search would reach stop_local
     int nearest_passable(int local) const;  // within 3 cells, in the region; -1 none
     int nearest_reached(int local) const;   // the lowest cost to go within 3 cells; -1 none
     bool line_passable(int from_local, int to_local) const;
@@ -138,13 +163,17 @@ private:
     int region_x0_ = 0, region_y0_ = 0, region_x1_ = kGridCells - 1, region_y1_ = kGridCells - 1;  // local cells
     int robot_local_ = -1;  // where the descent starts
     int obstacle_cells_ = 0;
-    int settled_cells_ = 0;
+    int settled_cells_ = 0;  // by the last plan's search (or its connectivity check, when that said no)
+    bool search_ran_ = false;  // the last plan ran its search: cost_to_goal_ is its result
     // The disc each obstacle cell stamps: per offset, its cost (255 impassable).
     static constexpr int kMaxStampRadius = 10;  // cells: the widest band (camera-only, 0.95 m)
-    uint8_t stamp_by_distance2_[kMaxStampRadius * kMaxStampRadius + 1];  // the band's cost at squared distance d2 cells
-    uint8_t camera_stamp_by_distance2_[kMaxStampRadius * kMaxStampRadius + 1];  // the same, camera-only cells
-    void stamp_distances(uint8_t kind, uint8_t lethal, const uint8_t* cost_by_distance2, int scan_x0, int scan_x1,
-                         int scan_y0, int scan_y1);
+    // By squared distance in cells, 0 beyond the band's reach (stamp_radius_).
+    static constexpr int kStampTableSize = 256;
+    uint8_t stamp_by_distance2_[kStampTableSize];            // the band's cost at squared distance d2 cells
+    uint8_t crossable_stamp_by_distance2_[kStampTableSize];  // the same, relaxed_sonar_cost for impassable
+    uint8_t camera_stamp_by_distance2_[kStampTableSize];     // the same, camera-only cells
+    void stamp_distances(uint8_t kind, const uint8_t* cost_by_distance2, int scan_y0, int scan_y1);
+    uint8_t distance_scratch_[kPlannerCells];  // the transform's column distances
     int stamp_radius_ = 0;
     uint8_t obstacle_[kPlannerCells];
     uint8_t cell_cost_[kPlannerCells];  // 255 impassable, else the band cost
@@ -155,6 +184,7 @@ private:
     int path_length_ = 0;
     void remember_path();
     int16_t heap_[kPlannerCells];           // binary heap of local indices, ordered by cost_to_goal_
+    uint32_t heap_key_[kPlannerCells];      // the priority of the cell in each heap slot
     int16_t heap_position_[kPlannerCells];  // -1 not in the heap
     int heap_size_ = 0;
 };

@@ -3,6 +3,7 @@
 // (item 2).
 #include <CppUTest/TestHarness.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "nav/histogram_grid.hpp"
@@ -275,6 +276,51 @@ TEST(NavPlanner, ARelaxedPlanWithTheFloorGridCrossesOnlyWhatTheCameraSawBare) {
     CHECK_TRUE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, true, &floor));
 }
 
+TEST(NavSonarCone, ClearsExactlyTheCellsATestOfItsWholeBoundingBoxFindsOnRandomReadings) {
+    // The reference tests every cell of a box round the cone with the same
+    // test: centre nearer than the range less a cell, inside the half-angle.
+    static HistogramGrid expected;
+    uint64_t state = 0x2545F4914F6CDD1Dull;
+    auto uniform = [&state]() {
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        return static_cast<double>((state * 2685821657736338717ull) >> 11) * (1.0 / 9007199254740992.0);
+    };
+    config.clear_amount = 1;
+    for (int k = 0; k < 400; ++k) {
+        g_sonar.clear();
+        g_sonar.recenter(5.05, 5.05);
+        for (int iy = -15; iy < 115; ++iy) {
+            for (int ix = -15; ix < 115; ++ix) {
+                g_sonar.set(ix, iy, 40);
+            }
+        }
+        expected = g_sonar;
+        // Axes at any angle, the four axis-aligned ones among them.
+        const double axis = k < 4 ? k * kPi / 2.0 : 2.0 * kPi * uniform();
+        const app::nav::SonarSample sample{0.25 + 3.7 * uniform(), 4.0 + 2.0 * uniform(), 4.0 + 2.0 * uniform(), axis,
+                                           true};
+        (void)app::nav::add_sonar_readings(g_sonar, config, &sample, 1);
+        const double reach_m = sample.range_m - kCellSize_m;
+        const double c = std::cos(axis), s = std::sin(axis), cos_half = std::cos(config.cone_half_angle_rad);
+        const int hit_ix = app::nav::cell_index(sample.sensor_x_m + sample.range_m * c);
+        const int hit_iy = app::nav::cell_index(sample.sensor_y_m + sample.range_m * s);
+        for (int iy = 0; iy < 100; ++iy) {
+            for (int ix = 0; ix < 100; ++ix) {
+                const double ox = app::nav::cell_centre_m(ix) - sample.sensor_x_m;
+                const double oy = app::nav::cell_centre_m(iy) - sample.sensor_y_m;
+                const double d2 = ox * ox + oy * oy, along = ox * c + oy * s;
+                const bool in_cone = reach_m > 0.0 && !(d2 > reach_m * reach_m || along <= 0.0 ||
+                                                        along * along < cos_half * cos_half * d2);
+                int value = expected.at(ix, iy) - (in_cone ? 1 : 0);
+                if (ix == hit_ix && iy == hit_iy) value += g_sonar.config().increment;  // the echo's own cell
+                LONGS_EQUAL(value, g_sonar.at(ix, iy));
+            }
+        }
+    }
+}
+
 TEST(NavSonarCone, ASilentSonarClearsItsConeOutToTheNoEchoRangeWhenTheOptionIsOn) {
     config.clear_on_no_echo = true;
     config.no_echo_clear_range_m = 1.0;
@@ -447,4 +493,200 @@ TEST(NavSafetyLayer, CreepsPastACellBetweenTheSqueezeAndTheSafetyRadius) {
     const app::nav::NavInput input{{5.05, 5.04, 0.0}, {8.05, 5.04}, nullptr, 0, nullptr, 0, false};
     const app::nav::NavOutput out = g_navigator.step(input);
     DOUBLES_EQUAL(config.squeeze_speed_mps, out.v_mps, 1e-9);
+}
+
+// ---- The cost map's transform and the connectivity check against references ----
+
+namespace {
+
+struct TestRng {
+    uint64_t state;
+    uint32_t next() {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        return static_cast<uint32_t>(state >> 11);
+    }
+    int below(int n) { return static_cast<int>(next() % static_cast<uint32_t>(n)); }
+};
+
+// Clumps of sonar and camera cells (some of both, some sonar below the
+// relaxed plan's solid certainty) over a window centred on (x, y).
+void random_clutter(TestRng& rng, double x_m, double y_m, int clumps, HistogramGrid* floor) {
+    g_sonar.clear();
+    g_vision.clear();
+    centre_on(x_m, y_m);
+    if (floor != nullptr) {
+        floor->clear();
+        floor->recenter(x_m, y_m);
+    }
+    const int x0 = g_sonar.origin_ix(), y0 = g_sonar.origin_iy();
+    for (int k = 0; k < clumps; ++k) {
+        const int cx = x0 + rng.below(128), cy = y0 + rng.below(128);
+        const int w = 1 + rng.below(4), h = 1 + rng.below(4);
+        const int kind = rng.below(4);
+        for (int iy = cy; iy < cy + h; ++iy) {
+            for (int ix = cx; ix < cx + w; ++ix) {
+                if (kind != 1) g_sonar.set(ix, iy, static_cast<uint8_t>(kind == 3 ? 10 : 15));
+                if (kind >= 1) g_vision.set(ix, iy, 3);
+                if (floor != nullptr && rng.below(2) == 0) floor->set(ix, iy, 3);
+            }
+        }
+    }
+}
+
+// The band's cost at a distance (planner.hpp), written out again here.
+int reference_band_cost(double d_m, double lethal_m, double band_m, int cost_per_cell) {
+    if (d_m < lethal_m) return 255;
+    if (d_m >= band_m) return 0;
+    return static_cast<int>(std::lround((band_m - d_m) / (band_m - lethal_m) * cost_per_cell));
+}
+
+// A cell's cost from scratch: every obstacle cell of the window within the
+// widest band's reach (1 m here) tried, the largest stamp taken (no
+// remembered path, so no off-path cost).
+int reference_cell_cost(const PlannerConfig& c, int ix, int iy, bool relaxed) {
+    int cost = 0;
+    const int x0 = g_sonar.origin_ix(), y0 = g_sonar.origin_iy();
+    for (int oy = std::max(y0, iy - 10); oy <= std::min(y0 + 127, iy + 10); ++oy) {
+        for (int ox = std::max(x0, ix - 10); ox <= std::min(x0 + 127, ix + 10); ++ox) {
+            const uint8_t s = g_sonar.at(ox, oy), v = g_vision.at(ox, oy);
+            const bool by_sonar = s >= c.sonar_occupied, by_camera = v >= c.vision_occupied;
+            if (!by_sonar && !by_camera) continue;
+            const double d_m = kCellSize_m * std::sqrt(static_cast<double>((ox - ix) * (ox - ix) + (oy - iy) * (oy - iy)));
+            const bool camera_only = by_camera && s == 0;
+            const double extra_m = camera_only ? c.camera_only_extra_m : 0.0;
+            int stamp = reference_band_cost(d_m, c.lethal_radius_m + extra_m, c.clearance_band_m + extra_m,
+                                            c.clearance_cost_per_cell);
+            const bool crossable = relaxed && !by_camera && s < c.relaxed_sonar_solid;
+            if (crossable && stamp == 255) stamp = c.relaxed_sonar_cost;
+            cost = stamp > cost ? stamp : cost;
+        }
+    }
+    return cost;
+}
+
+}  // namespace
+
+TEST(NavPlanner, ItsCostMapEqualsOneComputedFromScratchOnRandomGrids) {
+    TestRng rng{0x9E3779B97F4A7C15ull};
+    for (int trial = 0; trial < 6; ++trial) {
+        PlannerConfig config;
+        config.camera_only_extra_m = trial % 2 == 0 ? 0.0 : 0.15;  // a wider band for the camera's cells
+        g_planner.configure(config);
+        random_clutter(rng, 5.05, 5.05, 40 + 30 * trial, nullptr);
+        const bool relaxed = trial >= 3;
+        (void)g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 7.05, relaxed, nullptr, true);
+        const int goal_ix = 80, goal_iy = 70;  // its cell costs 0 whatever is near
+        for (int iy = g_sonar.origin_iy(); iy < g_sonar.origin_iy() + 128; iy += 3) {
+            for (int ix = g_sonar.origin_ix(); ix < g_sonar.origin_ix() + 128; ix += 3) {
+                if (ix == goal_ix && iy == goal_iy) continue;
+                LONGS_EQUAL(reference_cell_cost(config, ix, iy, relaxed), g_planner.cell_cost(ix, iy));
+            }
+        }
+    }
+}
+
+TEST(NavPlanner, ItsCostMapInARegionEqualsTheWholeWindowsThere) {
+    // The region's transform scans the band's reach beyond the region, so
+    // its cells cost what the whole window's do.
+    TestRng rng{12345};
+    static Planner whole;
+    for (int trial = 0; trial < 4; ++trial) {
+        g_planner.configure(PlannerConfig{});
+        whole.configure(PlannerConfig{});
+        random_clutter(rng, 5.05, 5.05, 150, nullptr);
+        (void)g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 6.05, 5.55);
+        (void)whole.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 6.05, 5.55, false, nullptr, true);
+        // The region: 3 m round the robot's and the goal's cells.
+        for (int iy = 50 - 30; iy <= 55 + 30; ++iy) {
+            for (int ix = 50 - 30; ix <= 60 + 30; ++ix) {
+                LONGS_EQUAL(whole.cell_cost(ix, iy), g_planner.cell_cost(ix, iy));
+            }
+        }
+    }
+}
+
+TEST(NavPlanner, AWholeWindowPlanAnswersAsItsSearchAloneWouldOnRandomGrids) {
+    // The whole-window plan asks first whether the robot's cell can be
+    // reached at all; a region as large as the window does not ask, it
+    // searches. Both must agree on every grid, and on the waypoint.
+    TestRng rng{777};
+    static Planner searching;
+    PlannerConfig everything;
+    everything.region_margin_m = 12.8;
+    static HistogramGrid floor;
+    int found = 0, not_found = 0;
+    for (int trial = 0; trial < 60; ++trial) {
+        g_planner.configure(PlannerConfig{});
+        searching.configure(everything);
+        random_clutter(rng, 5.05, 5.05, 60 + 8 * trial, trial % 3 == 0 ? &floor : nullptr);
+        const double goal_x = 0.55 + 0.1 * rng.below(100), goal_y = 0.55 + 0.1 * rng.below(100);
+        const bool relaxed = trial % 2 == 1;
+        const HistogramGrid* floor_seen = trial % 3 == 0 ? &floor : nullptr;
+        const bool a = g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, goal_x, goal_y, relaxed, floor_seen, true);
+        const bool b = searching.plan(g_sonar, true, g_vision, true, 5.05, 5.05, goal_x, goal_y, relaxed, floor_seen);
+        CHECK_EQUAL(b, a);
+        if (a) {
+            ++found;
+            double ax = 0.0, ay = 0.0, bx = 0.0, by = 0.0;
+            CHECK_TRUE(g_planner.waypoint(5.05, 5.05, &ax, &ay));
+            CHECK_TRUE(searching.waypoint(5.05, 5.05, &bx, &by));
+            DOUBLES_EQUAL(bx, ax, 0.0);
+            DOUBLES_EQUAL(by, ay, 0.0);
+        } else {
+            ++not_found;
+        }
+    }
+    // The grids are both: ways found and none.
+    CHECK_TRUE(found >= 10);
+    CHECK_TRUE(not_found >= 10);
+}
+
+TEST(NavPlanner, ItsThreeTriesInOneCallPlanAsTheThreeCallsWouldOnRandomGrids) {
+    // The region, the whole window, the relaxed plan: plan_with_fallbacks
+    // against the same three plan() calls on a second planner, after a plan
+    // that found a way and after one that found none, with and without the
+    // floor grid; the same answer, the same relaxed flag, the same waypoint.
+    TestRng rng{4242};
+    static Planner three_calls;
+    static HistogramGrid floor;
+    int outcomes[3] = {0, 0, 0};  // none, planned, relaxed
+    for (int trial = 0; trial < 60; ++trial) {
+        g_planner.configure(PlannerConfig{});
+        three_calls.configure(PlannerConfig{});
+        const bool with_floor = trial % 2 == 0;
+        random_clutter(rng, 5.05, 5.05, trial % 3 == 1 ? 40 : 60 + 8 * trial, with_floor ? &floor : nullptr);
+        const HistogramGrid* floor_seen = with_floor ? &floor : nullptr;
+        double goal_x = 0.55 + 0.1 * rng.below(100), goal_y = 0.55 + 0.1 * rng.below(100);
+        if (trial % 3 == 1) {
+            // A wall of sonar cells seen a few times only, between the robot and a goal beyond it:
+            // only a relaxed plan crosses it (where the floor grid says so, when there is one).
+            goal_x = 7.55 + 0.1 * rng.below(40);
+            for (int iy = g_sonar.origin_iy(); iy < g_sonar.origin_iy() + 128; ++iy) {
+                g_sonar.set(65, iy, 10);
+                if (with_floor && iy % 4 != 0) floor.set(65, iy, 3);
+            }
+        }
+        const bool last_failed = trial % 3 != 0;
+        const Planner::Outcome one = g_planner.plan_with_fallbacks(g_sonar, true, g_vision, true, 5.05, 5.05, goal_x,
+                                                                   goal_y, floor_seen, last_failed);
+        bool relaxed = false;
+        bool planned = three_calls.plan(g_sonar, true, g_vision, true, 5.05, 5.05, goal_x, goal_y) ||
+                       three_calls.plan(g_sonar, true, g_vision, true, 5.05, 5.05, goal_x, goal_y, false, nullptr, true);
+        if (!planned) {
+            relaxed = three_calls.plan(g_sonar, true, g_vision, true, 5.05, 5.05, goal_x, goal_y, true, floor_seen, true);
+            planned = relaxed;
+        }
+        CHECK_EQUAL(planned, one.planned);
+        CHECK_EQUAL(relaxed, one.relaxed);
+        ++outcomes[!planned ? 0 : relaxed ? 2 : 1];
+        double ax = 0.0, ay = 0.0, bx = 0.0, by = 0.0;
+        CHECK_EQUAL(three_calls.waypoint(5.05, 5.05, &bx, &by), g_planner.waypoint(5.05, 5.05, &ax, &ay));
+        DOUBLES_EQUAL(bx, ax, 0.0);
+        DOUBLES_EQUAL(by, ay, 0.0);
+    }
+    CHECK_TRUE(outcomes[0] >= 5);
+    CHECK_TRUE(outcomes[1] >= 5);
+    CHECK_TRUE(outcomes[2] >= 5);
 }
