@@ -82,6 +82,9 @@ void apply_safety(app::nav::NavigatorConfig* config) {
     // speed adapts to the clearance: up to 1 m/s (the B21r's limit) in the
     // open, 0.3 m/s next to obstacles.
     config->safety_layer = true;
+    // Held still for 1 s facing a way the plan takes and the layer refuses:
+    // what holds it is not crossable floor (NavigatorConfig::held_cycles).
+    config->held_cycles = 10;
     config->slow_by_clearance = true;
     config->clearance_slow_mps = 0.3;
     config->law.cruise_speed_mps = 1.0;

@@ -81,6 +81,9 @@ void Navigator::reset() {
     last_relaxed_ = false;
     last_v_mps_ = 0.0;
     fused_previous_rad_ = -1.0;
+    held_cycles_ = 0;
+    held_count_ = 0;
+    held_next_ = 0;
     cycles_since_progress_ = 0;
     best_distance_m_ = 1e300;
     planner_.forget_path();
@@ -143,6 +146,36 @@ void Navigator::clearance_ahead(const Pose2& pose, double* free_m, double* squee
     *nearest_m = std::sqrt(nearest2);
 }
 
+// The sonar cells that leave the robot less room ahead than the layer's
+// clearance (and a cell of slack): the ones holding it still.
+void Navigator::remember_blockers(const Pose2& pose) {
+    const double c = std::cos(pose.theta_rad), s = std::sin(pose.theta_rad);
+    const int rx = cell_index(pose.x_m), ry = cell_index(pose.y_m);
+    const double holds_within_m = config_.min_clearance_m + kCellSize_m;
+    for (int dy = -kHalfWindow; dy <= kHalfWindow; ++dy) {
+        for (int dx = -kHalfWindow; dx <= kHalfWindow; ++dx) {
+            const int ix = rx + dx, iy = ry + dy;
+            if (sonar_grid_.at(ix, iy) < config_.planner.sonar_occupied) {
+                continue;
+            }
+            const double ox = cell_centre_m(ix) - pose.x_m, oy = cell_centre_m(iy) - pose.y_m;
+            if (free_along_m(ox, oy, c, s, config_.safety_radius_m) >= holds_within_m) {
+                continue;
+            }
+            bool known = false;
+            for (int k = 0; k < held_count_ && !known; ++k) {
+                known = held_ix_[k] == ix && held_iy_[k] == iy;
+            }
+            if (!known) {
+                held_ix_[held_next_] = ix;
+                held_iy_[held_next_] = iy;
+                held_next_ = (held_next_ + 1) % kMaxHeldCells;
+                held_count_ = held_count_ < kMaxHeldCells ? held_count_ + 1 : kMaxHeldCells;
+            }
+        }
+    }
+}
+
 namespace {
 
 // The slowest approach to the goal under the safety layer: 5 cm/s covers the
@@ -185,6 +218,11 @@ NavOutput Navigator::step(const NavInput& input) {
         if (cycles_since_plan_ >= config_.plan_period_cycles || !have_planned_) {
             have_planned_ = true;
             cycles_since_plan_ = 0;
+            // What has held the robot is not floor a relaxed plan may cross,
+            // whatever the camera saw (held_cycles).
+            for (int k = 0; k < held_count_; ++k) {
+                floor_grid_.set(held_ix_[k], held_iy_[k], 0);
+            }
             // The region round the robot and the goal, then the whole window,
             // then the relaxed plan of last resort (planner.hpp).
             const Planner::Outcome plan = planner_.plan_with_fallbacks(
@@ -302,6 +340,16 @@ NavOutput Navigator::step(const NavInput& input) {
         v = std::fmin(v, std::fmax(kGoalCreep_mps, std::sqrt(2.0 * config_.brake_decel_mps2 * to_stop_m)));
         const double error_rad = std::fabs(angle_diff_rad(out.theta_star_rad, pose.theta_rad));
         v = error_rad > config_.turn_in_place_rad ? 0.0 : v * std::cos(error_rad);
+        // Held still facing its way (held_cycles): remember what holds it.
+        constexpr double kStill_mps = 0.005;
+        const bool held = config_.use_planner && config_.held_cycles > 0 && v < kStill_mps &&
+                          error_rad <= config_.turn_in_place_rad;
+        held_cycles_ = held ? held_cycles_ + 1 : 0;
+        if (held && held_cycles_ >= config_.held_cycles) {
+            held_cycles_ = 0;
+            remember_blockers(pose);
+            cycles_since_plan_ = config_.plan_period_cycles;  // plan again next cycle
+        }
     }
     out.v_mps = v;
     last_v_mps_ = v;

@@ -112,6 +112,14 @@ struct NavigatorConfig {
     //! a few centimetres off the plan's line must not deadlock the robot.
     double squeeze_radius_m = 0.30;
     double squeeze_speed_mps = 0.10;
+    //! The relaxed plan may cross the sonar cells the camera saw bare, but
+    //! the camera sees only blue: a plain wall's floor looks bare too, and a
+    //! relaxed plan through a room's wall held the robot facing it until it
+    //! was declared stuck. With the planner, a robot the layer has held still
+    //! for held_cycles cycles while facing its way remembers the sonar cells
+    //! that hold it (the last kMaxHeldCells of them) as not floor, whatever
+    //! the camera says, and plans again at once. 0 is off.
+    int held_cycles = 0;
     double brake_decel_mps2 = 0.3;
     double turn_in_place_rad = 0.9;
     //! Speed that adapts to clearance (the thesis' future work, section 6):
@@ -177,6 +185,9 @@ Controller fuse_steering(const Steering& sonar, bool sonar_enabled, const Steeri
 Controller fuse_densities(const Vfh& sonar, const Vfh& vision, double target_rad, double heading_rad,
                           double previous_rad, bool cost, Steering* fused);
 
+//! The cells remembered as holding the robot (NavigatorConfig::held_cycles).
+constexpr int kMaxHeldCells = 128;
+
 class Navigator {
 public:
     Navigator();
@@ -194,7 +205,9 @@ public:
     const Vfh& sonar_vfh() const { return sonar_vfh_; }
     const Vfh& vision_vfh() const { return vision_vfh_; }
     const Planner& planner() const { return planner_; }
-    const HistogramGrid& floor_grid() const { return floor_grid_; }
+    HistogramGrid& floor_grid() { return floor_grid_; }
+    //! held_cycles: how many cells are remembered as holding the robot.
+    int held_cell_count() const { return held_count_; }
 
 private:
     //! The free distance straight ahead (see safety_layer) for the safety
@@ -218,6 +231,14 @@ private:
     double last_v_mps_ = 0.0;            // the last command: the mask's turning radius
     double fused_previous_rad_ = -1.0;  // fuse_densities with the cost rule: its previous choice
     int cycles_since_progress_ = 0;
+    // held_cycles: how long the layer has held the robot, and the cells that
+    // held it (world cells, a ring: the oldest is forgotten first).
+    int held_cycles_ = 0;
+    int held_ix_[kMaxHeldCells] = {};
+    int held_iy_[kMaxHeldCells] = {};
+    int held_count_ = 0;
+    int held_next_ = 0;
+    void remember_blockers(const Pose2& pose);
     double best_distance_m_ = 1e300;
 };
 

@@ -1,26 +1,33 @@
-// Benchmarks of the vision operators (classify, dilate, top view, Hough with
-// the orthogonal pair, the blue mask) beside the same stages composed of
-// OpenCV calls, on the same frames in the same run; at 160x120 and 640x480,
-// and each stage's 640x480 / 160x120 ratio (issue 4: within 16, the pixel
-// ratio).
+// Benchmarks of the vision operators (classify, dilate, Xia's thinning, top
+// view, Hough with the orthogonal pair, the blue mask) beside the same stages
+// composed of OpenCV calls, on the same frames in the same run; at 160x120
+// and 640x480, each stage's 640x480 / 160x120 ratio, and the whole
+// localization pipeline's (issue 4: a 640x480 frame within 16 times a
+// 160x120 one, the pixel ratio).
 //
 // The frame is generated here with a seeded generator (no files): a grey
 // floor with noise, a red and a green tape band meeting at a corner, a few
 // blue obstacle-base patches. Thinning is another module's stage: the Hough
 // and top-view stages vote with the bands' one-pixel centre lines (what a
-// skeleton of them is), so the figures do not depend on the thinner.
+// skeleton of them is), so their figures do not depend on the thinner; the
+// thinning stage thins this frame's dilated tape mask (6 px bands at
+// 160x120, 24 px at 640x480, widened by the dilation), beside OpenCV's
+// Zhang-Suen thinning of the same mask.
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/ximgproc.hpp>
 
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <vector>
 
 #include "bench.hpp"
 #include "vision/classify.hpp"
 #include "vision/hough.hpp"
 #include "vision/morphology.hpp"
+#include "vision/thinning.hpp"
 #include "vision/topview.hpp"
 
 namespace {
@@ -103,6 +110,9 @@ uint8_t g_tape[kMaxWidth * kMaxHeight];
 uint8_t g_blue[kMaxWidth * kMaxHeight];
 uint8_t g_classes[kMaxWidth * kMaxHeight];
 uint8_t g_dilated[kMaxWidth * kMaxHeight];
+uint8_t g_thinned[kMaxWidth * kMaxHeight];
+XiaFrameWorkspace g_xia_frame;  // the firmware's, for 160x120
+XiaWorkspace g_xia_vga;         // up to 640x480
 HoughPoint g_points[kMaxWidth * kMaxHeight];
 volatile int g_sink;
 
@@ -115,11 +125,13 @@ struct StageTimes {
 struct SizeTimes {
     double classify_us;
     double dilate_us;
+    double thin_us;
     double topview_us;
     double grid_us;
     double hough_us;
     double blue_us;
-    double pipeline_us;
+    double pipeline_us;  // without thinning
+    double whole_us;     // the five stages of the localization pipeline
 };
 
 void report_pair(const char* size, const char* stage, StageTimes t, double target_us) {
@@ -244,6 +256,23 @@ SizeTimes bench_size(int width, int height, const char* label, double scale) {
     dilate_t.opencv_us = bench::median_ns_per_call(kRepeats, 200, [&] { cv::dilate(cv_tape, cv_dilated, kernel); }) / 1000.0;
     report_pair(label, "dilate 3x3", dilate_t, 10.0 * scale);
 
+    // Xia's thinning works in place: each call copies the dilated mask in
+    // first (0.1 us at 160x120), and so does OpenCV's (into its output).
+    const size_t mask_bytes = static_cast<size_t>(width) * static_cast<size_t>(height);
+    const GrayView thinned{g_thinned, width, height, width};
+    const bool frame_size = width <= kFrameWidth && height <= kFrameHeight;
+    StageTimes thin_t{};
+    thin_t.ours_us = bench::median_ns_per_call(kRepeats, frame_size ? 200 : 20, [&] {
+        std::memcpy(g_thinned, g_dilated, mask_bytes);
+        g_sink = frame_size ? xia_thin(thinned, g_xia_frame).passes : xia_thin(thinned, g_xia_vga).passes;
+    }) / 1000.0;
+    const cv::Mat cv_mask = cv_dilated * 255;  // OpenCV's thinning wants 0/255
+    cv::Mat cv_thinned;
+    thin_t.opencv_us = bench::median_ns_per_call(kRepeats, frame_size ? 5 : 1, [&] {
+        cv::ximgproc::thinning(cv_mask, cv_thinned, cv::ximgproc::THINNING_ZHANGSUEN);
+    }) / 1000.0;
+    report_pair(label, "Xia thinning of the dilated tape mask", thin_t, -1.0);
+
     int point_count = 0;
     StageTimes topview_t{};
     topview_t.ours_us = bench::median_ns_per_call(kRepeats, 500, [&] {
@@ -309,8 +338,10 @@ SizeTimes bench_size(int width, int height, const char* label, double scale) {
     StageTimes pipeline{classify_t.ours_us + dilate_t.ours_us + topview_t.ours_us + hough_t.ours_us,
                         classify_t.opencv_us + dilate_t.opencv_us + topview_t.opencv_us + hough_t.opencv_us};
     report_pair(label, "localization without thinning (sum)", pipeline, -1.0);
-    return SizeTimes{classify_t.ours_us, dilate_t.ours_us, topview_t.ours_us, grid_us, hough_t.ours_us,
-                     blue_t.ours_us, pipeline.ours_us};
+    const StageTimes whole{pipeline.ours_us + thin_t.ours_us, pipeline.opencv_us + thin_t.opencv_us};
+    report_pair(label, "localization pipeline, all five stages (sum)", whole, -1.0);
+    return SizeTimes{classify_t.ours_us, dilate_t.ours_us, thin_t.ours_us, topview_t.ours_us, grid_us,
+                     hough_t.ours_us, blue_t.ours_us, pipeline.ours_us, whole.ours_us};
 }
 
 // Issue 4: a 640x480 frame within 16 times (the pixel ratio) a 160x120 one.
@@ -330,7 +361,9 @@ void bench_vision_ops() {
     report_ratio("top view, grid", small.grid_us, large.grid_us);
     report_ratio("Hough + orthogonal pair", small.hough_us, large.hough_us);
     report_ratio("blue mask + floor points", small.blue_us, large.blue_us);
+    report_ratio("Xia thinning, dilated tape mask", small.thin_us, large.thin_us);
     report_ratio("localization without thinning", small.pipeline_us, large.pipeline_us);
+    report_ratio("localization pipeline, all five stages", small.whole_us, large.whole_us);
 }
 
 }  // namespace

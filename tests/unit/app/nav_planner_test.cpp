@@ -460,6 +460,63 @@ TEST(NavCameraFloor, NeverDoubtsTheCellsTheRobotStandsOn) {
     LONGS_EQUAL(kDoubtLevel, g_vision.at(54, 50));  // 0.4 m: beside the blue, unseen
 }
 
+namespace {
+// The planner and the layer, held for 3 cycles before the blockers count.
+// A sonar wall 0.4 m ahead across the whole window (the body would have 7
+// cm, under the 10 cm clearance), whose floor the camera saw bare in rows
+// 45-55: only a relaxed plan, straight through it, reaches the goal.
+app::nav::NavigatorConfig held_config() {
+    app::nav::NavigatorConfig config = safety_config();
+    config.use_planner = true;
+    config.camera_clears_floor = true;
+    config.held_cycles = 3;
+    return config;
+}
+void wall_seen_bare_ahead() {
+    app::nav::HistogramGrid& sonar = g_navigator.sonar_grid();
+    app::nav::HistogramGrid& floor = g_navigator.floor_grid();
+    sonar.recenter(5.05, 5.05);
+    floor.recenter(5.05, 5.05);
+    for (int iy = sonar.origin_iy(); iy < sonar.origin_iy() + 128; ++iy) {
+        sonar.set(54, iy, 14);
+    }
+    for (int iy = 45; iy <= 55; ++iy) {
+        floor.set(54, iy, 5);
+    }
+}
+}  // namespace
+
+TEST(NavSafetyLayer, RemembersTheSonarCellsThatHoldItStillFacingItsWay) {
+    g_navigator.configure(held_config());
+    wall_seen_bare_ahead();
+    (void)step_at(0.0);
+    const app::nav::NavOutput out = step_at(0.0);
+    CHECK_TRUE(out.relaxed_plan);
+    DOUBLES_EQUAL(0.0, out.v_mps, 1e-6);
+    LONGS_EQUAL(0, g_navigator.held_cell_count());
+    (void)step_at(0.0);
+    CHECK_TRUE(g_navigator.held_cell_count() > 0);
+}
+
+TEST(NavSafetyLayer, NoLongerCrossesTheCellsThatHeldItOnARelaxedPlan) {
+    g_navigator.configure(held_config());
+    wall_seen_bare_ahead();
+    for (int k = 0; k < 4; ++k) {
+        (void)step_at(0.0);
+    }
+    LONGS_EQUAL(0, g_navigator.floor_grid().at(54, 50));  // no longer bare floor to the plan
+    LONGS_EQUAL(5, g_navigator.floor_grid().at(54, 45));  // 0.5 m aside: did not hold it
+}
+
+TEST(NavSafetyLayer, RemembersNothingWhileTurningOnTheSpot) {
+    g_navigator.configure(held_config());
+    wall_seen_bare_ahead();
+    for (int k = 0; k < 6; ++k) {
+        (void)step_at(90.0);  // the way lies 90 deg to the right: turning, not held
+    }
+    LONGS_EQUAL(0, g_navigator.held_cell_count());
+}
+
 TEST(NavSafetyLayer, SaysStuckWhenNoPlanReachesTheGoalForLong) {
     app::nav::NavigatorConfig config = safety_config();
     config.use_planner = true;
