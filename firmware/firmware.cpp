@@ -52,57 +52,6 @@ const char* contract_link_word(Health health) { return health == Health::ok ? "o
 
 }  // namespace
 
-// The options beyond the thesis, one at a time (README, "Navigation").
-void apply_sonar_model(app::nav::NavigatorConfig* config) {
-    // HIMM with the cone: +4 at a near echo (+1 beyond 1.2 m, where a 15 deg
-    // beam is 0.3 m wide), capped at 15; the cone before the echo -1, and a
-    // silent sonar's cone -1 out to 1 m (not farther: glass met at a steep
-    // angle is silent too).
-    config->sonar_grid.increment = 4;
-    config->sonar_grid.max_certainty = 15;
-    config->sonar.clear_cone = true;  // (clear_cone supersedes clear_along_beam)
-    config->sonar.clear_amount = 1;
-    config->sonar.clear_on_no_echo = true;
-    config->sonar.no_echo_clear_range_m = 1.0;
-    config->sonar.weigh_by_range = true;
-    config->sonar.far_range_m = 1.2;
-    config->sonar.far_increment = 1;
-}
-
-void apply_planner(app::nav::NavigatorConfig* config) {
-    // A plan on the fused grids (planner.hpp), re-planned five times a
-    // second, steers; the VFH controllers still run and report.
-    config->use_planner = true;
-    config->vfh_follows_plan = false;
-    config->plan_period_cycles = 2;  // 5 Hz; the safety layer still runs at 10
-}
-
-void apply_safety(app::nav::NavigatorConfig* config) {
-    // The safety layer caps the speed by the free distance ahead, and the
-    // speed adapts to the clearance: up to 1 m/s (the B21r's limit) in the
-    // open, 0.3 m/s next to obstacles.
-    config->safety_layer = true;
-    // Held still for 1 s facing a way the plan takes and the layer refuses:
-    // what holds it is not crossable floor (NavigatorConfig::held_cycles).
-    config->held_cycles = 10;
-    config->slow_by_clearance = true;
-    config->clearance_slow_mps = 0.3;
-    config->law.cruise_speed_mps = 1.0;
-}
-
-void apply_best_method(app::nav::NavigatorConfig* config) {
-    // What was measured to be needed beyond the thesis (README, "Navigation";
-    // tools/nav_bench.py measures it against the seed method): the square
-    // window's far cells (a room's wall behind the goal) no longer block the
-    // target; the sonar model; the camera's bare floor; the plan; the safety
-    // layer and the speed.
-    config->ignore_beyond_goal = true;
-    apply_sonar_model(config);
-    config->camera_clears_floor = true;
-    apply_planner(config);
-    apply_safety(config);
-}
-
 const char* mission_state_name(MissionState state) {
     switch (state) {
         case MissionState::idle: return "idle";

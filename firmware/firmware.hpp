@@ -14,6 +14,7 @@
 #include "console/line_reader.hpp"
 #include "localization/self_localization.hpp"
 #include "localization/tape_finder.hpp"
+#include "nav/methods.hpp"
 #include "nav/navigator.hpp"
 #include "fw_options.hpp"
 #include "hal/serial.hpp"
@@ -38,13 +39,11 @@ enum class MissionState : unsigned char {
 
 const char* mission_state_name(MissionState state);
 
-//! The project's best measured navigation (b21r-sim --method best, and
-//! b21r-fw) on top of the thesis' defaults in `config`.
-void apply_best_method(app::nav::NavigatorConfig* config);
-//! Its parts, also options of their own (the configuration's nav.opt.*).
-void apply_sonar_model(app::nav::NavigatorConfig* config);
-void apply_planner(app::nav::NavigatorConfig* config);
-void apply_safety(app::nav::NavigatorConfig* config);
+//! The project's best measured navigation and its parts (app/nav/methods.hpp).
+using app::nav::apply_best_method;
+using app::nav::apply_planner;
+using app::nav::apply_safety;
+using app::nav::apply_sonar_model;
 
 struct FirmwareSetup {
     const char* serial_path;  //!< the rFLEX link

@@ -31,7 +31,7 @@ struct TapeFramePose {
 };
 
 //! The navigation's tunables (thesis chapter 5). The method (seed: the
-//! thesis; best: firmware.cpp's apply_best_method) sets everything else; a
+//! thesis; best: app/nav/methods.cpp's apply_best_method) sets everything else; a
 //! value here left at 0 keeps the method's own.
 struct NavParameters {
     double cruise_mps = 0.0;         //!< 0: the method's (0.10 m/s seed, section 5.5; 1.0 best)

@@ -2,13 +2,20 @@
 // controllers together -- the sonar grid update with 24 readings, the vision
 // grid update with a frame's blue floor points, both polar histograms,
 // smoothing, valley selection, the fusion and the law -- in a cluttered room.
-// The target (issue 6): under 20 us per cycle.
+// The target (issue 6): under 20 us per cycle. Then (issue 8) the whole
+// navigation cycle, planner included, of the best method beside the seed's on
+// the same inputs, each cycle timed alone (thread CPU time): its median and its worst case.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <time.h>
+#include <vector>
 
 #include "bench.hpp"
+#include "nav/methods.hpp"
 #include "nav/navigator.hpp"
+#include "vision/camera_model.hpp"
 
 namespace {
 
@@ -37,9 +44,9 @@ app::nav::FloorPoint g_points[kPointSets][kBluePoints];
 app::nav::Pose2 g_poses[kVariants];
 app::nav::Navigator g_nav;
 
-void prepare() {
+void prepare(const app::nav::NavigatorConfig& config) {
     Rng rng{0x9E3779B97F4A7C15ull};
-    g_nav.configure(app::nav::NavigatorConfig{});
+    g_nav.configure(config);
     // The robot circles 0.5 m around (5, 5) so the grids scroll now and then.
     for (int v = 0; v < kVariants; ++v) {
         const double a = 2.0 * kPi * v / kVariants;
@@ -91,12 +98,79 @@ void cycle_without_frame() {
     g_sink = g_nav.step(input).omega_radps;
 }
 
+// The best method as the firmware sets it up: apply_best_method, the
+// camera doubt's default and the thesis camera's footprint on the floor.
+app::nav::NavigatorConfig best_config() {
+    app::nav::NavigatorConfig config;
+    app::nav::apply_best_method(&config);
+    config.camera_doubt_m = 0.3;
+    const app::vision::ThesisCameraParams params;
+    const app::vision::ThesisCamera camera(params);
+    const double rows = static_cast<double>(params.rows), cols = static_cast<double>(params.cols);
+    const app::vision::FloorPoint corners[4] = {camera.pixel_to_floor(rows, 1.0), camera.pixel_to_floor(rows, cols),
+                                                camera.pixel_to_floor(1.0, cols), camera.pixel_to_floor(1.0, 1.0)};
+    for (int k = 0; k < 4; ++k) {
+        config.camera_footprint.corners[k] = app::nav::FloorPoint{corners[k].x_m, corners[k].y_m};
+    }
+    return config;
+}
+
+struct CycleTimes {
+    double median_us;
+    double p999_us;  // the 99.9th percentile
+    double worst_us;
+};
+
+// Each cycle timed alone, each with a new frame (the camera's 30 fps against
+// the 10 Hz control task: the navigator takes the newest of three): the
+// median and the worst of `cycles`.
+// The thread's CPU time, not the wall's: on a shared machine a cycle the
+// scheduler interrupts would measure another process.
+double thread_cpu_us() {
+    timespec ts{};
+    (void)clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) / 1e3;
+}
+
+CycleTimes time_each_cycle(int cycles) {
+    std::vector<double> us;
+    us.reserve(static_cast<size_t>(cycles));
+    for (int k = 0; k < cycles; ++k) {
+        const double start_us = thread_cpu_us();
+        cycle();
+        us.push_back(thread_cpu_us() - start_us);
+    }
+    std::sort(us.begin(), us.end());
+    return CycleTimes{us[static_cast<size_t>(cycles / 2)], us[static_cast<size_t>(cycles * 999 / 1000)], us.back()};
+}
+
+void report_method(const char* method, const CycleTimes& t) {
+    char name[96];
+    std::snprintf(name, sizeof name, "nav/cycle: %s method, median of 3000 cycles", method);
+    bench::report(name, t.median_us, "us");
+    std::snprintf(name, sizeof name, "nav/cycle: %s method, 99.9th percentile", method);
+    bench::report(name, t.p999_us, "us");
+    std::snprintf(name, sizeof name, "nav/cycle: %s method, worst of 3000 cycles", method);
+    // The control task's share of the 10 ms tick: 2 ms.
+    bench::report(name, t.worst_us, "us", 2000.0);
+}
+
 void bench_nav_vfh() {
-    prepare();
+    prepare(app::nav::NavigatorConfig{});
     const double with_frame_us = bench::median_ns_per_call(31, 2000, cycle) / 1000.0;
     bench::report("nav/vfh: both VFH updates per cycle (24 sonars + 1200 blue points)", with_frame_us, "us", 20.0);
     const double without_frame_us = bench::median_ns_per_call(31, 2000, cycle_without_frame) / 1000.0;
     bench::report("nav/vfh: both VFH updates per cycle, no new frame", without_frame_us, "us", 20.0);
+
+    // The whole cycle, seed against best, on the same clutter (a quarter of
+    // the 6 x 6 m round the robot occupied: the plan to (9, 9) finds no way,
+    // so best tries the region, the window and the relaxed plan: its worst case).
+    prepare(app::nav::NavigatorConfig{});
+    const CycleTimes seed = time_each_cycle(3000);
+    prepare(best_config());
+    const CycleTimes best = time_each_cycle(3000);
+    report_method("seed", seed);
+    report_method("best", best);
 }
 
 }  // namespace
