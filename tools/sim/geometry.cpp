@@ -260,6 +260,25 @@ double Geometry::primitive_distance(const Primitive& p, double x, double y, doub
     return inside ? -best : best;
 }
 
+namespace {
+
+// Whether primitive p cannot lie nearer to (x, y) than `bound`: the point is
+// farther than bound from its bounding circle (a circle's own, or the one
+// round a polygon's vertices), so its distance exceeds bound (by more than a
+// rounding error) and its exact test is skipped. When bound < 0 (the point
+// inside a box) only a point outside the circle, outside p, is skipped.
+// nearest() passes the smaller of the best distance so far and the cap: a
+// primitive beyond the cap can never be the one found (its point and height
+// are read only when found), and one beyond the best would not replace it,
+// so the result is the exhaustive test's.
+inline bool cannot_be_nearer(const Primitive& p, double x, double y, double bound) {
+    const double reach = p.radius + std::max(bound, 0.0) + 1e-9;
+    const double dx = x - p.cx, dy = y - p.cy;
+    return dx * dx + dy * dy > reach * reach;
+}
+
+}  // namespace
+
 Clearance Geometry::nearest(double x_m, double y_m, double cap_m) const {
     Clearance result{cap_m, 0.0, 0.0, 0.0, false};
     int ci, cj, unused_i, unused_j;
@@ -273,6 +292,9 @@ Clearance Geometry::nearest(double x_m, double y_m, double cap_m) const {
     double best = 1e300;
     for (size_t k = m_first_mover; k < m_primitives.size(); ++k) {
         const Primitive& p = m_primitives[k];
+        if (cannot_be_nearer(p, x_m, y_m, std::min(best, cap_m))) {
+            continue;
+        }
         double qx = 0.0, qy = 0.0;
         const double d = primitive_distance(p, x_m, y_m, &qx, &qy);
         if (d < best) {
@@ -301,6 +323,9 @@ Clearance Geometry::nearest(double x_m, double y_m, double cap_m) const {
                 const size_t cell = static_cast<size_t>(j * m_nx + i);
                 for (uint32_t n = m_cell_start[cell]; n < m_cell_start[cell + 1]; ++n) {
                     const Primitive& p = m_primitives[m_items[n]];
+                    if (cannot_be_nearer(p, x_m, y_m, std::min(best, cap_m))) {
+                        continue;
+                    }
                     double qx = 0.0, qy = 0.0;
                     const double d = primitive_distance(p, x_m, y_m, &qx, &qy);
                     if (d < best) {
