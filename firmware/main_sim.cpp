@@ -156,8 +156,7 @@ struct Mission {
             m.collided = true;
             return true;
         }
-        if (m.navigation_started && g_firmware.state() == fw::MissionState::stopped &&
-            std::strncmp(g_firmware.stop_reason(), "stuck", 5) == 0) {
+        if (m.navigation_started && g_firmware.state() == fw::MissionState::stopped && g_firmware.last_nav().stuck) {
             m.stuck = true;
             return true;
         }

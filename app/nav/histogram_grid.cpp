@@ -195,35 +195,6 @@ void clear_cone(HistogramGrid& grid, const SonarSample& sample, double half_angl
     }
 }
 
-// Increments every cell whose centre is inside the cone within half a cell
-// of the measured range; returns how many. Bounded like clear_cone.
-int increment_arc(HistogramGrid& grid, const SonarSample& sample, double half_angle_rad) {
-    const double c = std::cos(sample.axis_rad), s = std::sin(sample.axis_rad);
-    const double cos_half = std::cos(half_angle_rad);
-    const double near_m = sample.range_m - 0.5 * kCellSize_m, far_m = sample.range_m + 0.5 * kCellSize_m;
-    const double spread_m = far_m * std::sin(half_angle_rad);
-    const double end_x = sample.sensor_x_m + far_m * c, end_y = sample.sensor_y_m + far_m * s;
-    const double mid_x = sample.sensor_x_m + near_m * cos_half * c, mid_y = sample.sensor_y_m + near_m * cos_half * s;
-    const int x0 = cell_index(std::fmin(mid_x, end_x) - spread_m), x1 = cell_index(std::fmax(mid_x, end_x) + spread_m);
-    const int y0 = cell_index(std::fmin(mid_y, end_y) - spread_m), y1 = cell_index(std::fmax(mid_y, end_y) + spread_m);
-    int incremented = 0;
-    for (int iy = y0; iy <= y1; ++iy) {
-        const double oy = cell_centre_m(iy) - sample.sensor_y_m;
-        for (int ix = x0; ix <= x1; ++ix) {
-            const double ox = cell_centre_m(ix) - sample.sensor_x_m;
-            const double d2 = ox * ox + oy * oy;
-            const double along = ox * c + oy * s;
-            if (d2 < near_m * near_m || d2 > far_m * far_m || along <= 0.0 || along * along < cos_half * cos_half * d2) {
-                continue;
-            }
-            if (grid.increment(ix, iy)) {
-                ++incremented;
-            }
-        }
-    }
-    return incremented;
-}
-
 }  // namespace
 
 int add_sonar_readings(HistogramGrid& grid, const SonarGridConfig& config, const SonarSample* samples, int count) {
@@ -236,11 +207,11 @@ int add_sonar_readings(HistogramGrid& grid, const SonarGridConfig& config, const
         if (sample.no_echo && config.clear_on_no_echo) {
             SonarSample silent = sample;
             silent.range_m = config.no_echo_clear_range_m;
-            const int far_ix = cell_index(silent.sensor_x_m + silent.range_m * std::cos(silent.axis_rad));
-            const int far_iy = cell_index(silent.sensor_y_m + silent.range_m * std::sin(silent.axis_rad));
             if (config.clear_cone) {
                 clear_cone(grid, silent, config.cone_half_angle_rad, config.clear_amount);
             } else {
+                const int far_ix = cell_index(silent.sensor_x_m + silent.range_m * std::cos(silent.axis_rad));
+                const int far_iy = cell_index(silent.sensor_y_m + silent.range_m * std::sin(silent.axis_rad));
                 clear_beam(grid, silent, far_ix, far_iy, config.clear_amount);
             }
             continue;
@@ -256,12 +227,7 @@ int add_sonar_readings(HistogramGrid& grid, const SonarGridConfig& config, const
         } else if (config.clear_along_beam) {
             clear_beam(grid, sample, hit_ix, hit_iy, config.clear_amount);
         }
-        // Near the sensor the arc is narrower than a cell and may hold no
-        // cell centre: then the axis cell takes the echo, as without the option.
-        const int on_arc = config.hit_arc ? increment_arc(grid, sample, config.cone_half_angle_rad) : 0;
-        if (on_arc > 0) {
-            incremented += on_arc;
-        } else if (grid.increment_by(hit_ix, hit_iy,
+        if (grid.increment_by(hit_ix, hit_iy,
                                      config.weigh_by_range && sample.range_m > config.far_range_m
                                          ? config.far_increment
                                          : grid.config().increment)) {

@@ -108,7 +108,7 @@ struct SonarSample {
     double sensor_x_m;
     double sensor_y_m;
     double axis_rad;  //!< direction of the acoustic axis, CCW from world +x
-    bool valid;       //!< false: no echo or no reading this cycle (ignored)
+    bool valid;       //!< false: no echo or no reading this cycle (no increment)
     //! The sonar listened and heard nothing (no reflector in its cone within
     //! its range, or a smooth surface at a steep angle): used only by the
     //! clear_on_no_echo option. Default false.
@@ -133,11 +133,6 @@ struct SonarGridConfig {
     bool clear_cone = false;
     //! Half the cone: 7.5 deg (a 15 deg beam, the simulated B21r's).
     double cone_half_angle_rad = 7.5 * 3.14159265358979323846 / 180.0;
-    //! Option (off by default): the echo adds to every cell of the cone's arc
-    //! at the measured range, not only the axis cell: the reflector is
-    //! somewhere on the arc (Elfes' and Moravec's sonar model, without the
-    //! probabilities). Views from elsewhere clear the arc's wrong cells.
-    bool hit_arc = false;
     //! Option (off by default): a reading with no echo clears its cone out to
     //! no_echo_clear_range_m (with clear_cone) or its axis (without). Not
     //! further: a smooth surface met at a steep angle is silent too, and must
@@ -153,8 +148,11 @@ struct SonarGridConfig {
 };
 
 //! The sonar update of section 5.3.1: for each valid reading inside the band,
-//! the one cell on the acoustic axis at the measured range is incremented.
-//! Returns the number of cells incremented. Bounded: count <= kMaxSonarSamples.
+//! the one cell on the acoustic axis at the measured range is incremented
+//! (by the far increment beyond far_range_m with weigh_by_range; the
+//! clearing options first clear the beam or cone before the echo, and a
+//! silent sonar's cone with clear_on_no_echo). Returns the number of cells
+//! incremented. Bounded: count <= kMaxSonarSamples.
 constexpr int kMaxSonarSamples = 48;  //!< both belts of 24 (section 5.4.3)
 int add_sonar_readings(HistogramGrid& grid, const SonarGridConfig& config, const SonarSample* samples, int count);
 
@@ -179,10 +177,6 @@ struct VisionGridConfig {
     int window_cells = 33;
 };
 
-//! Counts a frame's blue floor points per cell in the square around the
-//! robot's cell and increments each cell with more than
-//! min_points_exclusive of them. Call once per frame. Returns the number of
-//! cells incremented. The counting scratch is a member: fixed memory.
 //! The camera's view of the floor, in the robot frame (x ahead, y left):
 //! the four corners of the image projected (eqs. 3.18-3.20), near-left,
 //! near-right, far-right, far-left. A convex quadrilateral (a trapezoid).
@@ -192,6 +186,10 @@ struct CameraFootprint {
 
 class VisionGridUpdater {
 public:
+    //! Counts a frame's blue floor points per cell in the square around the
+    //! robot's cell and increments each cell with more than
+    //! min_points_exclusive of them. Call once per frame. Returns the number
+    //! of cells incremented. The counting scratch is a member: fixed memory.
     int add_frame(HistogramGrid& grid, const VisionGridConfig& config, double robot_x_m, double robot_y_m,
                   const FloorPoint* points, int count);
 

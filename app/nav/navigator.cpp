@@ -44,7 +44,7 @@ Controller fuse_densities(const Vfh& sonar, const Vfh& vision, double target_rad
     }
     const VfhConfig& rule = sonar.config();
     *fused = cost ? select_steering_by_cost(blocked, target_rad, heading_rad, previous_rad, rule.s_max,
-                                            DirectionCost{rule.cost_target, rule.cost_heading, rule.cost_previous})
+                                            direction_cost_of(rule))
                   : select_steering(blocked, target_rad, heading_rad, rule.s_max);
     const int k_targ = sector_of(target_rad);
     if (!blocked[k_targ]) {

@@ -15,6 +15,9 @@ constexpr uint8_t kImpassable = 255;
 constexpr uint8_t kSolidObstacle = 1;      // obstacle_[]: impassable
 constexpr uint8_t kCrossableObstacle = 2;  // obstacle_[]: a relaxed plan's sonar cell
 constexpr uint8_t kCameraOnlyObstacle = 3; // obstacle_[]: seen by the camera alone (partly, perhaps)
+// The waypoint averages the path cells in sight from this fraction of the
+// lookahead out to its end.
+constexpr double kWaypointFrom = 0.75;
 constexpr uint32_t kStraightStep = 10;  // a 10 cm step; the diagonal is 14 (10 sqrt 2)
 constexpr uint32_t kDiagonalStep = 14;
 
@@ -129,6 +132,11 @@ void Planner::build_cost_map(const HistogramGrid& sonar, bool use_sonar, const H
     const int scan_y0 = clamp_int(region_y0_ - r, 0, kGridCells - 1), scan_y1 = clamp_int(region_y1_ + r, 0, kGridCells - 1);
     const int scan_x0 = clamp_int(region_x0_ - r, 0, kGridCells - 1), scan_x1 = clamp_int(region_x1_ + r, 0, kGridCells - 1);
     int cells_of_kind[4] = {0, 0, 0, 0};  // by obstacle_[] kind
+    // Camera-only cells need a transform of their own only when their band
+    // is wider; with the same table the solid cells' one transform gives
+    // the same costs (a band's cost falls with the distance, so the larger
+    // of two costs is the cost at the nearer cell).
+    const bool camera_only_kind = config_.camera_only_extra_m > 0.0;
     for (int ly = scan_y0; ly <= scan_y1; ++ly) {
         const int iy = origin_iy_ + ly;
         const uint8_t* sonar_row = sonar.storage_row(iy);
@@ -142,9 +150,9 @@ void Planner::build_cost_map(const HistogramGrid& sonar, bool use_sonar, const H
                 continue;
             }
             const bool crossable = relaxed && !seen_by_camera && crossable_sonar_cell(sonar_row, floor_row, column);
-            const uint8_t kind = crossable                                  ? kCrossableObstacle
-                                 : seen_by_camera && sonar_row[column] == 0 ? kCameraOnlyObstacle
-                                                                            : kSolidObstacle;
+            const uint8_t kind = crossable ? kCrossableObstacle
+                                 : camera_only_kind && seen_by_camera && sonar_row[column] == 0 ? kCameraOnlyObstacle
+                                                                                                 : kSolidObstacle;
             obstacle_[ly * kGridCells + lx] = kind;
             ++cells_of_kind[kind];
             ++obstacle_cells_;
@@ -608,7 +616,7 @@ bool Planner::waypoint(double robot_x_m, double robot_y_m, double* x_m, double* 
     }
     // Down the path from the robot's cell, as far as lookahead_m: the
     // waypoint is the mean of the cells the robot sees in a straight line
-    // in the outer half of that stretch. One cell would step the steering
+    // in the outer quarter of that stretch (0.6-0.8 m). One cell would step the steering
     // angle by up to 7 deg (a 10 cm cell 0.8 m away) each time the path's
     // next cell changes; the mean moves smoothly (the corridor test's
     // heading deviation falls from 3 to under 2 deg).
@@ -630,16 +638,10 @@ bool Planner::waypoint(double robot_x_m, double robot_y_m, double* x_m, double* 
         if (d > config_.lookahead_m) {
             break;
         }
-        if (config_.smooth_waypoint) {
-            if (d >= 0.75 * config_.lookahead_m && line_passable(start, current)) {
-                sum_x += current % kGridCells;
-                sum_y += current / kGridCells;
-                ++used;
-            }
-        } else if (line_passable(start, current)) {
-            sum_x = current % kGridCells;  // the farthest cell in sight
-            sum_y = current / kGridCells;
-            used = 1;
+        if (d >= kWaypointFrom * config_.lookahead_m && line_passable(start, current)) {
+            sum_x += current % kGridCells;
+            sum_y += current / kGridCells;
+            ++used;
         }
     }
     double lx, ly;

@@ -33,9 +33,9 @@
 //! follows the last plan from wherever it now is. A goal outside the window is replaced by the
 //! window cell nearest to it along the line from the robot (the window is
 //! 12.8 m; a large room's far wall may be outside it). The robot follows the
-//! steepest descent from its cell; the waypoint is the farthest descent cell
-//! within lookahead_m that the robot can reach in a straight line without
-//! crossing an impassable cell.
+//! steepest descent from its cell; the waypoint is the mean of the descent
+//! cells in the outer quarter of lookahead_m (0.6-0.8 m) that the robot can
+//! reach in a straight line without crossing an impassable cell.
 //!
 //! Memory: seven arrays of one entry per window cell, 240 KB; the
 //! firmware keeps the navigator (and this inside it) static. Bounded: each
@@ -50,7 +50,7 @@ namespace app {
 namespace nav {
 
 struct PlannerConfig {
-    uint8_t sonar_occupied = 4;   //!< with the HIMM sonar model (+3 a hit): two hits
+    uint8_t sonar_occupied = 4;   //!< with the HIMM sonar model (+4 a near hit): one near hit, four far ones
     uint8_t vision_occupied = 2;  //!< two frames with more than 5 blue pixels in the cell
     double lethal_radius_m = 0.36;
     double clearance_band_m = 0.80;
@@ -59,9 +59,6 @@ struct PlannerConfig {
     //! The search's region: the box round the robot and the goal, this much
     //! wider on every side (the window's 12.8 m at most).
     double region_margin_m = 3.0;
-    //! The waypoint: the mean of the path cells in sight in the outer half
-    //! of the lookahead (true), or the farthest one in sight (false).
-    bool smooth_waypoint = true;
     //! Hysteresis against flicker between two equally good ways: every cell
     //! off the last plan's path (and its neighbours) costs this much more per
     //! step (a straight step is 10), so the plan changes its way only when
@@ -95,8 +92,9 @@ public:
     const PlannerConfig& config() const { return config_; }
 
     //! Builds the cost map from the grids (either may be skipped) and plans
-    //! from the goal. Returns true when the robot's cell (or a cell next to
-    //! it, when the robot stands inside an inflated obstacle) reaches the goal.
+    //! from the goal. Returns true when the robot's cell (or the nearest
+    //! passable cell within 3 cells, when the robot stands inside an inflated
+    //! obstacle) reaches the goal.
     //! `relaxed`: the sonar's cells cost relaxed_sonar_cost to cross
     //! instead of being impassable (the camera's stay impassable): the plan
     //! of last resort, which takes the robot closer to look again.

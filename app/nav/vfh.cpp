@@ -377,7 +377,7 @@ Steering Vfh::update(const HistogramGrid& grid, double x_m, double y_m, double h
     }
     const Steering steering =
         select_steering_by_cost(steering_blocked_, target_rad, heading_rad, previous_theta_rad_, config_.s_max,
-                                DirectionCost{config_.cost_target, config_.cost_heading, config_.cost_previous});
+                                direction_cost_of(config_));
     previous_theta_rad_ = steering.kind == SteerKind::blocked ? -1.0 : steering.theta_star_rad;
     return steering;
 }

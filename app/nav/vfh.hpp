@@ -131,6 +131,17 @@ struct VfhConfig {
     double cost_previous = 2.0;
 };
 
+//! The weights of the VFH+ direction cost (VfhConfig::cost_selection).
+struct DirectionCost {
+    double target;
+    double heading;
+    double previous;
+};
+
+inline DirectionCost direction_cost_of(const VfhConfig& config) {
+    return DirectionCost{config.cost_target, config.cost_heading, config.cost_previous};
+}
+
 enum class SteerKind : uint8_t {
     target_free,    //!< the target sector is free: theta* = theta_t*
     wide_valley,    //!< S_max / 2 in from the near border (eqs. 5.10-5.11)
@@ -167,13 +178,6 @@ int find_valleys(const bool* blocked, Valley* valleys, int max_valleys);
 
 //! The steering rule of section 5.3.2 on a blocked mask (see the header).
 Steering select_steering(const bool* blocked, double target_rad, double heading_rad, int s_max);
-
-//! The weights of the VFH+ direction cost (VfhConfig::cost_selection).
-struct DirectionCost {
-    double target;
-    double heading;
-    double previous;
-};
 
 //! The VFH+ rule on a blocked mask: the candidate of least cost (see
 //! VfhConfig::cost_selection). `previous_rad` < 0: no previous choice (its
