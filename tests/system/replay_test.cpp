@@ -193,7 +193,7 @@ TEST(Replay, ASimulatedRunReplaysToTheSameTrajectoryBitForBit) {
     const std::string replayed = read_file(path("replayed.csv"));
     LONGS_EQUAL(static_cast<long>(cycles) + 1, count_lines(recorded));  // and the CSV header
     CHECK_TRUE(recorded == replayed);
-    CHECK_TRUE(recorded.find(",0.09") != std::string::npos);  // it drove (0.1 m/s, the law's speed)
+    CHECK_TRUE(recorded.find(",0.09") != std::string::npos);  // it drove (0.09 m/s on the way up to its cruise)
 }
 
 TEST(Replay, TwoRecordingsOfTheSameSimulatedRunAreTheSameFile) {

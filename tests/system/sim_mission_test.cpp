@@ -56,7 +56,7 @@ void check_the_mission(const std::string& file, const std::string& sensors, unsi
     const std::string where = sensors + " from " + std::to_string(x) + " " + std::to_string(y) + " " +
                               std::to_string(theta) + ": " + r.out + r.err;
     CHECK_TRUE_TEXT(r.exited && r.exit_code == 0, where.c_str());
-    CHECK_TRUE_TEXT(r.out.find("\"result\": \"goal\"") != std::string::npos, where.c_str());
+    CHECK_TRUE_TEXT(support::contains(r.out, "\"result\": \"goal\""), where.c_str());
     DOUBLES_EQUAL(0.0, json_number(r.out, "collisions"), 0.0);
     // The contract's keys, and the localization's error against the truth.
     for (const char* key : {"\"world\": ", "\"time_s\": ", "\"path_m\": ", "\"min_clearance_m\": ", "\"cycles\": ",

@@ -31,7 +31,7 @@ support::CommandResult sim(const std::string& world, bool known_start) {
 
 void check_reaches_the_goal(const support::CommandResult& r) {
     CHECK_TRUE_TEXT(r.exited && r.exit_code == 0, r.err.c_str());
-    CHECK_TRUE_TEXT(r.out.find("\"result\": \"goal\"") != std::string::npos, r.out.c_str());
+    CHECK_TRUE_TEXT(support::contains(r.out, "\"result\": \"goal\""), r.out.c_str());
     DOUBLES_EQUAL(0.0, json_number(r.out, "collisions"), 0.0);
     CHECK_TRUE_TEXT(json_number(r.out, "goal_distance_m") <= 0.05, r.out.c_str());  // stops within 5 cm
     DOUBLES_EQUAL(0.0, json_number(r.out, "heap_allocations_after_init"), 0.0);
@@ -121,7 +121,7 @@ TEST(SimNavigation, TheSeedMethodCirclesShortOfAGoalNearAWall) {
     const support::CommandResult r = support::run_command(
         {support::bin_path("b21r-sim"), "tools/worlds/empty.world", "--known-start", "--method", "seed", "--max-time", "80"},
         60000);
-    CHECK_TRUE_TEXT(r.out.find("\"result\": \"timeout\"") != std::string::npos, r.out.c_str());
+    CHECK_TRUE_TEXT(support::contains(r.out, "\"result\": \"timeout\""), r.out.c_str());
     DOUBLES_EQUAL(0.0, json_number(r.out, "collisions"), 0.0);
 }
 
@@ -214,7 +214,8 @@ TEST(SimNavigation, GoesThroughADoorwayOnceTheObstacleSeenInItHasMovedAway) {
     const support::CommandResult stays = support::run_command(
         {support::bin_path("b21r-sim"), path, "--known-start", "--max-time", "60"}, 60000);
     std::remove(path);
-    CHECK_TRUE_TEXT(stays.out.find("\"result\": \"goal\"") == std::string::npos, stays.out.c_str());
+    CHECK_TRUE_TEXT(stays.exited && stays.exit_code == 0, stays.err.c_str());
+    CHECK_TRUE_TEXT(!support::contains(stays.out, "\"result\": \"goal\""), stays.out.c_str());
     DOUBLES_EQUAL(0.0, json_number(stays.out, "collisions"), 0.0);
 }
 
@@ -223,5 +224,7 @@ TEST(SimNavigation, TheSeedMethodIsCaughtByTheUShapedTrap) {
         {support::bin_path("b21r-sim"), "tools/worlds/scenarios/u_trap.world", "--known-start", "--method", "seed",
          "--max-time", "120"},
         60000);
-    CHECK_TRUE_TEXT(r.out.find("\"result\": \"goal\"") == std::string::npos, r.out.c_str());
+    CHECK_TRUE_TEXT(r.exited && r.exit_code == 0, r.err.c_str());  // it ran to its end,
+    CHECK_TRUE_TEXT(support::contains(r.out, "\"result\": "), r.out.c_str());  // with a result,
+    CHECK_TRUE_TEXT(!support::contains(r.out, "\"result\": \"goal\""), r.out.c_str());  // not the goal
 }

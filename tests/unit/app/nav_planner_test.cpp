@@ -511,6 +511,9 @@ TEST(NavSafetyLayer, NoLongerCrossesTheCellsThatHeldItOnARelaxedPlan) {
 TEST(NavSafetyLayer, RemembersNothingWhileTurningOnTheSpot) {
     g_navigator.configure(held_config());
     wall_seen_bare_ahead();
+    for (int ix = 45; ix <= 55; ++ix) {
+        g_navigator.sonar_grid().set(ix, 54, 14);  // 0.4 m ahead of the robot facing 90 deg: would hold it
+    }
     for (int k = 0; k < 6; ++k) {
         (void)step_at(90.0);  // the way lies 90 deg to the right: turning, not held
     }

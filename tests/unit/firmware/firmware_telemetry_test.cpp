@@ -9,42 +9,10 @@
 #include "fakes/fake_files.hpp"
 #include "fakes/fake_hal.hpp"
 #include "firmware.hpp"
-#include "hal/clock.hpp"
+#include "firmware_fixture.hpp"
 #include "log/log.hpp"
-#include "unit/drivers/rflex_test_bytes.hpp"
-
-using rflex_test::Bytes;
-using rflex_test::ReportBuilder;
-using rflex_test::operator+;
 
 namespace {
-
-Bytes mot(uint8_t axis) {
-    ReportBuilder b(2, 0x21);
-    b.u32(0).u32(0).u8(axis).s32(0).s32(0).u32(0).u32(0);
-    return b.wire();
-}
-
-Bytes sonar_report() {
-    ReportBuilder b(4, 2);
-    b.u32(0).u32(0).u8(0x11).u16(1476);
-    return b.wire();
-}
-
-// The robot's side: odometry and sonar every 100 ms; stops after `ticks`.
-struct Robot {
-    uint64_t next_report_us = 0;
-    int ticks_left = 0;
-    static bool step(void* self) {
-        auto& robot = *static_cast<Robot*>(self);
-        if (hal::clock_now_us() >= robot.next_report_us) {
-            const Bytes reports = mot(0) + mot(1) + sonar_report();
-            fake::serial::inject_rx(reports.data(), reports.size());
-            robot.next_report_us = hal::clock_now_us() + 100000;
-        }
-        return robot.ticks_left-- <= 0;
-    }
-};
 
 int count_rows(const std::string& text) {
     int rows = 0;
@@ -66,18 +34,11 @@ void observe(void*, const fw::TelemetryRecord&) { ++g_observed; }
 
 TEST_GROUP(FirmwareTelemetry) {
     fw::Firmware* firmware = nullptr;
-    Robot robot;
+    firmware_fixture::Robot robot;
     char text[1600] = {};
 
     void setup() override {
-        fake::clock::reset();
-        fake::serial::reset();
-        fake::console::reset();
-        fake::system::reset();
-        fake::log_sink::reset();
-        fake::telemetry_sink::reset();
-        fake::files::reset();
-        drv::log_reset();
+        firmware_fixture::reset_fakes();
         g_observed = 0;
         firmware = new fw::Firmware();
         CHECK_TRUE(firmware->start(fw::FirmwareSetup{"/dev/ttyR0", "stdio", fw::CameraKind::none, nullptr},
@@ -86,17 +47,11 @@ TEST_GROUP(FirmwareTelemetry) {
     void teardown() override {
         firmware->finish_telemetry();
         delete firmware;
-        drv::log_reset();
-        fake::files::reset();
-        fake::telemetry_sink::reset();
-        fake::log_sink::reset();
-        fake::serial::reset();
-        fake::console::reset();
-        fake::clock::reset();
+        firmware_fixture::reset_fakes();
     }
     void run_ticks(int ticks) {
         robot.ticks_left = ticks;
-        firmware->run(Robot::step, &robot);
+        firmware->run(firmware_fixture::Robot::step, &robot);
     }
     std::string console(const std::string& line) {
         fake::console::clear_output();

@@ -8,15 +8,12 @@
 
 #include "fakes/fake_hal.hpp"
 #include "firmware.hpp"
-#include "hal/clock.hpp"
+#include "firmware_fixture.hpp"
 #include "log/log.hpp"
 #include "unit/drivers/rflex_test_bytes.hpp"
 
-using rflex_test::Bytes;
 using rflex_test::hex;
-using rflex_test::ReportBuilder;
 using rflex_test::to_hex;
-using rflex_test::operator+;
 
 namespace {
 
@@ -25,64 +22,26 @@ const char* const kBrakeOn = "1B 02 02 00 0B 00 09 1B 03";
 const char* const kTransZero = "1B 02 02 00 07 0E 00 00 00 00 00 00 00 C9 2C 00 00 75 30 01 AA 1B 03";
 const char* const kRotZero = "1B 02 02 00 07 0E 01 00 00 00 00 00 01 86 A0 00 00 88 B8 01 1C 1B 03";
 
-Bytes mot(uint8_t axis, int32_t position) {
-    ReportBuilder b(2, 0x21);
-    b.u32(0).u32(0).u8(axis).s32(position).s32(0).u32(0).u32(0);
-    return b.wire();
-}
-
-Bytes sonar_report() {
-    ReportBuilder b(4, 2);
-    b.u32(0).u32(0).u8(0x11).u16(1476);
-    return b.wire();
-}
-
-// Plays the robot: every 100 ms an odometry pair and a sonar report, while
-// `alive`; stops the loop after `cycles` base ticks.
-struct Robot {
-    bool alive = true;
-    uint64_t next_report_us = 0;
-    int cycles_left = 0;
-    static bool step(void* self) {
-        auto& robot = *static_cast<Robot*>(self);
-        if (robot.alive && hal::clock_now_us() >= robot.next_report_us) {
-            const Bytes reports = mot(0, 0) + mot(1, 0) + sonar_report();
-            fake::serial::inject_rx(reports.data(), reports.size());
-            robot.next_report_us = hal::clock_now_us() + 100000;
-        }
-        return robot.cycles_left-- <= 0;
-    }
-};
-
 }  // namespace
 
 TEST_GROUP(Firmware) {
     fw::Firmware* firmware = nullptr;
-    Robot robot;
+    firmware_fixture::Robot robot;
     char why[128] = {};
 
     void setup() override {
-        fake::clock::reset();
-        fake::serial::reset();
-        fake::console::reset();
-        fake::system::reset();
-        fake::log_sink::reset();
-        drv::log_reset();
+        firmware_fixture::reset_fakes();
         firmware = new fw::Firmware();
         CHECK_TRUE(firmware->start(fw::FirmwareSetup{"/dev/ttyR0", nullptr, fw::CameraKind::none, nullptr},
                                    fw::Parameters{}));
     }
     void teardown() override {
         delete firmware;
-        drv::log_reset();
-        fake::log_sink::reset();
-        fake::serial::reset();
-        fake::console::reset();
-        fake::clock::reset();
+        firmware_fixture::reset_fakes();
     }
     void run_ticks(int ticks) {
-        robot.cycles_left = ticks;
-        firmware->run(Robot::step, &robot);
+        robot.ticks_left = ticks;
+        firmware->run(firmware_fixture::Robot::step, &robot);
     }
     std::string written() { return to_hex(fake::serial::written()); }
 };

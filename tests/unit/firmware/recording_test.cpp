@@ -10,6 +10,7 @@
 #include "fakes/fake_hal.hpp"
 #include "fakes/record_fake.hpp"
 #include "firmware.hpp"
+#include "firmware_fixture.hpp"
 #include "hal/recording_format.hpp"
 #include "log/log.hpp"
 #include "recording.hpp"
@@ -135,25 +136,14 @@ TEST_GROUP(RecordedCalls) {
     char why[160] = {};
 
     void setup() override {
-        fake::clock::reset();
-        fake::serial::reset();
-        fake::console::reset();
-        fake::system::reset();
-        fake::log_sink::reset();
-        fake::record::reset();
-        drv::log_reset();
+        firmware_fixture::reset_fakes();
         firmware = new fw::Firmware();
         CHECK_TRUE(fw::recorded::start(*firmware, fw::FirmwareSetup{"/dev/ttyR0", nullptr, fw::CameraKind::none, nullptr},
                                        fw::Parameters{}));
     }
     void teardown() override {
         delete firmware;
-        drv::log_reset();
-        fake::record::reset();
-        fake::log_sink::reset();
-        fake::serial::reset();
-        fake::console::reset();
-        fake::clock::reset();
+        firmware_fixture::reset_fakes();
     }
 };
 
