@@ -1,6 +1,8 @@
 // Benchmark of the global plan (issue 8 item 4) on the robot's own grids:
-// a cellular-automaton-like clutter (15 % of 10 cm cells, in clumps) over
-// the whole 12.8 m window, the robot and the goal 8 m apart. Reported: the
+// clutter (0.2 m clumps on 5 % of the window: sparse enough that the
+// inflated clumps leave ways through; at 8 % and more none is left) over
+// the whole 12.8 m window, the robot and the goal 8 m apart. Each row's note
+// says whether the plan found a way. Reported: the
 // plan in its region (what the navigator does every re-plan), the plan over
 // the whole window (its second try), and a failing plan (a closed wall: the
 // search runs out of cells, the worst case), median and worst of many.
@@ -17,6 +19,7 @@
 namespace {
 
 constexpr int kRuns = 200;
+constexpr double kFill = 0.05;  // the share of 2 x 2 cell clumps
 
 struct Rng {
     uint64_t state;
@@ -39,10 +42,10 @@ void clutter(bool closed_wall) {
     g_vision.recenter(6.4, 6.4);
     Rng rng{0x2545F4914F6CDD1Dull};
     const int x0 = g_sonar.origin_ix(), y0 = g_sonar.origin_iy();
-    // 2 x 2 cell clumps on 15 % of the window, both sensors' kinds.
+    // 2 x 2 cell clumps on kFill of the window, both sensors' kinds.
     for (int y = 0; y < app::nav::kGridCells; y += 2) {
         for (int x = 0; x < app::nav::kGridCells; x += 2) {
-            if (rng.uniform() >= 0.15 || (x > 16 && x < 28) || (x > 96 && x < 112)) {
+            if (rng.uniform() >= kFill || (x > 16 && x < 28) || (x > 96 && x < 112)) {
                 continue;  // keep the start and goal areas clear
             }
             app::nav::HistogramGrid& grid = rng.uniform() < 0.5 ? g_sonar : g_vision;
@@ -62,11 +65,13 @@ struct Timing {
     double median_us;
     double worst_us;
     int settled;
+    bool found;  // the plan reached the robot
 };
 
 Timing time_plans(bool whole_window) {
     static double samples[kRuns];
     int settled = 0;
+    bool found = false;
     for (int r = 0; r < kRuns; ++r) {
         const auto start = std::chrono::steady_clock::now();
         const bool planned = g_planner.plan(g_sonar, true, g_vision, true, 2.25, 6.45, 10.25, 6.45, false, nullptr,
@@ -74,10 +79,10 @@ Timing time_plans(bool whole_window) {
         const auto end = std::chrono::steady_clock::now();
         samples[r] = std::chrono::duration<double, std::micro>(end - start).count();
         settled = g_planner.settled_cells();
-        (void)planned;
+        found = planned;
     }
     std::sort(samples, samples + kRuns);
-    return Timing{samples[kRuns / 2], samples[kRuns - 1], settled};
+    return Timing{samples[kRuns / 2], samples[kRuns - 1], settled, found};
 }
 
 void bench_planner() {
@@ -87,12 +92,15 @@ void bench_planner() {
     const Timing window = time_plans(true);
     clutter(true);
     const Timing failing = time_plans(true);
-    char note[96];
-    (void)std::snprintf(note, sizeof note, "worst %.0f us, %d cells settled", region.worst_us, region.settled);
-    bench::report("nav/planner: a plan in its region, 8 m through clutter", region.median_us, "us", -1.0, note);
-    (void)std::snprintf(note, sizeof note, "worst %.0f us, %d cells settled", window.worst_us, window.settled);
+    char note[112];
+    (void)std::snprintf(note, sizeof note, "worst %.0f us, %d cells settled, %s", region.worst_us, region.settled,
+                        region.found ? "a way found" : "no way");
+    bench::report("nav/planner: a plan in its region, 8 m through 5 % clutter", region.median_us, "us", -1.0, note);
+    (void)std::snprintf(note, sizeof note, "worst %.0f us, %d cells settled, %s", window.worst_us, window.settled,
+                        window.found ? "a way found" : "no way");
     bench::report("nav/planner: a plan over the whole window", window.median_us, "us", -1.0, note);
-    (void)std::snprintf(note, sizeof note, "worst %.0f us, %d cells settled", failing.worst_us, failing.settled);
+    (void)std::snprintf(note, sizeof note, "worst %.0f us, %d cells settled, %s", failing.worst_us, failing.settled,
+                        failing.found ? "a way found" : "no way");
     bench::report("nav/planner: a plan that finds no way (whole window)", failing.median_us, "us", 2000.0, note);
 }
 
