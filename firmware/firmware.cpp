@@ -439,7 +439,15 @@ void Firmware::step_navigation(uint64_t now_us) {
     if (m_last_nav.stuck) {
         m_link.stop();
         m_state = MissionState::stopped;
-        set_text(m_reason, sizeof m_reason, "stuck: no way to the goal on the grids");
+        // Which rule fired, in the operator's terms (the cycles are 10 Hz ones).
+        const app::nav::NavigatorConfig& nav = g_navigator.config();
+        if (m_last_nav.stuck_rule == app::nav::StuckRule::no_path) {
+            (void)std::snprintf(m_reason, sizeof m_reason, "stuck: no way to the goal on the grids for %d cycles",
+                                nav.stuck_after_cycles);
+        } else {
+            (void)std::snprintf(m_reason, sizeof m_reason, "stuck: no %.2f m nearer the goal in %d cycles",
+                                nav.progress_m, nav.no_progress_cycles);
+        }
         drv::log_printf(drv::LogLevel::warning, "navigation: %s", m_reason);
         return;
     }

@@ -121,6 +121,15 @@ struct Mission {
     double x_err_cm = 0.0;
     double y_err_cm = 0.0;
     double theta_err_deg = 0.0;
+    //! The firmware's stop reason when the run ended (the shut-down after
+    //! the loop replaces it with its own).
+    char end_reason[96] = "";
+
+    //! Ends the run: keeps the firmware's reason of this moment.
+    bool end() {
+        (void)std::snprintf(end_reason, sizeof end_reason, "%s", g_firmware.stop_reason());
+        return true;
+    }
 
     static bool step(void* self) {
         auto& m = *static_cast<Mission*>(self);
@@ -141,7 +150,7 @@ struct Mission {
                                   3.14159265358979323846;
             } else if (state == app::localization::LocalizationState::failed) {
                 m.localization_failed = true;
-                return true;  // the robot stays stopped: nothing more to simulate
+                return m.end();  // the robot stays stopped: nothing more to simulate
             }
         }
         // With a pose and the world's goal: navigate (thesis chapter 5).
@@ -154,17 +163,17 @@ struct Mission {
         }
         if (g_robot.robot().collisions() > 0) {
             m.collided = true;
-            return true;
+            return m.end();
         }
         if (m.navigation_started && g_firmware.state() == fw::MissionState::stopped && g_firmware.last_nav().stuck) {
             m.stuck = true;
-            return true;
+            return m.end();
         }
         if (m.navigation_started && g_firmware.state() == fw::MissionState::arrived) {
             m.arrived = true;
-            return true;
+            return m.end();
         }
-        return hal::clock_now_us() >= m.end_us;
+        return hal::clock_now_us() >= m.end_us ? m.end() : false;
     }
 };
 
@@ -305,11 +314,19 @@ int main(int argc, char** argv) {
                          : mission.arrived   ? "goal"
                          : mission.stuck     ? "stuck"
                                              : "timeout";
+    // A timeout says what the firmware was stopped for, if it was.
+    char timeout_note[128];
+    (void)std::snprintf(timeout_note, sizeof timeout_note, "--max-time reached%s%s%s",
+                        std::strcmp(mission.end_reason, "-") != 0 ? " (stopped: " : "",
+                        std::strcmp(mission.end_reason, "-") != 0 ? mission.end_reason : "",
+                        std::strcmp(mission.end_reason, "-") != 0 ? ")" : "");
     const char* note = localization_failed ? (mission.localization_started ? g_firmware.localization().reason()
                                                                            : "the link or the camera never came up")
                        : !g_world.has_goal ? "the world has no goal"
                        : mission.arrived   ? "arrived"
-                                           : g_firmware.stop_reason();
+                       : mission.collided  ? "the body touched an obstacle"
+                       : mission.stuck     ? mission.end_reason
+                                           : timeout_note;
     if (stopped_by_operator) {
         note = "stopped by the operator";
     }

@@ -240,7 +240,10 @@ NavOutput Navigator::step(const NavInput& input) {
         } else {
             ++cycles_since_progress_;
         }
-        out.stuck = no_path_cycles_ >= config_.stuck_after_cycles || cycles_since_progress_ >= config_.no_progress_cycles;
+        out.stuck_rule = no_path_cycles_ >= config_.stuck_after_cycles        ? StuckRule::no_path
+                         : cycles_since_progress_ >= config_.no_progress_cycles ? StuckRule::no_progress
+                                                                                : StuckRule::none;
+        out.stuck = out.stuck_rule != StuckRule::none;
         // Near the goal the goal itself is the waypoint.
         if (out.planned && out.distance_to_goal_m > config_.planner.lookahead_m &&
             planner_.waypoint(pose.x_m, pose.y_m, &out.waypoint.x_m, &out.waypoint.y_m)) {

@@ -33,6 +33,10 @@ namespace nav {
 
 enum class Controller : uint8_t { none, sonar, vision };
 
+//! Which of the stuck rules (NavigatorConfig::stuck_after_cycles,
+//! no_progress_cycles) ended the navigation; none while it goes on.
+enum class StuckRule : uint8_t { none, no_path, no_progress };
+
 const char* controller_text(Controller controller);
 
 struct NavigatorConfig {
@@ -162,7 +166,8 @@ struct NavOutput {
     int vision_cells_incremented;
     bool planned;       //!< use_planner: this cycle's plan reaches the robot
     bool relaxed_plan;  //!< ... only with the sonar's cells made crossable (planner.hpp)
-    bool stuck;         //!< use_planner: no path for stuck_after_cycles cycles: v = omega = 0
+    bool stuck;         //!< use_planner: a stuck rule fired (stuck_rule): v = omega = 0
+    StuckRule stuck_rule;  //!< which one (none when !stuck)
     Point2 waypoint;    //!< use_planner and planned: what theta_t* points at
     double free_ahead_m;  //!< safety_layer: the free distance straight ahead (capped at 2 m)
     double nearest_obstacle_m;  //!< safety_layer: the nearest mapped cell's centre (capped at 2 m)

@@ -219,6 +219,35 @@ TEST(SimNavigation, GoesThroughADoorwayOnceTheObstacleSeenInItHasMovedAway) {
     DOUBLES_EQUAL(0.0, json_number(stays.out, "collisions"), 0.0);
 }
 
+TEST(SimNavigation, SaysStuckAndWhyWhenTheGoalIsWalledIn) {
+    char path[] = "/tmp/b21r-walled-goal-XXXXXX";
+    const int fd = mkstemp(path);
+    CHECK_TRUE(fd >= 0);
+    const std::string world =
+        "world v1\nbounds 0 0 8 6\nstart 1.0 3.0 0\ngoal 6.0 3.0\n"
+        "box 6.0 3.5 1.0 0.1 0\nbox 6.0 2.5 1.0 0.1 0\nbox 5.5 3.0 0.1 1.0 0\nbox 6.5 3.0 0.1 1.0 0\n";
+    CHECK_TRUE(write(fd, world.data(), world.size()) == static_cast<ssize_t>(world.size()));
+    close(fd);
+    const support::CommandResult r = sim(path, true);
+    unlink(path);
+    CHECK_TRUE_TEXT(r.exited && r.exit_code == 0, r.err.c_str());
+    CHECK_TRUE_TEXT(support::contains(r.out, "\"result\": \"stuck\""), r.out.c_str());
+    DOUBLES_EQUAL(0.0, json_number(r.out, "collisions"), 0.0);
+    // The rule that fired (no plan for 100 cycles, or no progress for 600:
+    // relaxed plans may lead it round the walls first), not the shut-down's
+    // own reason.
+    CHECK_TRUE_TEXT(support::contains(r.out, "\"note\": \"stuck: no way to the goal on the grids for 100 cycles\"") ||
+                        support::contains(r.out, "\"note\": \"stuck: no 0.25 m nearer the goal in 600 cycles\""),
+                    r.out.c_str());
+}
+
+TEST(SimNavigation, SaysTheTimeRanOutWhenATimeoutEndsTheRun) {
+    const support::CommandResult r = support::run_command(
+        {support::bin_path("b21r-sim"), "tools/worlds/lab.world", "--known-start", "--max-time", "2"}, 60000);
+    CHECK_TRUE_TEXT(support::contains(r.out, "\"result\": \"timeout\""), r.out.c_str());
+    CHECK_TRUE_TEXT(support::contains(r.out, "\"note\": \"--max-time reached\""), r.out.c_str());
+}
+
 TEST(SimNavigation, TheSeedMethodIsCaughtByTheUShapedTrap) {
     const support::CommandResult r = support::run_command(
         {support::bin_path("b21r-sim"), "tools/worlds/scenarios/u_trap.world", "--known-start", "--method", "seed",

@@ -538,6 +538,27 @@ TEST(NavSafetyLayer, SaysStuckWhenNoPlanReachesTheGoalForLong) {
     CHECK_FALSE(step_at(0.0).stuck);
     const app::nav::NavOutput out = step_at(0.0);
     CHECK_TRUE(out.stuck);
+    CHECK_TRUE(out.stuck_rule == app::nav::StuckRule::no_path);
+    DOUBLES_EQUAL(0.0, out.v_mps, 1e-12);
+}
+
+TEST(NavSafetyLayer, SaysStuckByNoProgressWhenTheGoalComesNoNearerForLong) {
+    app::nav::NavigatorConfig config = safety_config();
+    config.use_planner = true;
+    config.no_progress_cycles = 3;
+    g_navigator.configure(config);
+    // An empty grid: every plan reaches the goal, but the robot (held at
+    // one pose by the test) comes no nearer: the first cycle sets the best
+    // distance, the next three make no progress.
+    for (int k = 0; k < 3; ++k) {
+        const app::nav::NavOutput out = step_at(0.0);
+        CHECK_TRUE(out.planned);
+        CHECK_FALSE(out.stuck);
+        CHECK_TRUE(out.stuck_rule == app::nav::StuckRule::none);
+    }
+    const app::nav::NavOutput out = step_at(0.0);
+    CHECK_TRUE(out.stuck);
+    CHECK_TRUE(out.stuck_rule == app::nav::StuckRule::no_progress);
     DOUBLES_EQUAL(0.0, out.v_mps, 1e-12);
 }
 
