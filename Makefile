@@ -380,6 +380,7 @@ define install-files
 	$(Q)install -d $(1)$(BINDIR) $(1)$(SYSCONFDIR)/b21r $(1)$(DATADIR)/b21r $(1)$(SYSTEMDUNITDIR)
 	$(Q)install -m 0755 $(FIRMWARE) $(TOOLS) $(1)$(BINDIR)/
 	$(Q)install -m 0644 $(FW_CONF) tools/systemd/b21r-fw.env $(1)$(DATADIR)/b21r/
+	$(Q)install -m 0755 tools/plots/plot_run.py $(1)$(DATADIR)/b21r/
 	$(Q)for f in b21r-fw.conf b21r-fw.env; do \
 	  if [ -e $(1)$(SYSCONFDIR)/b21r/$$f ]; then \
 	    cmp -s $(1)$(SYSCONFDIR)/b21r/$$f $(1)$(DATADIR)/b21r/$$f || \

@@ -65,6 +65,15 @@ else
     echo "install: systemd-analyze not found (Debian package systemd): the unit's verify check is skipped"
 fi
 
+# The installed b21r-sim finds the installed plot script (share/b21r beside
+# its bin/): --out writes the three figures with no build tree to fall back on.
+[ -x "$prefix/share/b21r/plot_run.py" ] || fail "$prefix/share/b21r/plot_run.py is missing or not executable"
+env -u B21R_PLOT_SCRIPT "$prefix/bin/b21r-sim" tools/worlds/lab.world --known-start --max-time 2 --out "$stage/run" \
+    >"$stage/run.log" 2>&1 || { cat "$stage/run.log"; fail "the installed b21r-sim --out failed"; }
+for figure in trajectory.png navigation.png histogram_grid.png; do
+    [ -s "$stage/run/$figure" ] || { cat "$stage/run.log"; fail "the installed b21r-sim --out wrote no $figure"; }
+done
+
 # A second install over the first keeps the edited configuration and says so.
 echo "localize.settle_ms = 750" >>"$conf"
 install_into "$root" >"$stage/install2.log" 2>&1 || { cat "$stage/install2.log"; fail "the second make install failed"; }
