@@ -348,7 +348,7 @@ $(BENCH_MISSION): $(BENCH_MISSION_OBJ)
 NAV_ROOMS ?= 200
 NAV_CAVES ?= 100
 # Each option beyond the thesis alone on top of the seed method (nav.opt.*).
-NAV_OPTIONS ?= beyond_goal,sonar_model,camera_floor,planner,safety,enlarge,hysteresis,slow_near,slow_turning,mask,cost,fuse
+NAV_OPTIONS ?= beyond_goal,sonar_model,camera_floor,planner,safety,enlarge,hysteresis,slow_near,slow_turning,mask,cost,fuse,lookahead
 bench: $(BENCH) $(BENCH_MISSION) $(FIRMWARE) $(SIMULATOR) $(WORLDGEN)
 	@$(BENCH)
 	@B21R_BIN="$(BIN)" $(BENCH_MISSION)

@@ -171,6 +171,12 @@ bool Firmware::start(const FirmwareSetup& setup, const Parameters& parameters) {
     nav_config.sonar_vfh.cost_selection = nav_config.sonar_vfh.cost_selection || nav.opt_cost;
     nav_config.vision_vfh.cost_selection = nav_config.vision_vfh.cost_selection || nav.opt_cost;
     nav_config.fuse_densities = nav_config.fuse_densities || nav.opt_fuse;
+    app::nav::VfhConfig* const controllers[] = {&nav_config.sonar_vfh, &nav_config.vision_vfh};
+    for (app::nav::VfhConfig* vfh : controllers) {
+        vfh->lookahead = vfh->lookahead || nav.opt_lookahead;
+        vfh->lookahead_depth = nav.lookahead_depth;
+        vfh->lookahead_step_m = nav.lookahead_step_m;
+    }
     if (nav.cruise_mps > 0.0) {
         nav_config.law.cruise_speed_mps = nav.cruise_mps;
     }

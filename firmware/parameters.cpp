@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "nav/vfh.hpp"
+
 
 namespace fw {
 namespace {
@@ -118,6 +120,12 @@ const ParamSpec kTable[] = {
      FW_PARAM_FIELD(nav.opt_cost), Storage::boolean},
     {"nav.opt.fuse", ParamKind::flag, 0, 1, 1, false, "", "option: both controllers' densities in one mask",
      FW_PARAM_FIELD(nav.opt_fuse), Storage::boolean},
+    {"nav.opt.lookahead", ParamKind::flag, 0, 1, 1, false, "", "option: VFH* look-ahead (with the VFH+ direction cost)",
+     FW_PARAM_FIELD(nav.opt_lookahead), Storage::boolean},
+    {"nav.lookahead_depth", ParamKind::whole, 1, app::nav::kMaxLookaheadDepth, 1, false, "",
+     "VFH*'s steps ahead n_g (1: the direction cost alone)", FW_PARAM_FIELD(nav.lookahead_depth), Storage::i32},
+    {"nav.lookahead_step_m", ParamKind::real, 0.1, 1.0, 1, false, "m", "VFH*'s projected step d_s",
+     FW_PARAM_FIELD(nav.lookahead_step_m), Storage::f64},
 };
 
 #undef FW_PARAM_FIELD

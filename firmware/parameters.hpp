@@ -58,6 +58,10 @@ struct NavParameters {
     bool opt_mask = false;         //!< VFH+ masked histogram: headings out of reach at speed are blocked
     bool opt_cost = false;         //!< VFH+ direction cost (target, heading, previous choice)
     bool opt_fuse = false;         //!< one blocked mask from both controllers' normalised densities
+    bool opt_lookahead = false;    //!< VFH* look-ahead over the VFH+ candidates
+    //! VFH*'s n_g and d_s (VfhConfig::lookahead_depth, lookahead_step_m).
+    int32_t lookahead_depth = 3;
+    double lookahead_step_m = 0.5;
 };
 
 struct Parameters {

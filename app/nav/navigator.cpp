@@ -263,6 +263,12 @@ NavOutput Navigator::step(const NavInput& input) {
         sonar_vfh_.set_turn_radius(radius_m);
         vision_vfh_.set_turn_radius(radius_m);
     }
+    if (config_.sonar_vfh.lookahead || config_.vision_vfh.lookahead) {
+        // VFH*'s nodes aim where theta_t* does: the plan's waypoint, or the goal.
+        const Point2 aim = config_.use_planner ? out.waypoint : input.goal;
+        sonar_vfh_.set_lookahead_goal(aim.x_m, aim.y_m);
+        vision_vfh_.set_lookahead_goal(aim.x_m, aim.y_m);
+    }
     out.sonar = config_.sonar_enabled
                     ? sonar_vfh_.update(sonar_grid_, pose.x_m, pose.y_m, pose.theta_rad, out.theta_target_rad)
                     : steering_at_target(out.theta_target_rad);

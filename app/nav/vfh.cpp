@@ -179,51 +179,56 @@ Steering select_steering(const bool* blocked, double target_rad, double heading_
     return steering;
 }
 
-Steering select_steering_by_cost(const bool* blocked, double target_rad, double heading_rad, double previous_rad,
-                                 int s_max, const DirectionCost& cost) {
+int steering_candidates(const bool* blocked, double target_rad, int s_max, Candidate* out) {
     FW_ASSERT(s_max >= 1 && s_max <= kSectors);
-    Steering steering{wrap_2pi(target_rad), SteerKind::blocked, sector_of(target_rad), Valley{0, 0}, -1};
     Valley valleys[kMaxValleys];
     const int count = find_valleys(blocked, valleys, kMaxValleys);
-    if (count == 0) {
-        return steering;
-    }
-    const auto cost_of = [&](double c_rad) {
-        double g = cost.target * std::fabs(angle_diff_rad(c_rad, target_rad)) +
-                   cost.heading * std::fabs(angle_diff_rad(c_rad, heading_rad));
-        if (previous_rad >= 0.0) {
-            g += cost.previous * std::fabs(angle_diff_rad(c_rad, previous_rad));
-        }
-        return g;
-    };
-    double best_cost = 0.0;
-    bool found = false;
-    const auto consider = [&](double c_rad, SteerKind kind, const Valley& valley, int near_sector) {
-        const double g = cost_of(c_rad);
-        if (!found || g < best_cost - 1e-12) {
-            found = true;
-            best_cost = g;
-            steering.theta_star_rad = wrap_2pi(c_rad);
-            steering.kind = kind;
-            steering.valley = valley;
-            steering.near_sector = near_sector;
-        }
-    };
-    const int k_targ = steering.target_sector;
+    const int k_targ = sector_of(target_rad);
+    int n = 0;
     for (int v = 0; v < count; ++v) {
         const Valley& valley = valleys[v];
         const int end = wrap_sector(valley.start + valley.width - 1);
         if (ccw_steps(valley.start, k_targ) < valley.width) {
-            consider(target_rad, SteerKind::target_free, valley, -1);
+            out[n++] = Candidate{target_rad, SteerKind::target_free, valley, -1};
         }
         if (valley.width >= kSectors) {
             continue;  // the whole circle is free: the target is the only candidate
         }
         if (valley.width >= s_max) {
-            consider(valley_steering_rad(valley, true, s_max), SteerKind::wide_valley, valley, valley.start);
-            consider(valley_steering_rad(valley, false, s_max), SteerKind::wide_valley, valley, end);
+            out[n++] = Candidate{valley_steering_rad(valley, true, s_max), SteerKind::wide_valley, valley, valley.start};
+            out[n++] = Candidate{valley_steering_rad(valley, false, s_max), SteerKind::wide_valley, valley, end};
         } else {
-            consider(valley_steering_rad(valley, true, s_max), SteerKind::narrow_valley, valley, valley.start);
+            out[n++] = Candidate{valley_steering_rad(valley, true, s_max), SteerKind::narrow_valley, valley, valley.start};
+        }
+    }
+    FW_ASSERT(n <= kMaxCandidates);
+    return n;
+}
+
+double direction_cost(double c_rad, double target_rad, double heading_rad, double previous_rad,
+                      const DirectionCost& cost) {
+    double g = cost.target * std::fabs(angle_diff_rad(c_rad, target_rad)) +
+               cost.heading * std::fabs(angle_diff_rad(c_rad, heading_rad));
+    if (previous_rad >= 0.0) {
+        g += cost.previous * std::fabs(angle_diff_rad(c_rad, previous_rad));
+    }
+    return g;
+}
+
+Steering select_steering_by_cost(const bool* blocked, double target_rad, double heading_rad, double previous_rad,
+                                 int s_max, const DirectionCost& cost) {
+    Steering steering{wrap_2pi(target_rad), SteerKind::blocked, sector_of(target_rad), Valley{0, 0}, -1};
+    Candidate candidates[kMaxCandidates];
+    const int count = steering_candidates(blocked, target_rad, s_max, candidates);
+    double best_cost = 0.0;
+    for (int k = 0; k < count; ++k) {
+        const double g = direction_cost(candidates[k].direction_rad, target_rad, heading_rad, previous_rad, cost);
+        if (k == 0 || g < best_cost - 1e-12) {
+            best_cost = g;
+            steering.theta_star_rad = wrap_2pi(candidates[k].direction_rad);
+            steering.kind = candidates[k].kind;
+            steering.valley = candidates[k].valley;
+            steering.near_sector = candidates[k].near_sector;
         }
     }
     return steering;
@@ -318,25 +323,25 @@ void Vfh::mask_turns(const HistogramGrid& grid, int robot_ix, int robot_iy, doub
     }
 }
 
-void Vfh::polar_histogram_from(const HistogramGrid& grid, int robot_ix, int robot_iy) {
+void Vfh::polar_histogram_at(const HistogramGrid& grid, int ix, int iy, double min_weight, double* h) const {
     for (int k = 0; k < kSectors; ++k) {
-        h_[k] = 0.0;
+        h[k] = 0.0;
     }
     int t = 0;
     for (int j = -kHalfWindow; j <= kHalfWindow; ++j) {
-        const uint8_t* row = grid.storage_row(robot_iy + j);
+        const uint8_t* row = grid.storage_row(iy + j);
         for (int i = -kHalfWindow; i <= kHalfWindow; ++i, ++t) {
-            const uint8_t c = row[HistogramGrid::storage_column(robot_ix + i)];
-            if (c == 0 || weight_[t] < min_weight_) {
+            const uint8_t c = row[HistogramGrid::storage_column(ix + i)];
+            if (c == 0 || weight_[t] < min_weight) {
                 continue;
             }
             // Eq. 5.5: m = c^2 (a - b d); eq. 5.8: h_k = sum of m in sector k.
             const double m = static_cast<double>(c * c) * weight_[t];
             if (sector_span_[t] == 1) {
-                h_[first_sector_[t]] += m;
+                h[first_sector_[t]] += m;
             } else {
                 for (int s = 0; s < sector_span_[t]; ++s) {
-                    h_[wrap_sector(first_sector_[t] + s)] += m;
+                    h[wrap_sector(first_sector_[t] + s)] += m;
                 }
             }
         }
@@ -349,6 +354,7 @@ void Vfh::set_distance_limit(double max_distance_m) {
     // the window changes nothing.
     const double a = config_.b_per_m * kWindowMaxDistance_m;
     min_weight_ = max_distance_m < 0.0 ? -1.0 : a - config_.b_per_m * max_distance_m;
+    distance_limit_m_ = max_distance_m < 0.0 ? -1.0 : max_distance_m;
 }
 
 Steering Vfh::update(const HistogramGrid& grid, double x_m, double y_m, double heading_rad, double target_rad) {
@@ -356,7 +362,7 @@ Steering Vfh::update(const HistogramGrid& grid, double x_m, double y_m, double h
     const int robot_iy = cell_index(y_m);
     FW_ASSERT(grid.contains(robot_ix - kHalfWindow, robot_iy - kHalfWindow) &&
               grid.contains(robot_ix + kHalfWindow, robot_iy + kHalfWindow));
-    polar_histogram_from(grid, robot_ix, robot_iy);
+    polar_histogram_at(grid, robot_ix, robot_iy, min_weight_, h_);
     smooth_polar_histogram(h_, hs_, config_.smoothing_l);
     const double high = config_.threshold;
     const double low = config_.hysteresis ? config_.hysteresis_low_fraction * config_.threshold : high;
@@ -372,12 +378,17 @@ Steering Vfh::update(const HistogramGrid& grid, double x_m, double y_m, double h
     if (config_.mask) {
         mask_turns(grid, robot_ix, robot_iy, heading_rad);
     }
-    if (!config_.cost_selection) {
+    lookahead_nodes_ = 0;
+    lookahead_found_ = false;
+    if (!config_.cost_selection && !config_.lookahead) {
         return select_steering(steering_blocked_, target_rad, heading_rad, config_.s_max);
     }
-    const Steering steering =
+    Steering steering =
         select_steering_by_cost(steering_blocked_, target_rad, heading_rad, previous_theta_rad_, config_.s_max,
                                 direction_cost_of(config_));
+    if (config_.lookahead && have_lookahead_goal_ && steering.kind != SteerKind::blocked) {
+        steering = lookahead(grid, x_m, y_m, heading_rad, target_rad, steering);
+    }
     previous_theta_rad_ = steering.kind == SteerKind::blocked ? -1.0 : steering.theta_star_rad;
     return steering;
 }

@@ -129,7 +129,31 @@ struct VfhConfig {
     double cost_target = 5.0;
     double cost_heading = 2.0;
     double cost_previous = 2.0;
+    //! VFH* look-ahead (issue 8 item 4; Ulrich and Borenstein, ICRA 2000):
+    //! each candidate direction (as for cost_selection) is followed
+    //! lookahead_step_m to a projected position, where the binary histogram
+    //! of the same grid gives that node's candidates, to lookahead_depth
+    //! steps (d_t = n_g d_s). A* over that tree, a step's cost the direction
+    //! cost above discounted by lookahead_discount per level, picks the first
+    //! direction of the cheapest branch that reaches the depth (or the goal,
+    //! set_lookahead_goal). A branch whose node has no way on within
+    //! kMaxLookaheadTurn_rad of the way it came is a dead end and is dropped:
+    //! of two gaps alike from here, the one that leads on wins. n_g = 1 is the
+    //! direction cost alone. The nodes' histograms use the threshold without
+    //! hysteresis or mask (those are the robot's state, not the node's).
+    bool lookahead = false;
+    int lookahead_depth = 3;          //!< n_g: 1.5 m ahead with the step below
+    double lookahead_step_m = 0.5;    //!< d_s: about the B21r's diameter (0.52 m)
+    double lookahead_discount = 0.8;  //!< lambda: nearer steps count more
+    int lookahead_max_nodes = 96;     //!< the budget, <= kMaxLookaheadNodes
 };
+
+//! VFH*'s bounds: the deepest tree, the nodes one search may create (each
+//! costs one polar histogram of the window, about 3 us), and the sharpest
+//! turn between a node and its children (a projected path does not reverse).
+constexpr int kMaxLookaheadDepth = 5;
+constexpr int kMaxLookaheadNodes = 96;  // VfhConfig::lookahead_max_nodes' bound
+constexpr double kMaxLookaheadTurn_rad = 1.5707963267948966;  // 90 deg
 
 //! The weights of the VFH+ direction cost (VfhConfig::cost_selection).
 struct DirectionCost {
@@ -141,6 +165,11 @@ struct DirectionCost {
 inline DirectionCost direction_cost_of(const VfhConfig& config) {
     return DirectionCost{config.cost_target, config.cost_heading, config.cost_previous};
 }
+
+//! VFH+'s g(c) = mu_1 |c - target| + mu_2 |c - heading| + mu_3 |c - previous|
+//! (angles on the circle, radians); `previous_rad` < 0 leaves its term out.
+double direction_cost(double c_rad, double target_rad, double heading_rad, double previous_rad,
+                      const DirectionCost& cost);
 
 enum class SteerKind : uint8_t {
     target_free,    //!< the target sector is free: theta* = theta_t*
@@ -179,6 +208,21 @@ int find_valleys(const bool* blocked, Valley* valleys, int max_valleys);
 //! The steering rule of section 5.3.2 on a blocked mask (see the header).
 Steering select_steering(const bool* blocked, double target_rad, double heading_rad, int s_max);
 
+//! A candidate direction of the VFH+ cost rule: the target when its sector
+//! is free, a wide valley's two directions S_max / 2 in from its borders, a
+//! narrow valley's middle.
+struct Candidate {
+    double direction_rad;
+    SteerKind kind;
+    Valley valley;
+    int near_sector;
+};
+constexpr int kMaxCandidates = 2 * kMaxValleys + 1;
+
+//! The candidates of a blocked mask, counterclockwise from the first valley
+//! (the target first in its own valley). Returns their number (0: blocked).
+int steering_candidates(const bool* blocked, double target_rad, int s_max, Candidate* out);
+
 //! The VFH+ rule on a blocked mask: the candidate of least cost (see
 //! VfhConfig::cost_selection). `previous_rad` < 0: no previous choice (its
 //! term is left out). Ties go to the candidate found first
@@ -216,6 +260,18 @@ public:
     //! speed, v / omega_max, for the next update() (0 until set).
     void set_turn_radius(double radius_m);
 
+    //! With the lookahead option: where the target direction points (the
+    //! goal, or the plan's waypoint), for the next update(): each node's own
+    //! target direction is towards it, and a node within one step of it ends
+    //! its branch. Unset, the look-ahead is not run.
+    void set_lookahead_goal(double x_m, double y_m);
+    //! The last update's look-ahead: the nodes it created (0 when it did not
+    //! run), and whether a branch reached the depth or the goal (false: every
+    //! branch ended in a dead end, or the node budget ran out first, and the
+    //! plain cost rule steered).
+    int lookahead_nodes() const { return lookahead_nodes_; }
+    bool lookahead_found() const { return lookahead_found_; }
+
     const double* polar_histogram() const { return h_; }      //!< h_k, eq. 5.8
     const double* smoothed_histogram() const { return hs_; }  //!< h^_k, eq. 5.9
     const bool* blocked_sectors() const { return blocked_; }
@@ -231,8 +287,25 @@ public:
 
 private:
     static int table_index(int i, int j) { return (j + kHalfWindow) * kWindowCells + (i + kHalfWindow); }
-    void polar_histogram_from(const HistogramGrid& grid, int robot_ix, int robot_iy);
+    //! Eqs. 5.5-5.8 round cell (ix, iy) into h, cells whose a - b d is below
+    //! min_weight left out.
+    void polar_histogram_at(const HistogramGrid& grid, int ix, int iy, double min_weight, double* h) const;
     void mask_turns(const HistogramGrid& grid, int robot_ix, int robot_iy, double heading_rad);
+    //! VFH* (vfh_star.cpp): the root's candidates on steering_blocked_.
+    Steering lookahead(const HistogramGrid& grid, double x_m, double y_m, double heading_rad, double target_rad,
+                       const Steering& plain);
+
+    //! A node of the look-ahead tree.
+    struct LookaheadNode {
+        double x_m;
+        double y_m;
+        double direction_rad;  //!< the step's direction into the node
+        double g;              //!< the discounted costs of the steps to it
+        double f;              //!< g + the heuristic
+        int depth;             //!< 1 for the root's children
+        int first;             //!< the root candidate its branch starts with
+        bool open;
+    };
 
     VfhConfig config_;
     double min_weight_ = -1.0;  // cells whose a - b d is below this are past the distance limit
@@ -246,6 +319,14 @@ private:
     bool steering_blocked_[kSectors];
     double turn_radius_m_ = 0.0;
     double previous_theta_rad_ = -1.0;  // the cost rule's previous choice (-1: none yet)
+    double distance_limit_m_ = -1.0;    // set_distance_limit's, or -1
+    bool have_lookahead_goal_ = false;
+    double lookahead_goal_x_m_ = 0.0;
+    double lookahead_goal_y_m_ = 0.0;
+    int lookahead_nodes_ = 0;
+    bool lookahead_found_ = false;
+    LookaheadNode nodes_[kMaxLookaheadNodes];
+    Candidate root_candidates_[kMaxCandidates];
 };
 
 }  // namespace nav

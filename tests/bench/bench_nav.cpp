@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <initializer_list>
 #include <time.h>
 #include <vector>
 
@@ -169,8 +170,18 @@ void bench_nav_vfh() {
     const CycleTimes seed = time_each_cycle(3000);
     prepare(best_config());
     const CycleTimes best = time_each_cycle(3000);
+    // VFH* (nav.opt.lookahead) on both controllers of the seed method: up to
+    // kMaxLookaheadNodes polar histograms per controller and cycle.
+    app::nav::NavigatorConfig lookahead;
+    for (app::nav::VfhConfig* vfh : {&lookahead.sonar_vfh, &lookahead.vision_vfh}) {
+        vfh->cost_selection = true;
+        vfh->lookahead = true;
+    }
+    prepare(lookahead);
+    const CycleTimes with_lookahead = time_each_cycle(3000);
     report_method("seed", seed);
     report_method("best", best);
+    report_method("seed + VFH* look-ahead", with_lookahead);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include "nav/angles.hpp"
 #include "nav/navigator.hpp"
+#include "nav_scenes.hpp"
 
 using app::nav::Controller;
 using app::nav::NavInput;
@@ -89,6 +90,21 @@ TEST_GROUP(Navigator) {
         return in;
     }
 };
+
+TEST(Navigator, AimsTheLookaheadAtTheGoalSoItLeavesTheDeadEndGapAlone) {
+    // The goal 3 m east, past a wall with two gaps: the nearer opens into a
+    // dead end (nav_scenes.hpp). The sonar controller alone, VFH+ with VFH*.
+    config.vision_enabled = false;
+    config.sonar_vfh.cost_selection = true;
+    config.sonar_vfh.lookahead = true;
+    g_nav.configure(config);
+    g_nav.sonar_grid().recenter(5.05, 5.05);
+    scenes::two_gaps_one_a_dead_end(g_nav.sonar_grid(), 50, 50, 15);
+    const NavInput in{{5.05, 5.05, 0.0}, {8.05, 5.05}, nullptr, 0, nullptr, 0, false};
+    const double steer_deg = g_nav.step(in).sonar.theta_star_rad * 180.0 / kPi;
+    CHECK_TRUE(g_nav.sonar_vfh().lookahead_found());
+    CHECK_TRUE_TEXT(steer_deg > 270.0 && steer_deg < 335.0, "to the right, towards gap B");
+}
 
 TEST(Navigator, DrivesStraightAtTheGoalInFreeSpace) {
     const NavOutput out = g_nav.step(input_at(0.0));

@@ -6,6 +6,7 @@
 
 #include "nav/angles.hpp"
 #include "nav/vfh.hpp"
+#include "nav_scenes.hpp"
 
 using app::nav::HistogramGrid;
 using app::nav::kSectors;
@@ -522,4 +523,106 @@ TEST(NavVfh, RemembersItsChoiceForTheNextCycleWithTheCostRule) {
     DOUBLES_EQUAL(deg(295.0), g_vfh.update(g_grid, kRobot_m, kRobot_m, deg(10.0), 0.0).theta_star_rad, 1e-12);
     g_vfh.reset();  // no previous choice
     DOUBLES_EQUAL(deg(70.0), g_vfh.update(g_grid, kRobot_m, kRobot_m, deg(10.0), 0.0).theta_star_rad, 1e-12);
+}
+
+
+// ---- VFH* look-ahead (VfhConfig::lookahead) ----
+
+namespace {
+
+// Certainty of the look-ahead scenes' cells: the best method's sonar cap.
+constexpr uint8_t kSeen = 15;
+
+VfhConfig lookahead_config() {
+    VfhConfig config;
+    config.cost_selection = true;
+    config.lookahead = true;
+    return config;
+}
+
+double degrees_of(const Steering& s) { return s.theta_star_rad * 180.0 / kPi; }
+
+}  // namespace
+
+TEST(NavVfh, TheDirectionCostAloneTakesTheGapNearerTheTarget) {
+    VfhConfig config = lookahead_config();
+    config.lookahead = false;
+    g_vfh.configure(config);
+    scenes::two_gaps_one_a_dead_end(g_grid, 50, 50, kSeen);
+    const Steering s = g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, 0.0);
+    CHECK_TRUE_TEXT(degrees_of(s) > 5.0 && degrees_of(s) < 50.0, "gap A");
+    LONGS_EQUAL(0, g_vfh.lookahead_nodes());
+}
+
+TEST(NavVfh, LookaheadTakesTheGapThatLeadsOnOverTheDeadEndNearerTheTarget) {
+    g_vfh.configure(lookahead_config());
+    scenes::two_gaps_one_a_dead_end(g_grid, 50, 50, kSeen);
+    g_vfh.set_lookahead_goal(kRobot_m + 3.0, kRobot_m);
+    const Steering s = g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, 0.0);
+    CHECK_TRUE(g_vfh.lookahead_found());
+    CHECK_TRUE_TEXT(degrees_of(s) > 270.0 && degrees_of(s) < 335.0, "to the right, towards gap B");
+}
+
+TEST(NavVfh, LookaheadOfDepthOneIsTheDirectionCostAlone) {
+    VfhConfig config = lookahead_config();
+    config.lookahead_depth = 1;
+    g_vfh.configure(config);
+    scenes::two_gaps_one_a_dead_end(g_grid, 50, 50, kSeen);
+    g_vfh.set_lookahead_goal(kRobot_m + 3.0, kRobot_m);
+    const Steering s = g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, 0.0);
+    CHECK_TRUE(g_vfh.lookahead_found());
+    CHECK_TRUE_TEXT(degrees_of(s) > 5.0 && degrees_of(s) < 50.0, "gap A");
+}
+
+TEST(NavVfh, LookaheadSteersAtTheTargetWhenTheWayIsOpen) {
+    g_vfh.configure(lookahead_config());
+    g_vfh.set_lookahead_goal(kRobot_m + 3.0, kRobot_m + 3.0);
+    const Steering s = g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, deg(45.0));
+    CHECK_TRUE(g_vfh.lookahead_found());
+    CHECK_TRUE(s.kind == SteerKind::target_free);
+    DOUBLES_EQUAL(45.0, degrees_of(s), 1e-9);
+    LONGS_EQUAL(3, g_vfh.lookahead_nodes());  // one node a level: nothing else to choose
+}
+
+TEST(NavVfh, LookaheadKeepsThePlainChoiceWhenEveryBranchIsADeadEnd) {
+    // A closed ring 1.3-1.4 m round the robot (cells of certainty 5): too
+    // faint at that range to block a sector here, but every node 0.5 m and
+    // more on meets it within a step.
+    VfhConfig config = lookahead_config();
+    g_vfh.configure(config);
+    for (int i = -14; i <= 14; ++i) {
+        for (int j = -14; j <= 14; ++j) {
+            const double r = std::sqrt(static_cast<double>(i * i + j * j));
+            if (r >= 13.0 && r <= 14.0) {
+                put(i, j, 5);
+            }
+        }
+    }
+    g_vfh.set_lookahead_goal(kRobot_m + 3.0, kRobot_m);
+    VfhConfig plain_config = config;
+    plain_config.lookahead = false;
+    Vfh plain_vfh;
+    plain_vfh.configure(plain_config);
+    const Steering plain = plain_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, 0.0);
+    const Steering s = g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, 0.0);
+    CHECK_TRUE(plain.kind != SteerKind::blocked);
+    CHECK_FALSE(g_vfh.lookahead_found());
+    CHECK_TRUE(g_vfh.lookahead_nodes() > 0);
+    DOUBLES_EQUAL(plain.theta_star_rad, s.theta_star_rad, 1e-12);
+}
+
+TEST(NavVfh, LookaheadCreatesNoMoreNodesThanItsBudget) {
+    // The two gaps take 8 nodes unbounded; a budget of 5 stops there and
+    // still steers by what the five told.
+    VfhConfig config = lookahead_config();
+    scenes::two_gaps_one_a_dead_end(g_grid, 50, 50, kSeen);
+    g_vfh.configure(config);
+    g_vfh.set_lookahead_goal(kRobot_m + 3.0, kRobot_m);
+    (void)g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, 0.0);
+    LONGS_EQUAL(8, g_vfh.lookahead_nodes());
+    config.lookahead_max_nodes = 5;
+    g_vfh.configure(config);
+    const Steering s = g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, 0.0);
+    LONGS_EQUAL(5, g_vfh.lookahead_nodes());
+    CHECK_TRUE(s.kind != SteerKind::blocked);
 }
