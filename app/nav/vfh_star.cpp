@@ -29,9 +29,11 @@ Steering Vfh::lookahead(const HistogramGrid& grid, double x_m, double y_m, doubl
     const DirectionCost cost = direction_cost_of(config_);
     const int depth_goal = config_.lookahead_depth;
     const double step_m = config_.lookahead_step_m;
-    // The heuristic: from a node whose way in was `direction`, the next step
-    // costs at least (mu_2 + mu_3) |goal direction - direction| (the
-    // triangle inequality, when mu_1 >= mu_2 + mu_3), discounted to its level.
+    // The heuristic: from a node whose way in was `direction`, any next step
+    // c costs mu_1 |c - goal| + (mu_2 + mu_3) |c - direction| >= min(mu_1,
+    // mu_2 + mu_3) |goal - direction| (the triangle inequality on the
+    // circle), discounted to its level: admissible, so the first node popped
+    // at the depth ends the cheapest branch.
     const double heuristic_weight = std::fmin(cost.target, cost.heading + cost.previous);
     const auto goal_direction = [&](double px_m, double py_m) {
         return std::atan2(lookahead_goal_y_m_ - py_m, lookahead_goal_x_m_ - px_m);
