@@ -4,8 +4,9 @@
 # first, so on a fresh Debian 12 machine (as root) `make test` and `make demo`
 # are the only commands a newcomer types.
 #
-# Usage: tools/install-deps.sh [--check]
+# Usage: tools/install-deps.sh [--check] [--fuzz]
 #   --check  only report what is missing; exit 1 if anything is.
+#   --fuzz   also what make fuzz needs (clang's libFuzzer and sanitizers).
 set -euo pipefail
 
 # What each package is for (keep this list and the README in step):
@@ -24,8 +25,19 @@ set -euo pipefail
 #   python3-matplotlib, python3-numpy
 #                            the plots of a run (tools/plots/plot_run.py, make
 #                            demo), run with Debian's /usr/bin/python3
+#   clang, libclang-rt-14-dev (--fuzz only)
+#                            make fuzz: clang++ with libFuzzer, AddressSanitizer
+#                            and UndefinedBehaviorSanitizer (clang's runtime)
 PACKAGES=(g++ make binutils pkg-config libcpputest-dev libeigen3-dev linux-libc-dev
           libopencv-dev libopencv-contrib-dev systemd python3-matplotlib python3-numpy)
+check_only=0
+for arg in "$@"; do
+    case $arg in
+        --check) check_only=1 ;;
+        --fuzz) PACKAGES+=(clang libclang-rt-14-dev) ;;
+        *) echo "install-deps: unknown option $arg (--check, --fuzz)" >&2; exit 2 ;;
+    esac
+done
 
 missing=()
 for pkg in "${PACKAGES[@]}"; do
@@ -38,7 +50,7 @@ if [ "${#missing[@]}" -eq 0 ]; then
     exit 0
 fi
 
-if [ "${1:-}" = "--check" ]; then
+if [ $check_only -eq 1 ]; then
     echo "install-deps: missing: ${missing[*]}" >&2
     exit 1
 fi

@@ -97,7 +97,10 @@ public:
     int rho_max_bin(int theta_bin) const { return m_rho_hi[theta_bin]; }
     //! The counters of a stored angle row, rho_min_bin() first.
     const uint16_t* row_votes(int theta_bin) const {
-        return m_votes + m_row_base[theta_bin] + kRowBaseBias + m_rho_lo[theta_bin];
+        // The index summed first: m_row_base alone may point before the
+        // array (its bias), and a pointer out of its array is undefined even
+        // on the way to a valid one (found by make fuzz's UBSan).
+        return m_votes + (m_row_base[theta_bin] + kRowBaseBias + m_rho_lo[theta_bin]);
     }
     static constexpr int kRowBaseBias = 8192;  //!< see hough.cpp's kRhoBias
 
