@@ -255,23 +255,46 @@ int VisionGridUpdater::add_frame(HistogramGrid& grid, const VisionGridConfig& co
     const double low_x_m = static_cast<double>(low_ix) * kCellSize_m;
     const double low_y_m = static_cast<double>(low_iy) * kCellSize_m;
     const double extent = static_cast<double>(size);
+    const bool spread = config.min_spread_m > 0.0;
+    const size_t cells = static_cast<size_t>(size) * static_cast<size_t>(size);
+    if (spread) {
+        std::memset(low_x_, 255, cells);
+        std::memset(low_y_, 255, cells);
+        std::memset(high_x_, 0, cells);
+        std::memset(high_y_, 0, cells);
+    }
     for (int i = 0; i < count; ++i) {
         const double fx = (points[i].x_m - low_x_m) * (1.0 / kCellSize_m);
         const double fy = (points[i].y_m - low_y_m) * (1.0 / kCellSize_m);
         if (!(fx >= 0.0 && fx < extent && fy >= 0.0 && fy < extent)) {
             continue;
         }
-        uint8_t& n = counts_[static_cast<int>(fy) * size + static_cast<int>(fx)];
+        const int column = static_cast<int>(fx), row = static_cast<int>(fy);
+        const int index = row * size + column;
+        uint8_t& n = counts_[index];
         if (n < 255) {
             ++n;
         }
+        if (spread) {
+            // Where in its cell the point lies, in 1/250 of a cell (0.4 mm).
+            const uint8_t at_x = static_cast<uint8_t>((fx - column) * 250.0);
+            const uint8_t at_y = static_cast<uint8_t>((fy - row) * 250.0);
+            low_x_[index] = at_x < low_x_[index] ? at_x : low_x_[index];
+            high_x_[index] = at_x > high_x_[index] ? at_x : high_x_[index];
+            low_y_[index] = at_y < low_y_[index] ? at_y : low_y_[index];
+            high_y_[index] = at_y > high_y_[index] ? at_y : high_y_[index];
+        }
     }
+    const int min_spread = static_cast<int>(config.min_spread_m / kCellSize_m * 250.0);
     int incremented = 0;
-    for (int dy = 0; dy < size; ++dy) {
-        for (int dx = 0; dx < size; ++dx) {
-            if (counts_[dy * size + dx] > config.min_points_exclusive && grid.increment(low_ix + dx, low_iy + dy)) {
-                ++incremented;
-            }
+    for (int index = 0; index < size * size; ++index) {
+        bool blue = counts_[index] > config.min_points_exclusive;
+        if (blue && spread) {
+            blue = high_x_[index] - low_x_[index] >= min_spread && high_y_[index] - low_y_[index] >= min_spread;
+        }
+        blue_[index] = blue ? 1 : 0;
+        if (blue && grid.increment(low_ix + index % size, low_iy + index / size)) {
+            ++incremented;
         }
     }
     return incremented;
@@ -280,6 +303,7 @@ int VisionGridUpdater::add_frame(HistogramGrid& grid, const VisionGridConfig& co
 int VisionGridUpdater::clear_floor(HistogramGrid& grid, HistogramGrid& floor, const VisionGridConfig& config,
                                    const CameraFootprint& footprint, double robot_x_m, double robot_y_m,
                                    double heading_rad) {
+    (void)config;  // add_frame() of the same frame has applied it: blue_
     // The footprint in the world, then a point-in-convex-quadrilateral test
     // per cell centre of the last frame's square: the corners go round
     // counterclockwise (near-left, near-right, far-right, far-left seen from
@@ -315,7 +339,7 @@ int VisionGridUpdater::clear_floor(HistogramGrid& grid, HistogramGrid& floor, co
             if (!inside) {
                 continue;
             }
-            if (counts_[dy * last_size_ + dx] > config.min_points_exclusive) {
+            if (blue_[dy * last_size_ + dx] != 0) {
                 floor.set(ix, iy, 0);
                 continue;
             }
@@ -332,6 +356,7 @@ int VisionGridUpdater::mark_doubt_beside_blue(HistogramGrid& grid, const Histogr
                                               const CameraFootprint& footprint, double radius_m, uint8_t level,
                                               double robot_x_m, double robot_y_m, double heading_rad,
                                               double keep_clear_m) {
+    (void)config;  // add_frame() of the same frame has applied it: blue_
     FW_ASSERT(radius_m >= 0.0 && radius_m <= 0.5);
     const int reach = static_cast<int>(radius_m / kCellSize_m + 1e-9);  // cells; at most 5
     const int reach2 = reach * reach;
@@ -342,7 +367,7 @@ int VisionGridUpdater::mark_doubt_beside_blue(HistogramGrid& grid, const Histogr
     int raised = 0;
     for (int dy = 0; dy < last_size_; ++dy) {
         for (int dx = 0; dx < last_size_; ++dx) {
-            if (counts_[dy * last_size_ + dx] <= config.min_points_exclusive) {
+            if (blue_[dy * last_size_ + dx] == 0) {
                 continue;
             }
             if (sonar != nullptr) {

@@ -175,6 +175,13 @@ struct VisionGridConfig {
     //! points are counted in a window_cells square centred on the robot's
     //! cell, 33 by default (the active window); odd, at most 65.
     int window_cells = 33;
+    //! Option beyond the thesis (0: off, the thesis' count alone): a cell
+    //! counts as blue (incremented, not seen bare, a doubt's source) only
+    //! when its blue points also spread at least this far across it in x
+    //! and in y. A base whose edge lies on a cell border (the fields' every
+    //! 0.3 m) puts a sliver of blue into the next cell when the projection
+    //! errs by a centimetre or two, and that one cell closes a 0.75 m way.
+    double min_spread_m = 0.0;
 };
 
 //! The camera's view of the floor, in the robot frame (x ahead, y left):
@@ -229,6 +236,14 @@ private:
     int last_low_ix_ = 0;
     int last_low_iy_ = 0;
     uint8_t counts_[kMaxVisionWindowCells * kMaxVisionWindowCells] = {};
+    //! Per cell of the last square: 1 when add_frame() found it blue.
+    uint8_t blue_[kMaxVisionWindowCells * kMaxVisionWindowCells] = {};
+    //! min_spread_m: the extent of the cell's points this frame, in 1/250
+    //! of a cell from its low corner.
+    uint8_t low_x_[kMaxVisionWindowCells * kMaxVisionWindowCells] = {};
+    uint8_t high_x_[kMaxVisionWindowCells * kMaxVisionWindowCells] = {};
+    uint8_t low_y_[kMaxVisionWindowCells * kMaxVisionWindowCells] = {};
+    uint8_t high_y_[kMaxVisionWindowCells * kMaxVisionWindowCells] = {};
     //! Per cell of the last square: 1 when clear_floor() found its centre
     //! inside the camera's view (seen this frame, blue or bare).
     uint8_t in_view_[kMaxVisionWindowCells * kMaxVisionWindowCells] = {};

@@ -55,6 +55,15 @@ Controller fuse_densities(const Vfh& sonar, const Vfh& vision, double target_rad
     return vision_share > sonar_share ? Controller::vision : Controller::sonar;
 }
 
+Pose2 frame_pose(const Pose2& odometry_pose, double v_mps, double omega_radps, double shift_s) {
+    constexpr double kMaxShift_s = 0.2;  // a frame period (33 ms) and a report period, with room to spare
+    const double dt_s = shift_s > kMaxShift_s ? kMaxShift_s : shift_s < -kMaxShift_s ? -kMaxShift_s : shift_s;
+    // Over a few tens of milliseconds the arc is its chord along the heading.
+    return Pose2{odometry_pose.x_m + v_mps * dt_s * std::cos(odometry_pose.theta_rad),
+                 odometry_pose.y_m + v_mps * dt_s * std::sin(odometry_pose.theta_rad),
+                 odometry_pose.theta_rad + omega_radps * dt_s};
+}
+
 Navigator::Navigator() { configure(NavigatorConfig{}); }
 
 void Navigator::configure(const NavigatorConfig& config) {

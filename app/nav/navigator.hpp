@@ -120,6 +120,12 @@ struct NavigatorConfig {
     //! that hold it (the last kMaxHeldCells of them) as not floor, whatever
     //! the camera says, and plans again at once. 0 is off.
     int held_cycles = 0;
+    //! Option (off: the thesis projects a frame from the pose of the cycle
+    //! that uses it): the firmware projects a frame's blue pixels from the
+    //! pose at the frame's timestamp, carried from the odometry's by its
+    //! speeds (frame_pose()). Turning at 1.5 rad/s, the odometry's and the
+    //! frame's times 40 ms apart put a base 2.5 m off 15 cm to the side.
+    bool pose_at_frame_time = false;
     double brake_decel_mps2 = 0.3;
     double turn_in_place_rad = 0.9;
     //! Speed that adapts to clearance (the thesis' future work, section 6):
@@ -184,6 +190,13 @@ Controller fuse_steering(const Steering& sonar, bool sonar_enabled, const Steeri
 //! sector is free), for the telemetry's "which controller steered".
 Controller fuse_densities(const Vfh& sonar, const Vfh& vision, double target_rad, double heading_rad,
                           double previous_rad, bool cost, Steering* fused);
+
+//! The pose a frame was taken at (NavigatorConfig::pose_at_frame_time): the
+//! odometry's pose, at its own time, carried along by its speeds to the
+//! frame's (`shift_s` = frame time - odometry time; negative: before),
+//! straight ahead at v and turned at omega; a shift beyond +-0.2 s (a stale
+//! stamp) counts as 0.2 s, so a stale stamp cannot throw the view far off.
+Pose2 frame_pose(const Pose2& odometry_pose, double v_mps, double omega_radps, double shift_s);
 
 //! The cells remembered as holding the robot (NavigatorConfig::held_cycles).
 constexpr int kMaxHeldCells = 128;

@@ -267,3 +267,28 @@ TEST(NavDensityFusion, NormalisesEachDensityByItsOwnThreshold) {
     g_sonar_grid.set(53, 50, 20);
     CHECK_TRUE(fuse(0.0) == Controller::vision);
 }
+
+TEST_GROUP(NavFramePose) {};
+
+TEST(NavFramePose, CarriesTheOdometrysPoseAlongItsSpeedsToTheFramesTime) {
+    const app::nav::Pose2 at = app::nav::frame_pose(app::nav::Pose2{1.0, 2.0, 0.5}, 1.0, 1.5, 0.04);
+    DOUBLES_EQUAL(1.0 + 0.04 * std::cos(0.5), at.x_m, 1e-12);
+    DOUBLES_EQUAL(2.0 + 0.04 * std::sin(0.5), at.y_m, 1e-12);
+    DOUBLES_EQUAL(0.5 + 1.5 * 0.04, at.theta_rad, 1e-12);
+}
+
+TEST(NavFramePose, GoesBackForAFrameOlderThanTheOdometry) {
+    const app::nav::Pose2 at = app::nav::frame_pose(app::nav::Pose2{1.0, 2.0, 0.0}, 0.5, -1.0, -0.03);
+    DOUBLES_EQUAL(1.0 - 0.015, at.x_m, 1e-12);
+    DOUBLES_EQUAL(2.0, at.y_m, 1e-12);
+    DOUBLES_EQUAL(0.03, at.theta_rad, 1e-12);
+}
+
+TEST(NavFramePose, TakesAStaleStampAsAFifthOfASecond) {
+    const app::nav::Pose2 late = app::nav::frame_pose(app::nav::Pose2{0.0, 0.0, 0.0}, 1.0, 1.0, 5.0);
+    DOUBLES_EQUAL(0.2, late.x_m, 1e-12);
+    DOUBLES_EQUAL(0.2, late.theta_rad, 1e-12);
+    const app::nav::Pose2 early = app::nav::frame_pose(app::nav::Pose2{0.0, 0.0, 0.0}, 1.0, 1.0, -5.0);
+    DOUBLES_EQUAL(-0.2, early.x_m, 1e-12);
+    DOUBLES_EQUAL(-0.2, early.theta_rad, 1e-12);
+}

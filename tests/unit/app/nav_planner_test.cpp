@@ -385,6 +385,44 @@ TEST(NavCameraFloor, ResetsTheFloorCountOfACellWithBlueInIt) {
     LONGS_EQUAL(1, g_vision.at(61, 50));
 }
 
+// The spread option: ten blue points down the cell (6.1-6.2, 5.0-5.1), all
+// within `depth_m` of its low x edge, as a base whose edge lies on the
+// border shows when the projection errs by a centimetre.
+namespace {
+void see_strip(app::nav::VisionGridUpdater& updater, const app::nav::VisionGridConfig& config, double depth_m) {
+    static app::nav::FloorPoint blue[10];
+    for (int k = 0; k < 10; ++k) {
+        blue[k] = app::nav::FloorPoint{6.1005 + depth_m * k / 9.0, 5.0005 + 0.0099 * k};
+    }
+    (void)updater.add_frame(g_vision, config, 5.05, 5.05, blue, 10);
+}
+}  // namespace
+
+TEST(NavCameraFloor, ASliverOfBlueAlongACellsBorderIsNoBlueCellWithTheSpreadOption) {
+    config.min_spread_m = 0.02;
+    see_strip(updater, config, 0.01);
+    LONGS_EQUAL(0, g_vision.at(61, 50));
+    // The same points without the option: the thesis' rule counts them.
+    config.min_spread_m = 0.0;
+    see_strip(updater, config, 0.01);
+    LONGS_EQUAL(1, g_vision.at(61, 50));
+}
+
+TEST(NavCameraFloor, BlueSpreadOverACellIsABlueCellWithTheSpreadOption) {
+    config.min_spread_m = 0.02;
+    see_strip(updater, config, 0.03);
+    LONGS_EQUAL(1, g_vision.at(61, 50));
+}
+
+TEST(NavCameraFloor, ASliverCellSeenInViewCountsAsBareFloorWithTheSpreadOption) {
+    config.min_spread_m = 0.02;
+    g_vision.set(61, 50, 5);
+    see_strip(updater, config, 0.01);
+    (void)updater.clear_floor(g_vision, g_sonar, config, footprint, 5.05, 5.05, 0.0);
+    LONGS_EQUAL(4, g_vision.at(61, 50));
+    LONGS_EQUAL(1, g_sonar.at(61, 50));
+}
+
 // The camera's doubt beside a partly seen blue base: six blue points put a
 // cell at 0.9 m ahead, just inside the footprint's near edge (0.8 m).
 namespace {
