@@ -154,6 +154,10 @@ bool Firmware::start(const FirmwareSetup& setup, const Parameters& parameters) {
     }
     nav_config.camera_clears_floor = nav_config.camera_clears_floor || nav.opt_camera_floor;
     nav_config.camera_doubt_m = nav_config.camera_clears_floor ? nav.camera_doubt_m : 0.0;
+    if (setup.best_method) {
+        nav_config.vision.min_spread_m = nav.camera_min_spread_m;
+        nav_config.pose_at_frame_time = nav.pose_at_frame;
+    }
     if (nav.opt_planner) {
         apply_planner(&nav_config);
     }
@@ -426,10 +430,20 @@ void Firmware::step_navigation(uint64_t now_us) {
         (void)app::vision::classify(m_camera.frame().view(), outputs);
         const int cells = app::vision::project_to_points(
             g_blue_mask.view(), app::vision::view_of(g_tape_finder.topview_table()), g_blue_cells, kMaxBluePoints);
+        // The pose the frame was taken at (best): the odometry's is older or
+        // newer by up to a frame period and a report period.
+        app::nav::Pose2 at_frame{pose.x_m, pose.y_m, pose.theta_rad};
+        if (g_navigator.config().pose_at_frame_time) {
+            const double shift_s =
+                (static_cast<double>(m_camera.frame_timestamp_us()) - static_cast<double>(odometry.stamp_us)) * 1e-6;
+            at_frame = app::nav::frame_pose(at_frame, odometry.v_mps, odometry.omega_radps, shift_s);
+        }
+        const double frame_x_m = at_frame.x_m, frame_y_m = at_frame.y_m, frame_theta_rad = at_frame.theta_rad;
+        const double fc = std::cos(frame_theta_rad), fs = std::sin(frame_theta_rad);
         for (int k = 0; k < cells; ++k) {
             const app::vision::FloorPoint p = app::vision::cell_to_floor(g_blue_cells[k], m_parameters.camera);
-            g_blue_points[blue_count++] = app::nav::FloorPoint{pose.x_m + c * p.x_m - s * p.y_m,
-                                                               pose.y_m + s * p.x_m + c * p.y_m};
+            g_blue_points[blue_count++] = app::nav::FloorPoint{frame_x_m + fc * p.x_m - fs * p.y_m,
+                                                               frame_y_m + fs * p.x_m + fc * p.y_m};
         }
     }
     m_last_nav_us = now_us;

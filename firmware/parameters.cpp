@@ -93,6 +93,13 @@ const ParamSpec kTable[] = {
     {"nav.camera_doubt_m", ParamKind::real, 0, 0.5, 1, false, "m",
      "unseen cells this near a partly seen blue base are obstacles (camera floor model; 0 off)",
      FW_PARAM_FIELD(nav.camera_doubt_m), Storage::f64},
+    // The best method's own (issue 8's fields), read only with --method best.
+    {"nav.camera_min_spread_m", ParamKind::real, 0, 0.05, 1, false, "m",
+     "best: a cell is blue only when its blue points spread this far in x and y (0 off)",
+     FW_PARAM_FIELD(nav.camera_min_spread_m), Storage::f64},
+    {"nav.pose_at_frame", ParamKind::flag, 0, 1, 1, false, "",
+     "best: blue points projected from the pose at the frame's time, not the odometry's",
+     FW_PARAM_FIELD(nav.pose_at_frame), Storage::boolean},
     // The options beyond the thesis, each on top of the method (README, "Navigation").
     {"nav.opt.beyond_goal", ParamKind::flag, 0, 1, 1, false, "", "option: cells beyond the goal do not block it",
      FW_PARAM_FIELD(nav.opt_beyond_goal), Storage::boolean},

@@ -52,6 +52,10 @@ void apply_best_method(NavigatorConfig* config) {
     apply_sonar_model(config);
     config->camera_clears_floor = true;
     apply_planner(config);
+    // Not on (measured, README "Navigation"): the frame's own pose and the
+    // camera's spread (nav.pose_at_frame, nav.camera_min_spread_m) give the
+    // fields 85 of 100 against 83, but each alone turns room 18's 3 mm pass
+    // by a short box into a collision.
     apply_safety(config);
 }
 
