@@ -81,6 +81,13 @@ void Planner::configure(const PlannerConfig& config) {
     for (uint32_t& c : cost_to_goal_) {
         c = kUnreached;
     }
+    for (int16_t& p : heap_position_) {
+        p = -1;
+    }
+    searched_x0_ = 0;
+    searched_y0_ = 0;
+    searched_x1_ = -1;  // nothing searched yet: an empty box
+    searched_y1_ = -1;
     robot_local_ = -1;
     path_length_ = 0;
 }
@@ -241,12 +248,20 @@ void Planner::stamp_distances(uint8_t kind, const uint8_t* cost_by_distance2, in
 }
 
 void Planner::run_search(int goal_local, int stop_local) {
-    for (uint32_t& c : cost_to_goal_) {
-        c = kUnreached;
+    // Every cell is kUnreached and out of the heap before a search: a search
+    // writes costs only inside its region, so clearing the last search's
+    // region restores that (a whole-window memset per search was a tenth of
+    // the planner's instructions in the walled lab, the region being smaller).
+    for (int y = searched_y0_; y <= searched_y1_; ++y) {
+        uint32_t* row = cost_to_goal_ + y * kGridCells;
+        for (int x = searched_x0_; x <= searched_x1_; ++x) {
+            row[x] = kUnreached;
+        }
     }
-    for (int16_t& p : heap_position_) {
-        p = -1;
-    }
+    searched_x0_ = region_x0_;
+    searched_x1_ = region_x1_;
+    searched_y0_ = region_y0_;
+    searched_y1_ = region_y1_;
     heap_size_ = 0;
     settled_cells_ = 0;
     // A*: the heap is ordered by cost so far plus the octile distance to the
@@ -255,10 +270,10 @@ void Planner::run_search(int goal_local, int stop_local) {
     // the search may stop at the robot's cell). Each heap slot keeps its
     // cell's priority beside it (heap_key_), so a comparison is one load.
     const int stop_x = stop_local % kGridCells, stop_y = stop_local / kGridCells;
-    auto priority = [&](int cell) {
-        const int dx = std::abs(cell % kGridCells - stop_x), dy = std::abs(cell / kGridCells - stop_y);
+    auto priority = [&](int x, int y, uint32_t cost) {
+        const int dx = std::abs(x - stop_x), dy = std::abs(y - stop_y);
         const int lo = dx < dy ? dx : dy, hi = dx < dy ? dy : dx;
-        return cost_to_goal_[cell] + static_cast<uint32_t>(kStraightStep) * static_cast<uint32_t>(hi) +
+        return cost + static_cast<uint32_t>(kStraightStep) * static_cast<uint32_t>(hi) +
                static_cast<uint32_t>(kDiagonalStep - kStraightStep) * static_cast<uint32_t>(lo);
     };
     auto place = [&](int position, int item, uint32_t key) {
@@ -294,9 +309,22 @@ void Planner::run_search(int goal_local, int stop_local) {
         }
         place(position, item, key);
     };
+    // A step onto `next` (dx, dy from the current cell) at `step_cost`,
+    // passability already checked.
+    uint32_t current_cost = 0;
+    int cx = 0, cy = 0;
+    auto relax = [&](int next, int dx, int dy, uint32_t step_cost) {
+        const uint32_t candidate = current_cost + step_cost + cell_cost_[next];
+        if (candidate >= cost_to_goal_[next]) {
+            return;
+        }
+        cost_to_goal_[next] = candidate;
+        const int position = heap_position_[next] < 0 ? heap_size_++ : heap_position_[next];
+        sift_up(position, next, priority(cx + dx, cy + dy, candidate));
+    };
 
     cost_to_goal_[goal_local] = 0;
-    place(0, goal_local, priority(goal_local));
+    place(0, goal_local, priority(goal_local % kGridCells, goal_local / kGridCells, 0));
     heap_size_ = 1;
     while (heap_size_ > 0) {
         const int current = heap_[0];
@@ -311,8 +339,27 @@ void Planner::run_search(int goal_local, int stop_local) {
             // and is settled; what is left costs more and is never descended into.
             break;
         }
-        const int cx = current % kGridCells, cy = current / kGridCells;
-        const uint32_t current_cost = cost_to_goal_[current];
+        cx = current % kGridCells;
+        cy = current / kGridCells;
+        current_cost = cost_to_goal_[current];
+        if (cx > region_x0_ && cx < region_x1_ && cy > region_y0_ && cy < region_y1_) {
+            // Inside the region's border, as most cells are: all eight
+            // neighbours are in the region, each read once, and relaxed in
+            // kSteps' order (the heap's order of equal keys depends on it).
+            const uint8_t* c = cell_cost_ + current;
+            const bool east = c[1] != kImpassable, west = c[-1] != kImpassable;
+            const bool north = c[kGridCells] != kImpassable, south = c[-kGridCells] != kImpassable;
+            if (east) relax(current + 1, 1, 0, kStraightStep);
+            if (west) relax(current - 1, -1, 0, kStraightStep);
+            if (north) relax(current + kGridCells, 0, 1, kStraightStep);
+            if (south) relax(current - kGridCells, 0, -1, kStraightStep);
+            // A diagonal step must not cut the corner of an impassable cell.
+            if (east && north && c[kGridCells + 1] != kImpassable) relax(current + kGridCells + 1, 1, 1, kDiagonalStep);
+            if (east && south && c[1 - kGridCells] != kImpassable) relax(current + 1 - kGridCells, 1, -1, kDiagonalStep);
+            if (west && north && c[kGridCells - 1] != kImpassable) relax(current + kGridCells - 1, -1, 1, kDiagonalStep);
+            if (west && south && c[-1 - kGridCells] != kImpassable) relax(current - 1 - kGridCells, -1, -1, kDiagonalStep);
+            continue;
+        }
         for (const Step& st : kSteps) {
             const int nx = cx + st.dx, ny = cy + st.dy;
             if (nx < region_x0_ || nx > region_x1_ || ny < region_y0_ || ny > region_y1_) {
@@ -322,24 +369,19 @@ void Planner::run_search(int goal_local, int stop_local) {
             if (cell_cost_[next] == kImpassable) {
                 continue;
             }
-            // A diagonal step must not cut the corner of an impassable cell.
             if (st.dx != 0 && st.dy != 0 &&
                 (cell_cost_[cy * kGridCells + nx] == kImpassable || cell_cost_[ny * kGridCells + cx] == kImpassable)) {
                 continue;
             }
-            const uint32_t candidate = current_cost + st.cost + cell_cost_[next];
-            if (candidate >= cost_to_goal_[next]) {
-                continue;
-            }
-            cost_to_goal_[next] = candidate;
-            if (heap_position_[next] < 0) {
-                ++heap_size_;
-                sift_up(heap_size_ - 1, next, priority(next));
-            } else {
-                sift_up(heap_position_[next], next, priority(next));
-            }
+            relax(next, st.dx, st.dy, st.cost);
         }
     }
+    // Out of the heap again: what is left in it (connected() restores the
+    // part of heap_position_ it borrows itself).
+    for (int position = 0; position < heap_size_; ++position) {
+        heap_position_[heap_[position]] = -1;
+    }
+    heap_size_ = 0;
 }
 
 bool Planner::crossable_sonar_cell(const uint8_t* sonar_row, const uint8_t* floor_row, unsigned column) const {
@@ -473,48 +515,88 @@ bool Planner::plan_try(const HistogramGrid& sonar, bool use_sonar, const Histogr
 // meet, no when either runs out of cells first (the robot's pocket or the
 // goal's walled box is all there is on that side). The work is at most
 // twice the smaller side's cells, a byte per cell. Scratch: the transform's
-// array as the marks, the heap's arrays as the two queues (the search that
-// may follow re-initialises them). settled_cells_ counts the cells flooded.
+// array as the marks, two of the heap's arrays as the two queues.
+// settled_cells_ counts the cells flooded.
 bool Planner::connected(int goal_local, int stop_local) {
     if (goal_local == stop_local) {
         return true;
     }
     uint8_t* side = distance_scratch_;  // 0 not reached, 1 from the goal, 2 from the robot
     std::memset(side, 0, kPlannerCells);
-    int16_t* queue[2] = {heap_, heap_position_};
+    // The goal's queue in heap_, the robot's in heap_key_: both scratch
+    // between searches (heap_position_, which the search needs all -1, is
+    // left alone).
     int head[2] = {0, 0}, tail[2] = {1, 1};
-    queue[0][0] = static_cast<int16_t>(goal_local);
-    queue[1][0] = static_cast<int16_t>(stop_local);
+    heap_[0] = static_cast<int16_t>(goal_local);
+    heap_key_[0] = static_cast<uint32_t>(stop_local);
     side[goal_local] = 1;
     side[stop_local] = 2;
     settled_cells_ = 0;
+    // One cell of side k taken from its queue and its neighbours visited, in
+    // kSteps' order (the order decides which meeting is found first, and so
+    // settled_cells_): 1 the floods met, 0 not yet, -1 the side ran out.
+    auto flood_one = [&](int k) {
+        if (head[k] == tail[k]) {
+            return -1;
+        }
+        const int current = k == 0 ? heap_[head[k]] : static_cast<int>(heap_key_[head[k]]);
+        ++head[k];
+        ++settled_cells_;
+        const int cx = current % kGridCells, cy = current / kGridCells;
+        const uint8_t mine = static_cast<uint8_t>(k + 1);
+        bool met = false;
+        auto visit = [&](int next) {
+            if (met || side[next] == mine) {
+                return;
+            }
+            if (side[next] != 0) {
+                met = true;  // the other flood's cell
+                return;
+            }
+            side[next] = mine;
+            if (k == 0) {
+                heap_[tail[0]++] = static_cast<int16_t>(next);
+            } else {
+                heap_key_[tail[1]++] = static_cast<uint32_t>(next);
+            }
+        };
+        if (cx > region_x0_ && cx < region_x1_ && cy > region_y0_ && cy < region_y1_) {
+            // Inside the region's border: the search's fast path (run_search).
+            const uint8_t* c = cell_cost_ + current;
+            const bool east = c[1] != kImpassable, west = c[-1] != kImpassable;
+            const bool north = c[kGridCells] != kImpassable, south = c[-kGridCells] != kImpassable;
+            if (east) visit(current + 1);
+            if (west) visit(current - 1);
+            if (north) visit(current + kGridCells);
+            if (south) visit(current - kGridCells);
+            if (east && north && c[kGridCells + 1] != kImpassable) visit(current + kGridCells + 1);
+            if (east && south && c[1 - kGridCells] != kImpassable) visit(current + 1 - kGridCells);
+            if (west && north && c[kGridCells - 1] != kImpassable) visit(current + kGridCells - 1);
+            if (west && south && c[-1 - kGridCells] != kImpassable) visit(current - 1 - kGridCells);
+            return met ? 1 : 0;
+        }
+        for (const Step& st : kSteps) {
+            const int nx = cx + st.dx, ny = cy + st.dy;
+            if (nx < region_x0_ || nx > region_x1_ || ny < region_y0_ || ny > region_y1_) {
+                continue;
+            }
+            const int next = ny * kGridCells + nx;
+            if (cell_cost_[next] == kImpassable) {
+                continue;
+            }
+            if (st.dx != 0 && st.dy != 0 &&
+                (cell_cost_[cy * kGridCells + nx] == kImpassable || cell_cost_[ny * kGridCells + cx] == kImpassable)) {
+                continue;
+            }
+            visit(next);
+        }
+        return met ? 1 : 0;
+    };
     for (;;) {
         for (int k = 0; k < 2; ++k) {
-            if (head[k] == tail[k]) {
-                return false;
-            }
-            const int current = queue[k][head[k]++];
-            ++settled_cells_;
-            const int cx = current % kGridCells, cy = current / kGridCells;
-            const uint8_t mine = static_cast<uint8_t>(k + 1);
-            for (const Step& st : kSteps) {
-                const int nx = cx + st.dx, ny = cy + st.dy;
-                if (nx < region_x0_ || nx > region_x1_ || ny < region_y0_ || ny > region_y1_) {
-                    continue;
-                }
-                const int next = ny * kGridCells + nx;
-                if (side[next] == mine || cell_cost_[next] == kImpassable) {
-                    continue;
-                }
-                if (st.dx != 0 && st.dy != 0 &&
-                    (cell_cost_[cy * kGridCells + nx] == kImpassable || cell_cost_[ny * kGridCells + cx] == kImpassable)) {
-                    continue;
-                }
-                if (side[next] != 0) {
-                    return true;  // the other flood's cell
-                }
-                side[next] = mine;
-                queue[k][tail[k]++] = static_cast<int16_t>(next);
+            const int state = flood_one(k);
+            if (state != 0) {
+                return state > 0;
             }
         }
     }

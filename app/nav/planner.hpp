@@ -163,6 +163,9 @@ private:
     int obstacle_cells_ = 0;
     int settled_cells_ = 0;  // by the last plan's search (or its connectivity check, when that said no)
     bool search_ran_ = false;  // the last plan ran its search: cost_to_goal_ is its result
+    // The last search's region, local cells: the only cells of cost_to_goal_
+    // that are not kUnreached (empty when x1 < x0).
+    int searched_x0_ = 0, searched_y0_ = 0, searched_x1_ = -1, searched_y1_ = -1;
     // The disc each obstacle cell stamps: per offset, its cost (255 impassable).
     static constexpr int kMaxStampRadius = 10;  // cells: the widest band (camera-only, 0.95 m)
     // By squared distance in cells, 0 beyond the band's reach (stamp_radius_).
@@ -183,7 +186,7 @@ private:
     void remember_path();
     int16_t heap_[kPlannerCells];           // binary heap of local indices, ordered by cost_to_goal_
     uint32_t heap_key_[kPlannerCells];      // the priority of the cell in each heap slot
-    int16_t heap_position_[kPlannerCells];  // -1 not in the heap
+    int16_t heap_position_[kPlannerCells];  // -1 not in the heap (every entry, between searches)
     int heap_size_ = 0;
 };
 

@@ -750,3 +750,126 @@ TEST(NavPlanner, ItsThreeTriesInOneCallPlanAsTheThreeCallsWouldOnRandomGrids) {
     CHECK_TRUE(outcomes[1] >= 5);
     CHECK_TRUE(outcomes[2] >= 5);
 }
+
+namespace {
+
+// The planner's A* as it was first written (a bounds check per neighbour, a
+// whole-window reset per search), on the cost map the planner left behind
+// (cell_cost(), inside the region), from the goal's cell until the robot's
+// is settled; every cell's cost to the goal, world cells of the window.
+struct ReferenceSearch {
+    uint32_t cost[128 * 128];
+    int16_t heap[128 * 128];
+    uint32_t key[128 * 128];
+    int16_t position[128 * 128];
+    int size = 0;
+
+    void run(const Planner& planner, int x0, int y0, int x1, int y1, int goal, int stop) {
+        const int ox = g_sonar.origin_ix(), oy = g_sonar.origin_iy();
+        for (int i = 0; i < 128 * 128; ++i) {
+            cost[i] = kUnreached;
+            position[i] = -1;
+        }
+        auto impassable = [&](int local) { return planner.cell_cost(ox + local % 128, oy + local / 128) == 255; };
+        auto priority = [&](int cell) {
+            const int dx = std::abs(cell % 128 - stop % 128), dy = std::abs(cell / 128 - stop / 128);
+            return cost[cell] + 10u * static_cast<uint32_t>(std::max(dx, dy)) + 4u * static_cast<uint32_t>(std::min(dx, dy));
+        };
+        auto place = [&](int at, int item, uint32_t k) {
+            heap[at] = static_cast<int16_t>(item);
+            key[at] = k;
+            position[item] = static_cast<int16_t>(at);
+        };
+        auto sift_up = [&](int at, int item, uint32_t k) {
+            while (at > 0 && k < key[(at - 1) / 2]) {
+                place(at, heap[(at - 1) / 2], key[(at - 1) / 2]);
+                at = (at - 1) / 2;
+            }
+            place(at, item, k);
+        };
+        auto sift_down = [&](int at, int item, uint32_t k) {
+            for (int child = 2 * at + 1; child < size; child = 2 * at + 1) {
+                if (child + 1 < size && key[child + 1] < key[child]) ++child;
+                if (!(key[child] < k)) break;
+                place(at, heap[child], key[child]);
+                at = child;
+            }
+            place(at, item, k);
+        };
+        static const int steps[8][3] = {{1, 0, 10}, {-1, 0, 10}, {0, 1, 10},  {0, -1, 10},
+                                        {1, 1, 14}, {1, -1, 14}, {-1, 1, 14}, {-1, -1, 14}};
+        cost[goal] = 0;
+        size = 0;
+        place(0, goal, priority(goal));
+        size = 1;
+        while (size > 0) {
+            const int current = heap[0];
+            position[current] = -1;
+            if (--size > 0) sift_down(0, heap[size], key[size]);
+            if (current == stop) break;
+            const int cx = current % 128, cy = current / 128;
+            for (const auto& st : steps) {
+                const int nx = cx + st[0], ny = cy + st[1];
+                if (nx < x0 || nx > x1 || ny < y0 || ny > y1) continue;
+                const int next = ny * 128 + nx;
+                if (impassable(next)) continue;
+                if (st[0] != 0 && st[1] != 0 && (impassable(cy * 128 + nx) || impassable(ny * 128 + cx))) continue;
+                const uint32_t candidate = cost[current] + static_cast<uint32_t>(st[2]) +
+                                           planner.cell_cost(g_sonar.origin_ix() + nx, g_sonar.origin_iy() + ny);
+                if (candidate >= cost[next]) continue;
+                cost[next] = candidate;
+                if (position[next] < 0) {
+                    ++size;
+                    sift_up(size - 1, next, priority(next));
+                } else {
+                    sift_up(position[next], next, priority(next));
+                }
+            }
+        }
+    }
+};
+
+}  // namespace
+
+TEST(NavPlanner, ItsSearchLeavesEveryCellTheCostTheFirstWrittenSearchGaveOnRandomGrids) {
+    // One planner through a run of plans (regions of several sizes, whole
+    // windows that ask first whether a way exists, ways found and none), so
+    // that each search starts from what the last left: the fast path inside
+    // the region, the reset of only the last region, and the flood's
+    // borrowed queues must leave every cell's cost as the reference's, the
+    // frontier's tentative costs included (the heap's order of equal keys
+    // decides them, and the waypoint's descent reads them).
+    TestRng rng{31337};
+    static ReferenceSearch reference;
+    PlannerConfig config;
+    g_planner.configure(config);
+    int searched = 0, found = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+        random_clutter(rng, 5.05, 5.05, 40 + 6 * trial, nullptr);
+        const int ox = g_sonar.origin_ix(), oy = g_sonar.origin_iy();
+        const int gx = 3 + rng.below(122), gy = 3 + rng.below(122);  // the goal's window cell
+        const double goal_x = kCellSize_m * (ox + gx + 0.5), goal_y = kCellSize_m * (oy + gy + 0.5);
+        const bool whole = trial % 3 == 2;
+        const bool planned = g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, goal_x, goal_y, false, nullptr, whole);
+        const int rx = 50 - ox, ry = 50 - oy;  // the robot's window cell
+        if (g_planner.cell_cost(ox + rx, oy + ry) == 255 || (whole && !planned)) {
+            continue;  // the search started elsewhere, or did not run
+        }
+        const int margin = whole ? 128 : 30;
+        const int x0 = std::max(0, std::min(rx, gx) - margin), x1 = std::min(127, std::max(rx, gx) + margin);
+        const int y0 = std::max(0, std::min(ry, gy) - margin), y1 = std::min(127, std::max(ry, gy) + margin);
+        reference.run(g_planner, x0, y0, x1, y1, gy * 128 + gx, ry * 128 + rx);
+        ++searched;
+        found += planned ? 1 : 0;
+        for (int ly = 0; ly < 128; ++ly) {
+            for (int lx = 0; lx < 128; ++lx) {
+                if (reference.cost[ly * 128 + lx] != g_planner.cost_to_goal(ox + lx, oy + ly)) {
+                    FAIL("a cell's cost to the goal differs from the reference search's");
+                }
+            }
+        }
+    }
+    CHECK_TRUE(searched >= 20);
+    CHECK_TRUE(found >= 10);
+    CHECK_TRUE(searched - found >= 3);
+}
