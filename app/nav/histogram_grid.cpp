@@ -91,6 +91,18 @@ void HistogramGrid::decrement(int ix, int iy, uint8_t amount) {
     value = static_cast<uint8_t>(value > amount ? value - amount : 0);
 }
 
+void HistogramGrid::decrement_run(int ix0, int ix1, int iy, uint8_t amount) {
+    if (iy < origin_iy_ || iy >= origin_iy_ + kGridCells) {
+        return;
+    }
+    const int lo = std::max(ix0, origin_ix_), hi = std::min(ix1, origin_ix_ + kGridCells - 1);
+    uint8_t* row = cells_ + (static_cast<unsigned>(iy) & kGridMask) * kGridCells;
+    for (int ix = lo; ix <= hi; ++ix) {
+        uint8_t& value = row[static_cast<unsigned>(ix) & kGridMask];
+        value = static_cast<uint8_t>(value > amount ? value - amount : 0);
+    }
+}
+
 void HistogramGrid::set(int ix, int iy, uint8_t value) {
     if (contains(ix, iy)) {
         cell(ix, iy) = value > config_.max_certainty ? config_.max_certainty : value;
@@ -138,6 +150,7 @@ void clear_beam(HistogramGrid& grid, const SonarSample& sample, int hit_ix, int 
 // the echo less one cell. Bounded: the cone's bounding box at 4 m and 7.5
 // deg is under 45 x 45 cells.
 void clear_cone(HistogramGrid& grid, const SonarSample& sample, double half_angle_rad, uint8_t amount) {
+    FW_ASSERT(half_angle_rad > 0.0 && half_angle_rad < 1.5707963267948966);  // convex: see the runs below
     const double reach_m = sample.range_m - kCellSize_m;
     if (reach_m <= 0.0) {
         return;
@@ -182,16 +195,29 @@ void clear_cone(HistogramGrid& grid, const SonarSample& sample, double half_angl
         inside_edge(n2x, n2y);
         const int row_x0 = std::max(x0, cell_index(sample.sensor_x_m + lo) - 1);
         const int row_x1 = std::min(x1, cell_index(sample.sensor_x_m + hi) + 1);
-        for (int ix = row_x0; ix <= row_x1; ++ix) {
+        auto inside = [&](int ix) {
             const double ox = cell_centre_m(ix) - sample.sensor_x_m;
             const double d2 = ox * ox + oy * oy;
             const double along = ox * c + oy * s;
             // Inside the cone: along > 0 and along / d >= cos(half angle).
-            if (d2 > reach2 || along <= 0.0 || along * along < cos_half * cos_half * d2) {
-                continue;
-            }
-            grid.decrement(ix, iy, amount);
+            return !(d2 > reach2 || along <= 0.0 || along * along < cos_half * cos_half * d2);
+        };
+        // The cells inside are one run (a sector of less than a half disc is
+        // convex, and so is its meeting with a row): its ends are found with
+        // the exact test, from each end of the widened interval inwards, and
+        // the cells between them are inside without a test of their own.
+        int first = row_x0;
+        while (first <= row_x1 && !inside(first)) {
+            ++first;
         }
+        if (first > row_x1) {
+            continue;
+        }
+        int last = row_x1;
+        while (last > first && !inside(last)) {
+            --last;
+        }
+        grid.decrement_run(first, last, iy, amount);
     }
 }
 

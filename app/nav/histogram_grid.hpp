@@ -78,6 +78,9 @@ public:
     bool increment_by(int ix, int iy, uint8_t amount);
     //! Subtracts `amount` (floor 0); ignored outside the window.
     void decrement(int ix, int iy, uint8_t amount);
+    //! decrement() of cells ix0..ix1 (inclusive) of row iy, in one pass over
+    //! the storage row (the sonar cone's clearing, row by row).
+    void decrement_run(int ix0, int ix1, int iy, uint8_t amount);
     //! For tests and benchmarks: sets a cell (capped at max_certainty).
     void set(int ix, int iy, uint8_t value);
 

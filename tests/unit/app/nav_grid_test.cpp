@@ -204,3 +204,37 @@ TEST(NavGrid, CountsVisionPointsOnlyInsideTheActiveWindowByDefault) {
     LONGS_EQUAL(1, g_vision.add_frame(g_grid, vision, 1.05, 1.05, points, 6));
     LONGS_EQUAL(1, g_grid.at(27, 10));
 }
+
+TEST(NavGrid, DecrementsARunOfARowAsItsCellsOneByOneWouldAcrossTheWindowsEdgesAndItsWrap) {
+    // The window at (-54, -54)..(73, 73): runs that start or end outside it,
+    // rows outside it, and runs over the storage's wrap (world column 0 is
+    // not storage column 0 here), against decrement() cell by cell.
+    static HistogramGrid expected;
+    uint32_t state = 12345u;
+    auto below = [&state](int n) {
+        state = state * 1664525u + 1013904223u;
+        return static_cast<int>((state >> 8) % static_cast<uint32_t>(n));
+    };
+    for (int iy = -54; iy < 74; ++iy) {
+        for (int ix = -54; ix < 74; ++ix) {
+            g_grid.set(ix, iy, static_cast<uint8_t>(below(8)));
+        }
+    }
+    expected = g_grid;
+    int changed = 0;
+    for (int k = 0; k < 300; ++k) {
+        const int iy = -60 + below(140), ix0 = -60 + below(140), ix1 = ix0 + below(40) - 5;
+        const uint8_t amount = static_cast<uint8_t>(1 + below(3));
+        g_grid.decrement_run(ix0, ix1, iy, amount);
+        for (int ix = ix0; ix <= ix1; ++ix) {
+            changed += expected.at(ix, iy) > 0 ? 1 : 0;
+            expected.decrement(ix, iy, amount);
+        }
+    }
+    CHECK_TRUE(changed > 1000);
+    for (int iy = -60; iy < 80; ++iy) {
+        for (int ix = -60; ix < 80; ++ix) {
+            LONGS_EQUAL(expected.at(ix, iy), g_grid.at(ix, iy));
+        }
+    }
+}
