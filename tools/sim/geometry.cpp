@@ -522,4 +522,22 @@ double Geometry::cast(const SensorMount& mount, double part_heading_rad, const C
     return std::max(best, cone.min_range_m);
 }
 
+Clearance NearestMemo::nearest(const Geometry& geometry, double x_m, double y_m, double cap_m) {
+    // Far above the distances' rounding, far below any clearance that matters.
+    constexpr double kRounding_m = 1e-9;
+    if (m_radius_m >= 0.0 && m_radius_m - std::hypot(x_m - m_x_m, y_m - m_y_m) > cap_m + kRounding_m) {
+        return Clearance{cap_m, 0.0, 0.0, 0.0, false};
+    }
+    ++m_searches;
+    const double search_cap_m = cap_m + kLookahead_m;
+    Clearance found = geometry.nearest(x_m, y_m, search_cap_m);
+    m_x_m = x_m;
+    m_y_m = y_m;
+    m_radius_m = found.found ? found.distance_m : search_cap_m;
+    if (!found.found || found.distance_m > cap_m) {
+        return Clearance{cap_m, 0.0, 0.0, 0.0, false};
+    }
+    return found;
+}
+
 }  // namespace sim

@@ -140,4 +140,30 @@ class Geometry {
     double m_gather_x = 0.0, m_gather_y = 0.0;
 };
 
+//! Geometry::nearest() for a point that moves a little at a time through a
+//! world that stands still (the robot's centre, every 1 ms step): the same
+//! answer, with a search only now and then while the point is far from
+//! everything. Each search looks kLookahead_m beyond the cap (what it finds
+//! beyond the cap is reported as nothing found: the search within the cap
+//! would have found nothing there either, and within the cap both find the
+//! same nearest primitive, the first of the least distance in the same
+//! order), and leaves a disc round the point with no obstacle inside: the
+//! distance found, or the cap plus the look-ahead. A later point nearer the
+//! disc's centre than its radius less the cap has nothing within the cap
+//! (the triangle inequality) and needs no search: at 1 m/s a step moves
+//! 1 mm, so one search answers up to 250 of them. forget() when the world
+//! changes (a mover moves).
+class NearestMemo {
+   public:
+    static constexpr double kLookahead_m = 0.25;
+    void forget() { m_radius_m = -1.0; }
+    Clearance nearest(const Geometry& geometry, double x_m, double y_m, double cap_m);
+    size_t searches() const { return m_searches; }
+
+   private:
+    double m_x_m = 0.0, m_y_m = 0.0;  //!< the last point searched
+    double m_radius_m = -1.0;         //!< no obstacle nearer it than this (< 0: nothing known)
+    size_t m_searches = 0;
+};
+
 }  // namespace sim

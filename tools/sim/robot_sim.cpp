@@ -83,6 +83,7 @@ bool RobotSim::init(const World& world, const SimConfig& config, char* error, si
     }
     m_config = config;
     m_geometry.init(world);
+    m_nearest.forget();
     m_movers = world.movers;
     m_mover_travelled_m.assign(m_movers.size(), 0.0);
     m_mover_at.clear();
@@ -224,7 +225,8 @@ void RobotSim::step() {
     // (for min_clearance_m) and near contact (for the bump panels).
     const double cap_m = m_config.robot_radius_m + std::max(m_min_clearance, 2.0 * kBumpRelease_m);
     if (moves) {
-        contact = m_geometry.nearest(planned.new_x_m, planned.new_y_m, cap_m);
+        contact = m_movers.empty() ? m_nearest.nearest(m_geometry, planned.new_x_m, planned.new_y_m, cap_m)
+                                   : m_geometry.nearest(planned.new_x_m, planned.new_y_m, cap_m);
         blocked = contact.found && contact.distance_m < m_config.robot_radius_m;
         if (!blocked) {
             m_clearance = contact.found ? contact.distance_m - m_config.robot_radius_m : cap_m;

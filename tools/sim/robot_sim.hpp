@@ -289,6 +289,7 @@ class RobotSim {
     std::vector<MoverPoint> m_mover_at;
     double m_clearance = 0.0;  // body's clearance now
     double m_min_clearance = 0.0;
+    NearestMemo m_nearest;  // the robot's clearance query while no mover moves the world
     DeviceCounters m_counters = {};
 };
 
