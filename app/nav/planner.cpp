@@ -144,26 +144,63 @@ void Planner::build_cost_map(const HistogramGrid& sonar, bool use_sonar, const H
     // the same costs (a band's cost falls with the distance, so the larger
     // of two costs is the cost at the nearer cell).
     const bool camera_only_kind = config_.camera_only_extra_m > 0.0;
+    // With one kind only (no relaxed plan, no camera-only band), a cell's
+    // kind is 1 exactly where either sensor is sure of it: computed for
+    // a whole row at once.
+    static_assert(kSolidObstacle == 1, "a sure cell's mark is its kind");
+    const bool one_kind = !relaxed && !camera_only_kind;
+    const uint8_t sonar_sure = use_sonar ? config_.sonar_occupied : uint8_t{255};  // 255: never (a certainty is <= 50)
+    const uint8_t camera_sure = use_vision ? config_.vision_occupied : uint8_t{255};
+    FW_ASSERT(sonar.config().max_certainty < 255 && vision.config().max_certainty < 255);
+    for (int ly = 0; ly < kGridCells; ++ly) {
+        row_obstacles_[ly] = 0;
+    }
     for (int ly = scan_y0; ly <= scan_y1; ++ly) {
         const int iy = origin_iy_ + ly;
         const uint8_t* sonar_row = sonar.storage_row(iy);
         const uint8_t* vision_row = vision.storage_row(iy);
         const uint8_t* floor_row = floor_seen != nullptr ? floor_seen->storage_row(iy) : nullptr;
-        for (int lx = scan_x0; lx <= scan_x1; ++lx) {
-            const unsigned column = HistogramGrid::storage_column(origin_ix_ + lx);
-            const bool seen_by_sonar = use_sonar && sonar_row[column] >= config_.sonar_occupied;
-            const bool seen_by_camera = use_vision && vision_row[column] >= config_.vision_occupied;
-            if (!seen_by_sonar && !seen_by_camera) {
-                continue;
+        uint8_t* kinds = obstacle_ + ly * kGridCells;
+        int in_row = 0;
+        if (one_kind) {
+            // Marks in storage order over the whole row (fixed-length loops
+            // are the ones the compiler vectorizes at -O2), turned to window
+            // order (storage column c is window column c - first), then
+            // cleared outside the scanned columns and counted.
+            uint8_t marks[kGridCells];
+            for (int c = 0; c < kGridCells; ++c) {
+                marks[c] = static_cast<uint8_t>((sonar_row[c] >= sonar_sure) | (vision_row[c] >= camera_sure));
             }
-            const bool crossable = relaxed && !seen_by_camera && crossable_sonar_cell(sonar_row, floor_row, column);
-            const uint8_t kind = crossable ? kCrossableObstacle
-                                 : camera_only_kind && seen_by_camera && sonar_row[column] == 0 ? kCameraOnlyObstacle
-                                                                                                 : kSolidObstacle;
-            obstacle_[ly * kGridCells + lx] = kind;
-            ++cells_of_kind[kind];
-            ++obstacle_cells_;
+            const int first = static_cast<int>(HistogramGrid::storage_column(origin_ix_));  // window column 0's
+            std::memcpy(kinds, marks + first, static_cast<size_t>(kGridCells - first));
+            std::memcpy(kinds + (kGridCells - first), marks, static_cast<size_t>(first));
+            std::memset(kinds, 0, static_cast<size_t>(scan_x0));
+            std::memset(kinds + scan_x1 + 1, 0, static_cast<size_t>(kGridCells - 1 - scan_x1));
+            int marked = 0;
+            for (int x = 0; x < kGridCells; ++x) {
+                marked += kinds[x];
+            }
+            in_row = marked;
+            cells_of_kind[kSolidObstacle] += in_row;
+        } else {
+            for (int lx = scan_x0; lx <= scan_x1; ++lx) {
+                const unsigned column = HistogramGrid::storage_column(origin_ix_ + lx);
+                const bool seen_by_sonar = use_sonar && sonar_row[column] >= config_.sonar_occupied;
+                const bool seen_by_camera = use_vision && vision_row[column] >= config_.vision_occupied;
+                if (!seen_by_sonar && !seen_by_camera) {
+                    continue;
+                }
+                const bool crossable = relaxed && !seen_by_camera && crossable_sonar_cell(sonar_row, floor_row, column);
+                const uint8_t kind = crossable                                                       ? kCrossableObstacle
+                                     : camera_only_kind && seen_by_camera && sonar_row[column] == 0 ? kCameraOnlyObstacle
+                                                                                                     : kSolidObstacle;
+                kinds[lx] = kind;
+                ++cells_of_kind[kind];
+                ++in_row;
+            }
         }
+        row_obstacles_[ly] = static_cast<uint8_t>(in_row > 0 ? 1 : 0);
+        obstacle_cells_ += in_row;
     }
     // A kind with no cell stamps nothing: its transform is skipped.
     if (cells_of_kind[kSolidObstacle] > 0) {
@@ -223,7 +260,22 @@ void Planner::stamp_distances(uint8_t kind, const uint8_t* cost_by_distance2, in
     std::memset(squared, cap * cap, sizeof squared);
     uint8_t* sq = squared + kMaxStampRadius;
     uint8_t d2[kGridCells];
+    // A row with no obstacle cell (of any kind) within r rows has every
+    // column distance at the cap, every squared distance beyond the band,
+    // and so no cost to stamp: skipped. near[] counts the rows with one in
+    // a sliding window of 2r + 1 rows.
+    int near = 0;
+    for (int y = region_y0_ - r; y < region_y0_ + r; ++y) {
+        near += y >= 0 && y < kGridCells ? row_obstacles_[y] : 0;
+    }
     for (int y = region_y0_; y <= region_y1_; ++y) {
+        near += y + r < kGridCells ? row_obstacles_[y + r] : 0;
+        const int leaving = y - r;
+        const int near_here = near;
+        near -= leaving >= 0 ? row_obstacles_[leaving] : 0;
+        if (near_here == 0) {
+            continue;
+        }
         const uint8_t* g = column_distance + y * kGridCells;
         for (int x = 0; x < kGridCells; ++x) {
             sq[x] = static_cast<uint8_t>(g[x] * g[x]);  // <= 121

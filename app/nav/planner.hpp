@@ -175,6 +175,7 @@ private:
     uint8_t camera_stamp_by_distance2_[kStampTableSize];     // the same, camera-only cells
     void stamp_distances(uint8_t kind, const uint8_t* cost_by_distance2, int scan_y0, int scan_y1);
     uint8_t distance_scratch_[kPlannerCells];  // the transform's column distances
+    uint8_t row_obstacles_[kGridCells];         // 1: the row holds an obstacle cell of any kind
     int stamp_radius_ = 0;
     uint8_t obstacle_[kPlannerCells];
     uint8_t cell_cost_[kPlannerCells];  // 255 impassable, else the band cost

@@ -873,3 +873,33 @@ TEST(NavPlanner, ItsSearchLeavesEveryCellTheCostTheFirstWrittenSearchGaveOnRando
     CHECK_TRUE(found >= 10);
     CHECK_TRUE(searched - found >= 3);
 }
+
+TEST(NavPlanner, ItsCostMapInARegionEqualsOneFromScratchWhereverTheWindowLiesOnSparseAndDenseGrids) {
+    // Windows at any offset in the grids' storage (the scan reads each
+    // storage row whole and turns it), regions of any size and place, grids
+    // with rows far from every obstacle (whose transform is skipped) and
+    // grids full of them.
+    TestRng rng{2718};
+    int cells_checked = 0;
+    for (int trial = 0; trial < 24; ++trial) {
+        g_planner.configure(PlannerConfig{});
+        const double x_m = -20.0 + 0.1 * rng.below(400), y_m = -20.0 + 0.1 * rng.below(400);
+        random_clutter(rng, x_m, y_m, trial % 2 == 0 ? 6 : 200, nullptr);
+        const int ox = g_sonar.origin_ix(), oy = g_sonar.origin_iy();
+        const int gx = 3 + rng.below(122), gy = 3 + rng.below(122);
+        (void)g_planner.plan(g_sonar, true, g_vision, true, x_m, y_m, kCellSize_m * (ox + gx + 0.5),
+                             kCellSize_m * (oy + gy + 0.5));
+        const int rx = app::nav::cell_index(x_m) - ox, ry = app::nav::cell_index(y_m) - oy;
+        const int x0 = std::max(0, std::min(rx, gx) - 30), x1 = std::min(127, std::max(rx, gx) + 30);
+        const int y0 = std::max(0, std::min(ry, gy) - 30), y1 = std::min(127, std::max(ry, gy) + 30);
+        for (int ly = y0; ly <= y1; ly += 2) {
+            for (int lx = x0; lx <= x1; lx += 2) {
+                if (lx == gx && ly == gy) continue;  // the goal's cell costs 0 whatever is near
+                LONGS_EQUAL(reference_cell_cost(PlannerConfig{}, ox + lx, oy + ly, false),
+                            g_planner.cell_cost(ox + lx, oy + ly));
+                ++cells_checked;
+            }
+        }
+    }
+    CHECK_TRUE(cells_checked > 20000);
+}
