@@ -185,10 +185,11 @@ void clear_cone(HistogramGrid& grid, const SonarSample& sample, double half_angl
                 return;  // an edge along the row: no bound on x from it
             }
             const double bound = -ny * oy / nx;
+            // (Comparisons, not fmax/fmin: those are calls at -O2, and nothing here is NaN.)
             if (nx > 0.0) {
-                lo = std::fmax(lo, bound);
+                lo = bound > lo ? bound : lo;
             } else {
-                hi = std::fmin(hi, bound);
+                hi = bound < hi ? bound : hi;
             }
         };
         inside_edge(n1x, n1y);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <type_traits>
 
 #include "hal/assert.hpp"
 
@@ -587,15 +588,23 @@ bool Planner::connected(int goal_local, int stop_local) {
     // One cell of side k taken from its queue and its neighbours visited, in
     // kSteps' order (the order decides which meeting is found first, and so
     // settled_cells_): 1 the floods met, 0 not yet, -1 the side ran out.
-    auto flood_one = [&](int k) {
+    // Instantiated once per side (k a constant), so the queue and the mark
+    // are chosen at compile time.
+    auto flood_one = [&](auto side_tag) {
+        constexpr int k = decltype(side_tag)::value;
         if (head[k] == tail[k]) {
             return -1;
         }
-        const int current = k == 0 ? heap_[head[k]] : static_cast<int>(heap_key_[head[k]]);
+        int current = 0;
+        if constexpr (k == 0) {
+            current = heap_[head[0]];
+        } else {
+            current = static_cast<int>(heap_key_[head[1]]);
+        }
         ++head[k];
         ++settled_cells_;
         const int cx = current % kGridCells, cy = current / kGridCells;
-        const uint8_t mine = static_cast<uint8_t>(k + 1);
+        constexpr uint8_t mine = static_cast<uint8_t>(k + 1);
         bool met = false;
         auto visit = [&](int next) {
             if (met || side[next] == mine) {
@@ -606,7 +615,7 @@ bool Planner::connected(int goal_local, int stop_local) {
                 return;
             }
             side[next] = mine;
-            if (k == 0) {
+            if constexpr (k == 0) {
                 heap_[tail[0]++] = static_cast<int16_t>(next);
             } else {
                 heap_key_[tail[1]++] = static_cast<uint32_t>(next);
@@ -645,11 +654,13 @@ bool Planner::connected(int goal_local, int stop_local) {
         return met ? 1 : 0;
     };
     for (;;) {
-        for (int k = 0; k < 2; ++k) {
-            const int state = flood_one(k);
-            if (state != 0) {
-                return state > 0;
-            }
+        const int goal_side = flood_one(std::integral_constant<int, 0>{});
+        if (goal_side != 0) {
+            return goal_side > 0;
+        }
+        const int robot_side = flood_one(std::integral_constant<int, 1>{});
+        if (robot_side != 0) {
+            return robot_side > 0;
         }
     }
 }
