@@ -351,9 +351,14 @@ void Planner::run_search(int goal_local, int stop_local) {
             if (child >= heap_size_) {
                 break;
             }
-            if (child + 1 < heap_size_ && heap_key_[child + 1] < heap_key_[child]) {
-                ++child;
-            }
+            // The right child when it is in the heap and strictly smaller,
+            // chosen without a branch: which child is smaller is a coin
+            // toss to the branch predictor, and the mispredictions were most
+            // of the search's time. heap_key_[right] is always inside the
+            // array (one slot beyond the cells: right <= heap_size_); a
+            // slot beyond the heap is read and ignored.
+            const int right = child + 1;
+            child += static_cast<int>(right < heap_size_) & static_cast<int>(heap_key_[right] < heap_key_[child]);
             if (!(heap_key_[child] < key)) {
                 break;
             }

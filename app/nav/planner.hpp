@@ -186,7 +186,7 @@ private:
     int path_length_ = 0;
     void remember_path();
     int16_t heap_[kPlannerCells];           // binary heap of local indices, ordered by cost_to_goal_
-    uint32_t heap_key_[kPlannerCells];      // the priority of the cell in each heap slot
+    uint32_t heap_key_[kPlannerCells + 1];  // the priority of the cell in each heap slot (+1: sift_down's read)
     int16_t heap_position_[kPlannerCells];  // -1 not in the heap (every entry, between searches)
     int heap_size_ = 0;
 };
