@@ -179,10 +179,16 @@ SIMULATOR_OBJ := $(call fw_obj,$(SIM_MAIN_SRC) $(FW_GUARD_SRC) $(PORTABLE_SRC) $
 
 $(BUILD)/obj/fw/firmware/main_sim.o $(BUILD)/obj/fw/firmware/main_sim_outputs.o: FW_CXXFLAGS += -Ihal/sim
 
+# Linked statically: a run of b21r-sim is often a few hundredths of a
+# second (nav_bench's hundreds of them, b21r-bench-mission's speed rows), and
+# the dynamic loader's relocations of libstdc++ were a third of the 10 ms its
+# start took (measured: 10 ms of CPU time to 5).
+SIM_LDFLAGS := -static
+
 $(SIMULATOR): $(SIMULATOR_OBJ) $(BUDGET_LD)
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  LINK    $@")
-	$(Q)$(CXX) -o $@ $(SIMULATOR_OBJ) -Wl,-T,$(BUDGET_LD) -Wl,-Map,$@.map $(HEAP_WRAP) $(TAP_WRAP)
+	$(Q)$(CXX) -o $@ $(SIMULATOR_OBJ) $(SIM_LDFLAGS) -Wl,-T,$(BUDGET_LD) -Wl,-Map,$@.map $(HEAP_WRAP) $(TAP_WRAP)
 
 # ---- the replay: the same firmware on a recording ----------------------------------
 # hal/replay answers the device HAL from the file; panic and the log sink are
