@@ -149,15 +149,22 @@ void clear_beam(HistogramGrid& grid, const SonarSample& sample, int hit_ix, int 
 // Decrements every cell whose centre is inside the cone and nearer than
 // the echo less one cell. Bounded: the cone's bounding box at 4 m and 7.5
 // deg is under 45 x 45 cells.
-void clear_cone(HistogramGrid& grid, const SonarSample& sample, double half_angle_rad, uint8_t amount) {
-    FW_ASSERT(half_angle_rad > 0.0 && half_angle_rad < 1.5707963267948966);  // convex: see the runs below
+// The trigonometry of one reading's cone: its axis (c, s) and the half
+// angle's, worked out once by the caller (the axis's for the echo's cell
+// too, the half angle's for every reading of a batch).
+struct ConeTrig {
+    double c, s;                // cos and sin of the axis
+    double cos_half, sin_half;  // of the half angle
+};
+
+void clear_cone(HistogramGrid& grid, const SonarSample& sample, const ConeTrig& trig, uint8_t amount) {
     const double reach_m = sample.range_m - kCellSize_m;
     if (reach_m <= 0.0) {
         return;
     }
-    const double c = std::cos(sample.axis_rad), s = std::sin(sample.axis_rad);
-    const double cos_half = std::cos(half_angle_rad);
-    const double spread_m = reach_m * std::sin(half_angle_rad);
+    const double c = trig.c, s = trig.s;
+    const double cos_half = trig.cos_half;
+    const double spread_m = reach_m * trig.sin_half;
     // The cone's bounding box: the apex, and the far ends of its two edges and axis.
     const double far_x = sample.sensor_x_m + reach_m * c, far_y = sample.sensor_y_m + reach_m * s;
     const int x0 = cell_index(std::fmin(sample.sensor_x_m, far_x) - spread_m);
@@ -172,28 +179,39 @@ void clear_cone(HistogramGrid& grid, const SonarSample& sample, double half_angl
     // a fifth of the tests for a cone across the grid's diagonal. The
     // wedge's edges at +-half: inward normals n1 = (sin(a+h), -cos(a+h)) and
     // n2 = (-sin(a-h), cos(a-h)); a point is inside when n . (ox, oy) >= 0.
-    const double sin_half = std::sin(half_angle_rad);
+    const double sin_half = trig.sin_half;
     const double n1x = s * cos_half + c * sin_half, n1y = -(c * cos_half - s * sin_half);
     const double n2x = -(s * cos_half - c * sin_half), n2y = c * cos_half + s * sin_half;
+    // Where an edge meets a row: x = slope * oy, slope = -ny / nx (a
+    // multiplication a row, not a division; the interval's widening by a
+    // cell covers its rounding many times over). An edge along the rows
+    // (|nx| < 1e-9) bounds nothing; nx > 0 bounds x from below.
+    struct EdgeBound {
+        bool bounds;
+        bool lower;
+        double slope;
+    };
+    auto edge_bound = [](double nx, double ny) {
+        return EdgeBound{!(std::fabs(nx) < 1e-9), nx > 0.0, std::fabs(nx) < 1e-9 ? 0.0 : -ny / nx};
+    };
+    const EdgeBound edges[2] = {edge_bound(n1x, n1y), edge_bound(n2x, n2y)};
     for (int iy = y0; iy <= y1; ++iy) {
         const double oy = cell_centre_m(iy) - sample.sensor_y_m;
         const double half_chord2 = reach2 - oy * oy;
         const double half_chord = half_chord2 > 0.0 ? std::sqrt(half_chord2) : 0.0;
         double lo = -half_chord, hi = half_chord;
-        auto inside_edge = [&](double nx, double ny) {
-            if (std::fabs(nx) < 1e-9) {
-                return;  // an edge along the row: no bound on x from it
+        for (const EdgeBound& edge : edges) {
+            if (!edge.bounds) {
+                continue;
             }
-            const double bound = -ny * oy / nx;
+            const double bound = edge.slope * oy;
             // (Comparisons, not fmax/fmin: those are calls at -O2, and nothing here is NaN.)
-            if (nx > 0.0) {
+            if (edge.lower) {
                 lo = bound > lo ? bound : lo;
             } else {
                 hi = bound < hi ? bound : hi;
             }
-        };
-        inside_edge(n1x, n1y);
-        inside_edge(n2x, n2y);
+        }
         const int row_x0 = std::max(x0, cell_index(sample.sensor_x_m + lo) - 1);
         const int row_x1 = std::min(x1, cell_index(sample.sensor_x_m + hi) + 1);
         auto inside = [&](int ix) {
@@ -228,17 +246,21 @@ int add_sonar_readings(HistogramGrid& grid, const SonarGridConfig& config, const
     FW_ASSERT(count >= 0 && count <= kMaxSonarSamples);
     FW_ASSERT(count == 0 || samples != nullptr);
     FW_ASSERT(config.max_range_m <= 4.0 + 1e-9);  // clear_beam's step bound
+    FW_ASSERT(config.cone_half_angle_rad > 0.0 && config.cone_half_angle_rad < 1.5707963267948966);  // convex: clear_cone's runs
+    ConeTrig trig{0.0, 0.0, std::cos(config.cone_half_angle_rad), std::sin(config.cone_half_angle_rad)};
     int incremented = 0;
     for (int i = 0; i < count; ++i) {
         const SonarSample& sample = samples[i];
         if (sample.no_echo && config.clear_on_no_echo) {
             SonarSample silent = sample;
             silent.range_m = config.no_echo_clear_range_m;
+            trig.c = std::cos(silent.axis_rad);
+            trig.s = std::sin(silent.axis_rad);
             if (config.clear_cone) {
-                clear_cone(grid, silent, config.cone_half_angle_rad, config.clear_amount);
+                clear_cone(grid, silent, trig, config.clear_amount);
             } else {
-                const int far_ix = cell_index(silent.sensor_x_m + silent.range_m * std::cos(silent.axis_rad));
-                const int far_iy = cell_index(silent.sensor_y_m + silent.range_m * std::sin(silent.axis_rad));
+                const int far_ix = cell_index(silent.sensor_x_m + silent.range_m * trig.c);
+                const int far_iy = cell_index(silent.sensor_y_m + silent.range_m * trig.s);
                 clear_beam(grid, silent, far_ix, far_iy, config.clear_amount);
             }
             continue;
@@ -246,11 +268,13 @@ int add_sonar_readings(HistogramGrid& grid, const SonarGridConfig& config, const
         if (!sample.valid || !(sample.range_m >= config.min_range_m) || !(sample.range_m <= config.max_range_m)) {
             continue;
         }
+        trig.c = std::cos(sample.axis_rad);
+        trig.s = std::sin(sample.axis_rad);
         // Section 5.3.1: the cell on the acoustic axis at the measured range.
-        const int hit_ix = cell_index(sample.sensor_x_m + sample.range_m * std::cos(sample.axis_rad));
-        const int hit_iy = cell_index(sample.sensor_y_m + sample.range_m * std::sin(sample.axis_rad));
+        const int hit_ix = cell_index(sample.sensor_x_m + sample.range_m * trig.c);
+        const int hit_iy = cell_index(sample.sensor_y_m + sample.range_m * trig.s);
         if (config.clear_cone) {
-            clear_cone(grid, sample, config.cone_half_angle_rad, config.clear_amount);
+            clear_cone(grid, sample, trig, config.clear_amount);
         } else if (config.clear_along_beam) {
             clear_beam(grid, sample, hit_ix, hit_iy, config.clear_amount);
         }
