@@ -63,14 +63,6 @@ void HistogramGrid::recenter(double x_m, double y_m) {
     origin_iy_ = new_iy;
 }
 
-bool HistogramGrid::contains(int ix, int iy) const {
-    return ix >= origin_ix_ && ix < origin_ix_ + kGridCells && iy >= origin_iy_ && iy < origin_iy_ + kGridCells;
-}
-
-uint8_t HistogramGrid::at(int ix, int iy) const {
-    return contains(ix, iy) ? storage_row(iy)[storage_column(ix)] : static_cast<uint8_t>(0);
-}
-
 bool HistogramGrid::increment(int ix, int iy) { return increment_by(ix, iy, config_.increment); }
 
 bool HistogramGrid::increment_by(int ix, int iy, uint8_t amount) {

@@ -68,9 +68,15 @@ public:
     //! it; clears what leaves. Bounded: at most 128 rows and 128 columns.
     void recenter(double x_m, double y_m);
 
-    bool contains(int ix, int iy) const;
+    //! (Inline with at(): the safety layer and the camera's updates call them
+    //! for every cell round the robot, every cycle.)
+    bool contains(int ix, int iy) const {
+        return ix >= origin_ix_ && ix < origin_ix_ + kGridCells && iy >= origin_iy_ && iy < origin_iy_ + kGridCells;
+    }
     //! The certainty of world cell (ix, iy); 0 outside the window.
-    uint8_t at(int ix, int iy) const;
+    uint8_t at(int ix, int iy) const {
+        return contains(ix, iy) ? storage_row(iy)[storage_column(ix)] : static_cast<uint8_t>(0);
+    }
     //! Adds the configured increment, capped at max_certainty; ignored
     //! outside the window. Returns false when ignored.
     bool increment(int ix, int iy);
