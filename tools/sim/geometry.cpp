@@ -522,22 +522,113 @@ double Geometry::cast(const SensorMount& mount, double part_heading_rad, const C
     return std::max(best, cone.min_range_m);
 }
 
+Geometry::NearestTwo Geometry::nearest_two(double x_m, double y_m, double cap_m) const {
+    // nearest()'s rings, pruned by the second distance instead of the best
+    // (a primitive beyond it can be neither): every primitive nearest()
+    // tests is tested here too, in the same order, so the first of the least
+    // distance is the same one.
+    NearestTwo result{Clearance{cap_m, 0.0, 0.0, 0.0, false}, 0, cap_m};
+    int ci, cj, unused_i, unused_j;
+    cell_range(x_m, y_m, x_m, y_m, &ci, &cj, &unused_i, &unused_j);
+    const double gx0 = m_origin_x, gy0 = m_origin_y;
+    const double gx1 = gx0 + m_nx * m_cell_m, gy1 = gy0 + m_ny * m_cell_m;
+    const double outside_x = std::max(0.0, std::max(gx0 - x_m, x_m - gx1));
+    const double outside_y = std::max(0.0, std::max(gy0 - y_m, y_m - gy1));
+    const double outside = hypot2(outside_x, outside_y);
+    double best = 1e300, second = 1e300;
+    size_t best_index = 0;
+    bool any = false;
+    auto consider = [&](size_t index) {
+        const Primitive& p = m_primitives[index];
+        if (cannot_be_nearer(p, x_m, y_m, std::min(second, cap_m))) {
+            return;
+        }
+        double qx = 0.0, qy = 0.0;
+        const double d = primitive_distance(p, x_m, y_m, &qx, &qy);
+        if (d < best) {
+            if (!any || best_index != index) {
+                second = best;
+            }
+            best = d;
+            best_index = index;
+            any = true;
+            result.nearest.point_x_m = qx;
+            result.nearest.point_y_m = qy;
+            result.nearest.height_m = p.height_m;
+        } else if (index != best_index && d < second) {
+            second = d;
+        }
+    };
+    for (size_t k = m_first_mover; k < m_primitives.size(); ++k) {
+        consider(k);
+    }
+    const int max_ring = std::max(m_nx, m_ny);
+    for (int k = 0; k <= max_ring; ++k) {
+        const double unsearched_m = static_cast<double>(k - 1) * m_cell_m - outside;
+        if (k > 0 && (second <= unsearched_m || unsearched_m > cap_m)) {
+            break;
+        }
+        for (int j = cj - k; j <= cj + k; ++j) {
+            if (j < 0 || j >= m_ny) {
+                continue;
+            }
+            const bool edge_row = j == cj - k || j == cj + k;
+            for (int i = ci - k; i <= ci + k; i += (edge_row || k == 0) ? 1 : 2 * k) {
+                if (i < 0 || i >= m_nx) {
+                    continue;
+                }
+                const size_t cell = static_cast<size_t>(j * m_nx + i);
+                for (uint32_t n = m_cell_start[cell]; n < m_cell_start[cell + 1]; ++n) {
+                    consider(m_items[n]);
+                }
+            }
+        }
+    }
+    if (any && best <= cap_m) {
+        result.nearest.distance_m = best;
+        result.nearest.found = true;
+        result.index = best_index;
+        result.others_m = std::min(second, cap_m);
+    } else {
+        result.nearest = Clearance{cap_m, 0.0, 0.0, 0.0, false};
+    }
+    return result;
+}
+
+Clearance Geometry::primitive_clearance(size_t i, double x_m, double y_m) const {
+    const Primitive& p = m_primitives[i];
+    Clearance result{0.0, 0.0, 0.0, p.height_m, true};
+    result.distance_m = primitive_distance(p, x_m, y_m, &result.point_x_m, &result.point_y_m);
+    return result;
+}
+
 Clearance NearestMemo::nearest(const Geometry& geometry, double x_m, double y_m, double cap_m) {
     // Far above the distances' rounding, far below any clearance that matters.
     constexpr double kRounding_m = 1e-9;
-    if (m_radius_m >= 0.0 && m_radius_m - std::hypot(x_m - m_x_m, y_m - m_y_m) > cap_m + kRounding_m) {
-        return Clearance{cap_m, 0.0, 0.0, 0.0, false};
+    if (m_valid) {
+        const double others_m = m_others_m - std::hypot(x_m - m_x_m, y_m - m_y_m);
+        if (m_has_nearest) {
+            const Clearance c = geometry.primitive_clearance(m_nearest, x_m, y_m);
+            if (c.distance_m < others_m - kRounding_m) {
+                return c.distance_m <= cap_m ? c : Clearance{cap_m, 0.0, 0.0, 0.0, false};
+            }
+        } else if (others_m > cap_m + kRounding_m) {
+            return Clearance{cap_m, 0.0, 0.0, 0.0, false};
+        }
     }
     ++m_searches;
     const double search_cap_m = cap_m + kLookahead_m;
-    Clearance found = geometry.nearest(x_m, y_m, search_cap_m);
+    const Geometry::NearestTwo found = geometry.nearest_two(x_m, y_m, search_cap_m);
+    m_valid = true;
     m_x_m = x_m;
     m_y_m = y_m;
-    m_radius_m = found.found ? found.distance_m : search_cap_m;
-    if (!found.found || found.distance_m > cap_m) {
+    m_has_nearest = found.nearest.found;
+    m_nearest = found.index;
+    m_others_m = found.others_m;
+    if (!found.nearest.found || found.nearest.distance_m > cap_m) {
         return Clearance{cap_m, 0.0, 0.0, 0.0, false};
     }
-    return found;
+    return found.nearest;
 }
 
 }  // namespace sim

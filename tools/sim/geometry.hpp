@@ -102,6 +102,20 @@ class Geometry {
     //! point, else found = false.
     Clearance nearest(double x_m, double y_m, double cap_m) const;
 
+    //! nearest()'s search, for NearestMemo: the nearest primitive when it
+    //! lies within cap_m (its index, and as nearest() finds it: the first of
+    //! the least distance), and a lower bound on the distance of every other
+    //! primitive (the second nearest's, or cap_m when that lies beyond).
+    struct NearestTwo {
+        Clearance nearest;   //!< found: within cap_m
+        size_t index;        //!< the nearest primitive, when found
+        double others_m;     //!< every other primitive is at least this far
+    };
+    NearestTwo nearest_two(double x_m, double y_m, double cap_m) const;
+    //! Primitive i's distance from (x, y) (negative inside), its nearest point
+    //! and height, as nearest() computes them.
+    Clearance primitive_clearance(size_t i, double x_m, double y_m) const;
+
     //! Gathers the obstacles that may lie within `reach_m` of (x, y) for the
     //! following cast() calls (the per-firing broad phase).
     void gather(double x_m, double y_m, double reach_m);
@@ -142,27 +156,33 @@ class Geometry {
 
 //! Geometry::nearest() for a point that moves a little at a time through a
 //! world that stands still (the robot's centre, every 1 ms step): the same
-//! answer, with a search only now and then while the point is far from
-//! everything. Each search looks kLookahead_m beyond the cap (what it finds
-//! beyond the cap is reported as nothing found: the search within the cap
-//! would have found nothing there either, and within the cap both find the
-//! same nearest primitive, the first of the least distance in the same
-//! order), and leaves a disc round the point with no obstacle inside: the
-//! distance found, or the cap plus the look-ahead. A later point nearer the
-//! disc's centre than its radius less the cap has nothing within the cap
-//! (the triangle inequality) and needs no search: at 1 m/s a step moves
-//! 1 mm, so one search answers up to 250 of them. forget() when the world
+//! answer, with a search only now and then. Each search (nearest_two(),
+//! kLookahead_m beyond the cap) leaves the nearest primitive, if any within
+//! its reach, and a bound that every other primitive lies beyond. A later
+//! point at distance delta from the searched one has every other primitive
+//! at least that bound less delta away (the triangle inequality); when the
+//! remembered primitive is nearer than that, it is the nearest, the only
+//! one at its distance, and its distance, point and height are nearest()'s
+//! answer (nothing found when it lies beyond the cap); with none remembered,
+//! nothing lies within the cap while the bound less delta exceeds it. What a
+//! search finds beyond the cap is reported as nothing found, as the search
+//! within the cap reports it. At 1 m/s a step moves 1 mm, so one search
+//! answers up to 250 of them far from everything, and near a wall as long
+//! as the wall stays the nearest by a margin. forget() when the world
 //! changes (a mover moves).
 class NearestMemo {
    public:
     static constexpr double kLookahead_m = 0.25;
-    void forget() { m_radius_m = -1.0; }
+    void forget() { m_valid = false; }
     Clearance nearest(const Geometry& geometry, double x_m, double y_m, double cap_m);
     size_t searches() const { return m_searches; }
 
    private:
+    bool m_valid = false;
     double m_x_m = 0.0, m_y_m = 0.0;  //!< the last point searched
-    double m_radius_m = -1.0;         //!< no obstacle nearer it than this (< 0: nothing known)
+    bool m_has_nearest = false;       //!< a primitive within the search's reach
+    size_t m_nearest = 0;             //!< ... its index
+    double m_others_m = 0.0;          //!< every other primitive at least this far from the point
     size_t m_searches = 0;
 };
 

@@ -42,7 +42,7 @@ bool random_world(Rng& rng, sim::World* world) {
 
 TEST_GROUP(NearestMemo){};
 
-TEST(NearestMemo, AnswersEveryQueryOfAWalkAsTheSearchItselfWouldWithFewSearchesFarFromEverything) {
+TEST(NearestMemo, AnswersEveryQueryOfAWalkAsTheSearchItselfWouldWithASearchNowAndThen) {
     // Steps of up to 2 mm (a 1 ms step at up to 2 m/s), some jumps, and the
     // cap shrinking as the robot's smallest clearance does; distance, found,
     // and (when found) the point and the height, bit for bit.
@@ -84,11 +84,11 @@ TEST(NearestMemo, AnswersEveryQueryOfAWalkAsTheSearchItselfWouldWithFewSearchesF
         }
         searches += memo.searches() - searches_before;
     }
-    // Both kinds of answer were checked, and of the queries with nothing
-    // within the cap, nine in ten or more needed no search (a found one
-    // always needs its own).
+    // Both kinds of answer were checked, and both were mostly answered
+    // without a search: fewer searches than a tenth of either kind.
     CHECK_TRUE(found > 1000);
     CHECK_TRUE(not_found > 1000);
     CHECK_TRUE(queries == found + not_found);
-    CHECK_TRUE(searches < found + not_found / 10);
+    CHECK_TRUE(searches * 10 < found);
+    CHECK_TRUE(searches * 10 < not_found);
 }
