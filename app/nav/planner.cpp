@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <type_traits>
 
 #include "hal/assert.hpp"
 
@@ -81,6 +82,13 @@ void Planner::configure(const PlannerConfig& config) {
     for (uint32_t& c : cost_to_goal_) {
         c = kUnreached;
     }
+    for (int16_t& p : heap_position_) {
+        p = -1;
+    }
+    searched_x0_ = 0;
+    searched_y0_ = 0;
+    searched_x1_ = -1;  // nothing searched yet: an empty box
+    searched_y1_ = -1;
     robot_local_ = -1;
     path_length_ = 0;
 }
@@ -137,26 +145,63 @@ void Planner::build_cost_map(const HistogramGrid& sonar, bool use_sonar, const H
     // the same costs (a band's cost falls with the distance, so the larger
     // of two costs is the cost at the nearer cell).
     const bool camera_only_kind = config_.camera_only_extra_m > 0.0;
+    // With one kind only (no relaxed plan, no camera-only band), a cell's
+    // kind is 1 exactly where either sensor is sure of it: computed for
+    // a whole row at once.
+    static_assert(kSolidObstacle == 1, "a sure cell's mark is its kind");
+    const bool one_kind = !relaxed && !camera_only_kind;
+    const uint8_t sonar_sure = use_sonar ? config_.sonar_occupied : uint8_t{255};  // 255: never (a certainty is <= 50)
+    const uint8_t camera_sure = use_vision ? config_.vision_occupied : uint8_t{255};
+    FW_ASSERT(sonar.config().max_certainty < 255 && vision.config().max_certainty < 255);
+    for (int ly = 0; ly < kGridCells; ++ly) {
+        row_obstacles_[ly] = 0;
+    }
     for (int ly = scan_y0; ly <= scan_y1; ++ly) {
         const int iy = origin_iy_ + ly;
         const uint8_t* sonar_row = sonar.storage_row(iy);
         const uint8_t* vision_row = vision.storage_row(iy);
         const uint8_t* floor_row = floor_seen != nullptr ? floor_seen->storage_row(iy) : nullptr;
-        for (int lx = scan_x0; lx <= scan_x1; ++lx) {
-            const unsigned column = HistogramGrid::storage_column(origin_ix_ + lx);
-            const bool seen_by_sonar = use_sonar && sonar_row[column] >= config_.sonar_occupied;
-            const bool seen_by_camera = use_vision && vision_row[column] >= config_.vision_occupied;
-            if (!seen_by_sonar && !seen_by_camera) {
-                continue;
+        uint8_t* kinds = obstacle_ + ly * kGridCells;
+        int in_row = 0;
+        if (one_kind) {
+            // Marks in storage order over the whole row (fixed-length loops
+            // are the ones the compiler vectorizes at -O2), turned to window
+            // order (storage column c is window column c - first), then
+            // cleared outside the scanned columns and counted.
+            uint8_t marks[kGridCells];
+            for (int c = 0; c < kGridCells; ++c) {
+                marks[c] = static_cast<uint8_t>((sonar_row[c] >= sonar_sure) | (vision_row[c] >= camera_sure));
             }
-            const bool crossable = relaxed && !seen_by_camera && crossable_sonar_cell(sonar_row, floor_row, column);
-            const uint8_t kind = crossable ? kCrossableObstacle
-                                 : camera_only_kind && seen_by_camera && sonar_row[column] == 0 ? kCameraOnlyObstacle
-                                                                                                 : kSolidObstacle;
-            obstacle_[ly * kGridCells + lx] = kind;
-            ++cells_of_kind[kind];
-            ++obstacle_cells_;
+            const int first = static_cast<int>(HistogramGrid::storage_column(origin_ix_));  // window column 0's
+            std::memcpy(kinds, marks + first, static_cast<size_t>(kGridCells - first));
+            std::memcpy(kinds + (kGridCells - first), marks, static_cast<size_t>(first));
+            std::memset(kinds, 0, static_cast<size_t>(scan_x0));
+            std::memset(kinds + scan_x1 + 1, 0, static_cast<size_t>(kGridCells - 1 - scan_x1));
+            int marked = 0;
+            for (int x = 0; x < kGridCells; ++x) {
+                marked += kinds[x];
+            }
+            in_row = marked;
+            cells_of_kind[kSolidObstacle] += in_row;
+        } else {
+            for (int lx = scan_x0; lx <= scan_x1; ++lx) {
+                const unsigned column = HistogramGrid::storage_column(origin_ix_ + lx);
+                const bool seen_by_sonar = use_sonar && sonar_row[column] >= config_.sonar_occupied;
+                const bool seen_by_camera = use_vision && vision_row[column] >= config_.vision_occupied;
+                if (!seen_by_sonar && !seen_by_camera) {
+                    continue;
+                }
+                const bool crossable = relaxed && !seen_by_camera && crossable_sonar_cell(sonar_row, floor_row, column);
+                const uint8_t kind = crossable                                                       ? kCrossableObstacle
+                                     : camera_only_kind && seen_by_camera && sonar_row[column] == 0 ? kCameraOnlyObstacle
+                                                                                                     : kSolidObstacle;
+                kinds[lx] = kind;
+                ++cells_of_kind[kind];
+                ++in_row;
+            }
         }
+        row_obstacles_[ly] = static_cast<uint8_t>(in_row > 0 ? 1 : 0);
+        obstacle_cells_ += in_row;
     }
     // A kind with no cell stamps nothing: its transform is skipped.
     if (cells_of_kind[kSolidObstacle] > 0) {
@@ -216,7 +261,22 @@ void Planner::stamp_distances(uint8_t kind, const uint8_t* cost_by_distance2, in
     std::memset(squared, cap * cap, sizeof squared);
     uint8_t* sq = squared + kMaxStampRadius;
     uint8_t d2[kGridCells];
+    // A row with no obstacle cell (of any kind) within r rows has every
+    // column distance at the cap, every squared distance beyond the band,
+    // and so no cost to stamp: skipped. near[] counts the rows with one in
+    // a sliding window of 2r + 1 rows.
+    int near = 0;
+    for (int y = region_y0_ - r; y < region_y0_ + r; ++y) {
+        near += y >= 0 && y < kGridCells ? row_obstacles_[y] : 0;
+    }
     for (int y = region_y0_; y <= region_y1_; ++y) {
+        near += y + r < kGridCells ? row_obstacles_[y + r] : 0;
+        const int leaving = y - r;
+        const int near_here = near;
+        near -= leaving >= 0 ? row_obstacles_[leaving] : 0;
+        if (near_here == 0) {
+            continue;
+        }
         const uint8_t* g = column_distance + y * kGridCells;
         for (int x = 0; x < kGridCells; ++x) {
             sq[x] = static_cast<uint8_t>(g[x] * g[x]);  // <= 121
@@ -241,12 +301,20 @@ void Planner::stamp_distances(uint8_t kind, const uint8_t* cost_by_distance2, in
 }
 
 void Planner::run_search(int goal_local, int stop_local) {
-    for (uint32_t& c : cost_to_goal_) {
-        c = kUnreached;
+    // Every cell is kUnreached and out of the heap before a search: a search
+    // writes costs only inside its region, so clearing the last search's
+    // region restores that (a whole-window memset per search was a tenth of
+    // the planner's instructions in the walled lab, the region being smaller).
+    for (int y = searched_y0_; y <= searched_y1_; ++y) {
+        uint32_t* row = cost_to_goal_ + y * kGridCells;
+        for (int x = searched_x0_; x <= searched_x1_; ++x) {
+            row[x] = kUnreached;
+        }
     }
-    for (int16_t& p : heap_position_) {
-        p = -1;
-    }
+    searched_x0_ = region_x0_;
+    searched_x1_ = region_x1_;
+    searched_y0_ = region_y0_;
+    searched_y1_ = region_y1_;
     heap_size_ = 0;
     settled_cells_ = 0;
     // A*: the heap is ordered by cost so far plus the octile distance to the
@@ -255,10 +323,10 @@ void Planner::run_search(int goal_local, int stop_local) {
     // the search may stop at the robot's cell). Each heap slot keeps its
     // cell's priority beside it (heap_key_), so a comparison is one load.
     const int stop_x = stop_local % kGridCells, stop_y = stop_local / kGridCells;
-    auto priority = [&](int cell) {
-        const int dx = std::abs(cell % kGridCells - stop_x), dy = std::abs(cell / kGridCells - stop_y);
+    auto priority = [&](int x, int y, uint32_t cost) {
+        const int dx = std::abs(x - stop_x), dy = std::abs(y - stop_y);
         const int lo = dx < dy ? dx : dy, hi = dx < dy ? dy : dx;
-        return cost_to_goal_[cell] + static_cast<uint32_t>(kStraightStep) * static_cast<uint32_t>(hi) +
+        return cost + static_cast<uint32_t>(kStraightStep) * static_cast<uint32_t>(hi) +
                static_cast<uint32_t>(kDiagonalStep - kStraightStep) * static_cast<uint32_t>(lo);
     };
     auto place = [&](int position, int item, uint32_t key) {
@@ -283,9 +351,14 @@ void Planner::run_search(int goal_local, int stop_local) {
             if (child >= heap_size_) {
                 break;
             }
-            if (child + 1 < heap_size_ && heap_key_[child + 1] < heap_key_[child]) {
-                ++child;
-            }
+            // The right child when it is in the heap and strictly smaller,
+            // chosen without a branch: which child is smaller is a coin
+            // toss to the branch predictor, and the mispredictions were most
+            // of the search's time. heap_key_[right] is always inside the
+            // array (one slot beyond the cells: right <= heap_size_); a
+            // slot beyond the heap is read and ignored.
+            const int right = child + 1;
+            child += static_cast<int>(right < heap_size_) & static_cast<int>(heap_key_[right] < heap_key_[child]);
             if (!(heap_key_[child] < key)) {
                 break;
             }
@@ -294,9 +367,22 @@ void Planner::run_search(int goal_local, int stop_local) {
         }
         place(position, item, key);
     };
+    // A step onto `next` (dx, dy from the current cell) at `step_cost`,
+    // passability already checked.
+    uint32_t current_cost = 0;
+    int cx = 0, cy = 0;
+    auto relax = [&](int next, int dx, int dy, uint32_t step_cost) {
+        const uint32_t candidate = current_cost + step_cost + cell_cost_[next];
+        if (candidate >= cost_to_goal_[next]) {
+            return;
+        }
+        cost_to_goal_[next] = candidate;
+        const int position = heap_position_[next] < 0 ? heap_size_++ : heap_position_[next];
+        sift_up(position, next, priority(cx + dx, cy + dy, candidate));
+    };
 
     cost_to_goal_[goal_local] = 0;
-    place(0, goal_local, priority(goal_local));
+    place(0, goal_local, priority(goal_local % kGridCells, goal_local / kGridCells, 0));
     heap_size_ = 1;
     while (heap_size_ > 0) {
         const int current = heap_[0];
@@ -311,8 +397,27 @@ void Planner::run_search(int goal_local, int stop_local) {
             // and is settled; what is left costs more and is never descended into.
             break;
         }
-        const int cx = current % kGridCells, cy = current / kGridCells;
-        const uint32_t current_cost = cost_to_goal_[current];
+        cx = current % kGridCells;
+        cy = current / kGridCells;
+        current_cost = cost_to_goal_[current];
+        if (cx > region_x0_ && cx < region_x1_ && cy > region_y0_ && cy < region_y1_) {
+            // Inside the region's border, as most cells are: all eight
+            // neighbours are in the region, each read once, and relaxed in
+            // kSteps' order (the heap's order of equal keys depends on it).
+            const uint8_t* c = cell_cost_ + current;
+            const bool east = c[1] != kImpassable, west = c[-1] != kImpassable;
+            const bool north = c[kGridCells] != kImpassable, south = c[-kGridCells] != kImpassable;
+            if (east) relax(current + 1, 1, 0, kStraightStep);
+            if (west) relax(current - 1, -1, 0, kStraightStep);
+            if (north) relax(current + kGridCells, 0, 1, kStraightStep);
+            if (south) relax(current - kGridCells, 0, -1, kStraightStep);
+            // A diagonal step must not cut the corner of an impassable cell.
+            if (east && north && c[kGridCells + 1] != kImpassable) relax(current + kGridCells + 1, 1, 1, kDiagonalStep);
+            if (east && south && c[1 - kGridCells] != kImpassable) relax(current + 1 - kGridCells, 1, -1, kDiagonalStep);
+            if (west && north && c[kGridCells - 1] != kImpassable) relax(current + kGridCells - 1, -1, 1, kDiagonalStep);
+            if (west && south && c[-1 - kGridCells] != kImpassable) relax(current - 1 - kGridCells, -1, -1, kDiagonalStep);
+            continue;
+        }
         for (const Step& st : kSteps) {
             const int nx = cx + st.dx, ny = cy + st.dy;
             if (nx < region_x0_ || nx > region_x1_ || ny < region_y0_ || ny > region_y1_) {
@@ -322,24 +427,19 @@ void Planner::run_search(int goal_local, int stop_local) {
             if (cell_cost_[next] == kImpassable) {
                 continue;
             }
-            // A diagonal step must not cut the corner of an impassable cell.
             if (st.dx != 0 && st.dy != 0 &&
                 (cell_cost_[cy * kGridCells + nx] == kImpassable || cell_cost_[ny * kGridCells + cx] == kImpassable)) {
                 continue;
             }
-            const uint32_t candidate = current_cost + st.cost + cell_cost_[next];
-            if (candidate >= cost_to_goal_[next]) {
-                continue;
-            }
-            cost_to_goal_[next] = candidate;
-            if (heap_position_[next] < 0) {
-                ++heap_size_;
-                sift_up(heap_size_ - 1, next, priority(next));
-            } else {
-                sift_up(heap_position_[next], next, priority(next));
-            }
+            relax(next, st.dx, st.dy, st.cost);
         }
     }
+    // Out of the heap again: what is left in it (connected() restores the
+    // part of heap_position_ it borrows itself).
+    for (int position = 0; position < heap_size_; ++position) {
+        heap_position_[heap_[position]] = -1;
+    }
+    heap_size_ = 0;
 }
 
 bool Planner::crossable_sonar_cell(const uint8_t* sonar_row, const uint8_t* floor_row, unsigned column) const {
@@ -473,49 +573,99 @@ bool Planner::plan_try(const HistogramGrid& sonar, bool use_sonar, const Histogr
 // meet, no when either runs out of cells first (the robot's pocket or the
 // goal's walled box is all there is on that side). The work is at most
 // twice the smaller side's cells, a byte per cell. Scratch: the transform's
-// array as the marks, the heap's arrays as the two queues (the search that
-// may follow re-initialises them). settled_cells_ counts the cells flooded.
+// array as the marks, two of the heap's arrays as the two queues.
+// settled_cells_ counts the cells flooded.
 bool Planner::connected(int goal_local, int stop_local) {
     if (goal_local == stop_local) {
         return true;
     }
     uint8_t* side = distance_scratch_;  // 0 not reached, 1 from the goal, 2 from the robot
     std::memset(side, 0, kPlannerCells);
-    int16_t* queue[2] = {heap_, heap_position_};
+    // The goal's queue in heap_, the robot's in heap_key_: both scratch
+    // between searches (heap_position_, which the search needs all -1, is
+    // left alone).
     int head[2] = {0, 0}, tail[2] = {1, 1};
-    queue[0][0] = static_cast<int16_t>(goal_local);
-    queue[1][0] = static_cast<int16_t>(stop_local);
+    heap_[0] = static_cast<int16_t>(goal_local);
+    heap_key_[0] = static_cast<uint32_t>(stop_local);
     side[goal_local] = 1;
     side[stop_local] = 2;
     settled_cells_ = 0;
+    // One cell of side k taken from its queue and its neighbours visited, in
+    // kSteps' order (the order decides which meeting is found first, and so
+    // settled_cells_): 1 the floods met, 0 not yet, -1 the side ran out.
+    // Instantiated once per side (k a constant), so the queue and the mark
+    // are chosen at compile time.
+    auto flood_one = [&](auto side_tag) {
+        constexpr int k = decltype(side_tag)::value;
+        if (head[k] == tail[k]) {
+            return -1;
+        }
+        int current = 0;
+        if constexpr (k == 0) {
+            current = heap_[head[0]];
+        } else {
+            current = static_cast<int>(heap_key_[head[1]]);
+        }
+        ++head[k];
+        ++settled_cells_;
+        const int cx = current % kGridCells, cy = current / kGridCells;
+        constexpr uint8_t mine = static_cast<uint8_t>(k + 1);
+        bool met = false;
+        auto visit = [&](int next) {
+            if (met || side[next] == mine) {
+                return;
+            }
+            if (side[next] != 0) {
+                met = true;  // the other flood's cell
+                return;
+            }
+            side[next] = mine;
+            if constexpr (k == 0) {
+                heap_[tail[0]++] = static_cast<int16_t>(next);
+            } else {
+                heap_key_[tail[1]++] = static_cast<uint32_t>(next);
+            }
+        };
+        if (cx > region_x0_ && cx < region_x1_ && cy > region_y0_ && cy < region_y1_) {
+            // Inside the region's border: the search's fast path (run_search).
+            const uint8_t* c = cell_cost_ + current;
+            const bool east = c[1] != kImpassable, west = c[-1] != kImpassable;
+            const bool north = c[kGridCells] != kImpassable, south = c[-kGridCells] != kImpassable;
+            if (east) visit(current + 1);
+            if (west) visit(current - 1);
+            if (north) visit(current + kGridCells);
+            if (south) visit(current - kGridCells);
+            if (east && north && c[kGridCells + 1] != kImpassable) visit(current + kGridCells + 1);
+            if (east && south && c[1 - kGridCells] != kImpassable) visit(current + 1 - kGridCells);
+            if (west && north && c[kGridCells - 1] != kImpassable) visit(current + kGridCells - 1);
+            if (west && south && c[-1 - kGridCells] != kImpassable) visit(current - 1 - kGridCells);
+            return met ? 1 : 0;
+        }
+        for (const Step& st : kSteps) {
+            const int nx = cx + st.dx, ny = cy + st.dy;
+            if (nx < region_x0_ || nx > region_x1_ || ny < region_y0_ || ny > region_y1_) {
+                continue;
+            }
+            const int next = ny * kGridCells + nx;
+            if (cell_cost_[next] == kImpassable) {
+                continue;
+            }
+            if (st.dx != 0 && st.dy != 0 &&
+                (cell_cost_[cy * kGridCells + nx] == kImpassable || cell_cost_[ny * kGridCells + cx] == kImpassable)) {
+                continue;
+            }
+            visit(next);
+        }
+        return met ? 1 : 0;
+    };
     for (;;) {
-        for (int k = 0; k < 2; ++k) {
-            if (head[k] == tail[k]) {
-                return false;
-            }
-            const int current = queue[k][head[k]++];
-            ++settled_cells_;
-            const int cx = current % kGridCells, cy = current / kGridCells;
-            const uint8_t mine = static_cast<uint8_t>(k + 1);
-            for (const Step& st : kSteps) {
-                const int nx = cx + st.dx, ny = cy + st.dy;
-                if (nx < region_x0_ || nx > region_x1_ || ny < region_y0_ || ny > region_y1_) {
-                    continue;
-                }
-                const int next = ny * kGridCells + nx;
-                if (side[next] == mine || cell_cost_[next] == kImpassable) {
-                    continue;
-                }
-                if (st.dx != 0 && st.dy != 0 &&
-                    (cell_cost_[cy * kGridCells + nx] == kImpassable || cell_cost_[ny * kGridCells + cx] == kImpassable)) {
-                    continue;
-                }
-                if (side[next] != 0) {
-                    return true;  // the other flood's cell
-                }
-                side[next] = mine;
-                queue[k][tail[k]++] = static_cast<int16_t>(next);
-            }
+        const int goal_side = flood_one(std::integral_constant<int, 0>{});
+        if (goal_side != 0) {
+            return goal_side > 0;
+        }
+        const int robot_side = flood_one(std::integral_constant<int, 1>{});
+        if (robot_side != 0) {
+            return robot_side > 0;
         }
     }
 }

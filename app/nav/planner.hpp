@@ -163,6 +163,9 @@ private:
     int obstacle_cells_ = 0;
     int settled_cells_ = 0;  // by the last plan's search (or its connectivity check, when that said no)
     bool search_ran_ = false;  // the last plan ran its search: cost_to_goal_ is its result
+    // The last search's region, local cells: the only cells of cost_to_goal_
+    // that are not kUnreached (empty when x1 < x0).
+    int searched_x0_ = 0, searched_y0_ = 0, searched_x1_ = -1, searched_y1_ = -1;
     // The disc each obstacle cell stamps: per offset, its cost (255 impassable).
     static constexpr int kMaxStampRadius = 10;  // cells: the widest band (camera-only, 0.95 m)
     // By squared distance in cells, 0 beyond the band's reach (stamp_radius_).
@@ -172,6 +175,7 @@ private:
     uint8_t camera_stamp_by_distance2_[kStampTableSize];     // the same, camera-only cells
     void stamp_distances(uint8_t kind, const uint8_t* cost_by_distance2, int scan_y0, int scan_y1);
     uint8_t distance_scratch_[kPlannerCells];  // the transform's column distances
+    uint8_t row_obstacles_[kGridCells];         // 1: the row holds an obstacle cell of any kind
     int stamp_radius_ = 0;
     uint8_t obstacle_[kPlannerCells];
     uint8_t cell_cost_[kPlannerCells];  // 255 impassable, else the band cost
@@ -182,8 +186,8 @@ private:
     int path_length_ = 0;
     void remember_path();
     int16_t heap_[kPlannerCells];           // binary heap of local indices, ordered by cost_to_goal_
-    uint32_t heap_key_[kPlannerCells];      // the priority of the cell in each heap slot
-    int16_t heap_position_[kPlannerCells];  // -1 not in the heap
+    uint32_t heap_key_[kPlannerCells + 1];  // the priority of the cell in each heap slot (+1: sift_down's read)
+    int16_t heap_position_[kPlannerCells];  // -1 not in the heap (every entry, between searches)
     int heap_size_ = 0;
 };
 
