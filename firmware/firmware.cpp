@@ -161,6 +161,9 @@ bool Firmware::start(const FirmwareSetup& setup, const Parameters& parameters) {
     if (nav.opt_planner) {
         apply_planner(&nav_config);
     }
+    if (nav.plan_period_cycles > 0) {
+        nav_config.plan_period_cycles = nav.plan_period_cycles;
+    }
     if (nav.opt_safety) {
         apply_safety(&nav_config);
     }
