@@ -16,6 +16,7 @@
 #include "bench.hpp"
 #include "nav/methods.hpp"
 #include "nav/navigator.hpp"
+#include "unit/app/nav_scenes.hpp"
 #include "vision/camera_model.hpp"
 
 namespace {
@@ -156,7 +157,39 @@ void report_method(const char* method, const CycleTimes& t) {
     bench::report(name, t.worst_us, "us", 2000.0);
 }
 
+// VFH* alone: one sonar controller's update, look-ahead included, in the
+// unit tests' scene of two gaps, one opening into a dead end
+// (tests/unit/app/nav_scenes.hpp), three steps of 0.5 m deep.
+app::nav::HistogramGrid g_star_grid;
+app::nav::Vfh g_star_vfh;
+
+void star_update() {
+    g_sink = g_star_vfh.update(g_star_grid, 5.05, 5.05, 0.0, 0.0).theta_star_rad;
+}
+
+void bench_vfh_star() {
+    app::nav::VfhConfig config;
+    config.cost_selection = true;
+    config.lookahead = true;
+    g_star_vfh.configure(config);
+    g_star_grid.configure(app::nav::GridConfig{});
+    g_star_grid.clear();
+    g_star_grid.recenter(5.05, 5.05);
+    scenes::two_gaps_one_a_dead_end(g_star_grid, 50, 50, 15);
+    g_star_vfh.set_lookahead_goal(8.05, 5.05);
+    star_update();
+    char name[128];
+    std::snprintf(name, sizeof name, "nav/vfh: one VFH* update, two gaps and a dead end (%d nodes)",
+                  g_star_vfh.lookahead_nodes());
+    bench::report(name, bench::median_ns_per_call(31, 200, star_update) / 1000.0, "us");
+    config.lookahead = false;
+    g_star_vfh.configure(config);
+    bench::report("nav/vfh: the same update, VFH+ cost alone", bench::median_ns_per_call(31, 200, star_update) / 1000.0,
+                  "us");
+}
+
 void bench_nav_vfh() {
+    bench_vfh_star();
     prepare(app::nav::NavigatorConfig{});
     const double with_frame_us = bench::median_ns_per_call(31, 2000, cycle) / 1000.0;
     bench::report("nav/vfh: both VFH updates per cycle (24 sonars + 1200 blue points)", with_frame_us, "us", 20.0);
