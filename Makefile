@@ -98,6 +98,12 @@ VISION_TOOL_SRC  := $(call find_cpp,tools/vision)
 SYSTEM_TEST_SRC  := $(call find_cpp,tests/system)
 BENCH_MISSION_SRC := $(call find_cpp,tests/bench/mission)
 BENCH_SRC        := $(filter-out $(BENCH_MISSION_SRC),$(call find_cpp,tests/bench))
+# The fuzz targets (see "fuzzing" below); make test replays their corpus.
+FUZZ_SRC         := $(wildcard tests/fuzz/fuzz_*.cpp)
+FUZZ_NAMES       := $(patsubst tests/fuzz/fuzz_%.cpp,%,$(FUZZ_SRC))
+# What the targets reach beyond app/, drivers/ and tools/sim: the parameter table.
+FUZZ_FW_SRC      := firmware/parameters.cpp firmware/config_writer.cpp
+FUZZ_REPLAY_MAIN := tests/fuzz/replay/replay_main.cpp
 
 fw_obj   = $(patsubst %.cpp,$(BUILD)/obj/fw/%.o,$(1))
 test_obj = $(patsubst %.cpp,$(BUILD)/obj/test/%.o,$(1))
@@ -121,6 +127,7 @@ RFLEX_DUMP := $(BIN)/rflex-dump
 ROBOT_TOOL := $(BIN)/b21r-robot
 WORLDGEN := $(BIN)/b21r-worldgen
 REPLAY := $(BIN)/b21r-replay
+FUZZ_REPLAYS := $(patsubst %,$(BUILD)/test/fuzz_replay_%,$(FUZZ_NAMES))
 # A tool or test binary exists once its sources do.
 TOOLS := $(if $(RFLEX_DUMP_SRC),$(RFLEX_DUMP)) $(if $(ROBOT_SRC),$(ROBOT_TOOL)) $(SIMULATOR) \
          $(if $(VISION_TOOL_SRC),$(VISION_TOOL)) $(if $(WORLDGEN_SRC),$(WORLDGEN)) $(if $(HAL_REPLAY_SRC),$(REPLAY))
@@ -374,12 +381,6 @@ bench: $(BENCH) $(BENCH_MISSION) $(FIRMWARE) $(SIMULATOR) $(WORLDGEN)
 # same targets, linked with the ordinary build (tests/fuzz/replay).
 FUZZ_CXX     ?= clang++
 FUZZ_SECONDS ?= 60
-FUZZ_SRC     := $(wildcard tests/fuzz/fuzz_*.cpp)
-FUZZ_NAMES   := $(patsubst tests/fuzz/fuzz_%.cpp,%,$(FUZZ_SRC))
-# What the targets reach beyond app/, drivers/ and tools/sim: the parameter table.
-FUZZ_FW_SRC  := firmware/parameters.cpp firmware/config_writer.cpp
-FUZZ_REPLAY_MAIN := tests/fuzz/replay/replay_main.cpp
-FUZZ_REPLAYS := $(patsubst %,$(BUILD)/test/fuzz_replay_%,$(FUZZ_NAMES))
 
 $(BUILD)/test/fuzz_replay_%: $(call fw_obj,tests/fuzz/fuzz_%.cpp $(FUZZ_REPLAY_MAIN) $(FUZZ_FW_SRC)) \
                              $(LIB)/libsim.a $(LIB)/libapp.a $(LIB)/libdrivers.a $(TOOL_RUNTIME)

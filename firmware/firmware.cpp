@@ -431,6 +431,8 @@ void Firmware::step_navigation(uint64_t now_us) {
     }
     // The camera's blue obstacle bases (eq. 5.12) on the floor (eqs. 3.18-3.20).
     int blue_count = 0;
+    bool has_frame_pose = false;
+    app::nav::Pose2 frame_pose{pose.x_m, pose.y_m, pose.theta_rad};
     const bool new_frame = m_camera.updated(m_seen_frame_generation);
     if (new_frame) {
         m_seen_frame_generation = m_camera.generation();
@@ -446,6 +448,8 @@ void Firmware::step_navigation(uint64_t now_us) {
             const double shift_s =
                 (static_cast<double>(m_camera.frame_timestamp_us()) - static_cast<double>(odometry.stamp_us)) * 1e-6;
             at_frame = app::nav::frame_pose(at_frame, odometry.v_mps, odometry.omega_radps, shift_s);
+            has_frame_pose = true;
+            frame_pose = at_frame;
         }
         const double frame_x_m = at_frame.x_m, frame_y_m = at_frame.y_m, frame_theta_rad = at_frame.theta_rad;
         const double fc = std::cos(frame_theta_rad), fs = std::sin(frame_theta_rad);
@@ -456,8 +460,15 @@ void Firmware::step_navigation(uint64_t now_us) {
         }
     }
     m_last_nav_us = now_us;
-    const app::nav::NavInput input{app::nav::Pose2{pose.x_m, pose.y_m, pose.theta_rad}, m_goal, samples,
-                                   sample_count, g_blue_points, blue_count, new_frame};
+    const app::nav::NavInput input{app::nav::Pose2{pose.x_m, pose.y_m, pose.theta_rad},
+                                   m_goal,
+                                   samples,
+                                   sample_count,
+                                   g_blue_points,
+                                   blue_count,
+                                   new_frame,
+                                   has_frame_pose,
+                                   frame_pose};
     m_last_nav = g_navigator.step(input);
     if (m_last_nav.stuck) {
         m_link.stop();

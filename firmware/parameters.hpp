@@ -65,10 +65,10 @@ struct NavParameters {
     bool opt_cost = false;         //!< VFH+ direction cost (target, heading, previous choice)
     bool opt_fuse = false;         //!< one blocked mask from both controllers' normalised densities
     bool opt_lookahead = false;    //!< VFH* look-ahead over the VFH+ candidates
-    //! VFH*'s n_g and d_s (VfhConfig::lookahead_depth, lookahead_step_m).
     //! Re-plan every this many control cycles (NavigatorConfig::
     //! plan_period_cycles); 0: the method's (2, i.e. 5 Hz, with best).
     int32_t plan_period_cycles = 0;
+    //! VFH*'s n_g and d_s (VfhConfig::lookahead_depth, lookahead_step_m).
     int32_t lookahead_depth = 3;
     double lookahead_step_m = 0.5;
 };

@@ -19,8 +19,9 @@ fi
 fuzz_dir=$1
 seconds=$2
 shift 2
+# (0 would be libFuzzer's "no limit": make fuzz would never end.)
 case $seconds in
-    '' | *[!0-9]*) echo "run-fuzz: FUZZ_SECONDS=$seconds: not a whole number of seconds" >&2; exit 2 ;;
+    '' | *[!0-9]* | 0) echo "run-fuzz: FUZZ_SECONDS=$seconds: not a whole number of seconds, 1 or more" >&2; exit 2 ;;
 esac
 
 crashed=0
@@ -34,18 +35,25 @@ for name in "$@"; do
     if [ -d "tests/fuzz/corpus/$name" ]; then
         cp -n tests/fuzz/corpus/"$name"/* "$corpus"/ 2>/dev/null || true
     fi
+    # What was there before this run (crashes/ keeps earlier findings).
+    before=$(ls "$crashes" | wc -l)
     # -rss_limit_mb: the targets hold their buffers statically, as the
     # firmware does; anything near this is a leak.
     "$target" -max_total_time="$seconds" -print_final_stats=1 -rss_limit_mb=1024 \
         -artifact_prefix="$crashes/" "$corpus" >"$log" 2>&1
     rc=$?
+    new_artifacts=$(( $(ls "$crashes" | wc -l) - before ))
     executions=$(sed -nE 's/^stat::number_of_executed_units: *([0-9]+).*/\1/p' "$log" | tail -n 1)
     coverage=$(grep -aoE 'cov: [0-9]+' "$log" | tail -n 1 | sed 's/cov: //')
     files=$(find "$corpus" -type f | wc -l)
     if [ $rc -eq 0 ]; then
         result=ok
     else
-        result="CRASHED (exit $rc): $(ls -t "$crashes" 2>/dev/null | head -n 1), log $log"
+        if [ $new_artifacts -gt 0 ]; then
+            result="CRASHED (exit $rc): $crashes/$(ls -t "$crashes" | head -n 1), log $log"
+        else
+            result="FAILED (exit $rc, no input kept: did it start?), log $log"
+        fi
         crashed=$((crashed + 1))
         grep -aE 'ERROR|SUMMARY|panic|assert' "$log" | head -n 5
     fi

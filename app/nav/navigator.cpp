@@ -206,16 +206,19 @@ NavOutput Navigator::step(const NavInput& input) {
     floor_grid_.recenter(pose.x_m, pose.y_m);
     out.sonar_cells_incremented = add_sonar_readings(sonar_grid_, config_.sonar, input.sonar, input.sonar_count);
     if (input.new_frame) {
-        out.vision_cells_incremented = vision_updater_.add_frame(vision_grid_, config_.vision, pose.x_m, pose.y_m,
+        // Where the camera was when it took the frame: its footprint, bare
+        // floor and doubt go where its blue points went.
+        const Pose2& camera = input.has_frame_pose ? input.frame_pose : pose;
+        out.vision_cells_incremented = vision_updater_.add_frame(vision_grid_, config_.vision, camera.x_m, camera.y_m,
                                                                  input.blue_points, input.blue_count);
         if (config_.camera_clears_floor) {
             (void)vision_updater_.clear_floor(vision_grid_, floor_grid_, config_.vision, config_.camera_footprint,
-                                              pose.x_m, pose.y_m, pose.theta_rad);
+                                              camera.x_m, camera.y_m, camera.theta_rad);
             if (config_.camera_doubt_m > 0.0) {
                 (void)vision_updater_.mark_doubt_beside_blue(
                     vision_grid_, floor_grid_, config_.sonar_enabled ? &sonar_grid_ : nullptr, config_.vision,
-                    config_.camera_footprint, config_.camera_doubt_m,
-                    config_.planner.vision_occupied, pose.x_m, pose.y_m, pose.theta_rad, config_.robot_radius_m);
+                    config_.camera_footprint, config_.camera_doubt_m, config_.planner.vision_occupied, camera.x_m,
+                    camera.y_m, camera.theta_rad, config_.robot_radius_m);
             }
         }
     }
@@ -275,8 +278,8 @@ NavOutput Navigator::step(const NavInput& input) {
     if (config_.sonar_vfh.lookahead || config_.vision_vfh.lookahead) {
         // VFH*'s nodes aim where theta_t* does: the plan's waypoint, or the goal.
         const Point2 aim = config_.use_planner ? out.waypoint : input.goal;
-        sonar_vfh_.set_lookahead_goal(aim.x_m, aim.y_m);
-        vision_vfh_.set_lookahead_goal(aim.x_m, aim.y_m);
+        sonar_vfh_.set_lookahead_goal(aim.x_m, aim.y_m, input.goal.x_m, input.goal.y_m);
+        vision_vfh_.set_lookahead_goal(aim.x_m, aim.y_m, input.goal.x_m, input.goal.y_m);
     }
     out.sonar = config_.sonar_enabled
                     ? sonar_vfh_.update(sonar_grid_, pose.x_m, pose.y_m, pose.theta_rad, out.theta_target_rad)

@@ -151,6 +151,11 @@ struct NavInput {
     const FloorPoint* blue_points;  //!< the frame's projected blue pixels, world frame
     int blue_count;                 //!< <= kMaxBluePoints
     bool new_frame;                 //!< false: no frame this cycle, the vision grid is not updated
+    //! With a frame: the pose it was taken at (NavigatorConfig::
+    //! pose_at_frame_time), for the camera's footprint, its bare floor and
+    //! its doubt as for its blue points; false: the cycle's pose.
+    bool has_frame_pose = false;
+    Pose2 frame_pose{};
 };
 
 struct NavOutput {

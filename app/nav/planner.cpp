@@ -434,8 +434,8 @@ void Planner::run_search(int goal_local, int stop_local) {
             relax(next, st.dx, st.dy, st.cost);
         }
     }
-    // Out of the heap again: what is left in it (connected() restores the
-    // part of heap_position_ it borrows itself).
+    // Out of the heap again: what is left in it (heap_position_ is all -1
+    // between searches; connected() does not touch it).
     for (int position = 0; position < heap_size_; ++position) {
         heap_position_[heap_[position]] = -1;
     }

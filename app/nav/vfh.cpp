@@ -241,6 +241,7 @@ void Vfh::configure(const VfhConfig& config) {
     FW_ASSERT(config.s_max >= 1 && config.s_max <= kSectors);
     FW_ASSERT(config.b_per_m > 0.0 && config.threshold > 0.0);
     config_ = config;
+    have_lookahead_goal_ = false;  // set again before each update (set_lookahead_goal)
     const double a = config.b_per_m * kWindowMaxDistance_m;  // a - b d_max = 0
     const double enlarge_m = config.robot_radius_m + config.safety_margin_m;
     for (int j = -kHalfWindow; j <= kHalfWindow; ++j) {

@@ -138,9 +138,13 @@ struct VfhConfig {
     //! direction of the cheapest branch that reaches the depth (or the goal,
     //! set_lookahead_goal). A branch whose node has no way on within
     //! kMaxLookaheadTurn_rad of the way it came is a dead end and is dropped:
-    //! of two gaps alike from here, the one that leads on wins. n_g = 1 is the
-    //! direction cost alone. The nodes' histograms use the threshold without
-    //! hysteresis or mask (those are the robot's state, not the node's).
+    //! of two gaps alike from here, the one that leads on wins. No step
+    //! crosses a cell of mask_certainty or more, so n_g = 1 is the direction
+    //! cost over the candidates whose first step is clear. The nodes'
+    //! histograms use the threshold without hysteresis or mask (those are the
+    //! robot's state, not the node's). It steers only where the VFH steering
+    //! is used: not under fuse_densities, nor with the planner's waypoint as
+    //! theta* (best), where it would only be reported.
     bool lookahead = false;
     int lookahead_depth = 3;          //!< n_g: 1.5 m ahead with the step below
     double lookahead_step_m = 0.5;    //!< d_s: about the B21r's diameter (0.52 m)
@@ -261,16 +265,20 @@ public:
     void set_turn_radius(double radius_m);
 
     //! With the lookahead option: where the target direction points (the
-    //! goal, or the plan's waypoint), for the next update(): each node's own
-    //! target direction is towards it, and a node within one step of it ends
-    //! its branch. Unset, the look-ahead is not run.
-    void set_lookahead_goal(double x_m, double y_m);
+    //! aim: the goal, or the plan's waypoint) and the mission's goal, for the
+    //! next update(): each node's own target direction is towards the aim, a
+    //! node within one step of it ends its branch, and the distance limit
+    //! (set_distance_limit) moves with each node past the goal. Unset (or
+    //! after configure()), the look-ahead is not run.
+    void set_lookahead_goal(double aim_x_m, double aim_y_m, double goal_x_m, double goal_y_m);
     //! The last update's look-ahead: the nodes it created (0 when it did not
     //! run), and whether a branch reached the depth or the goal (false: every
     //! branch ended in a dead end, or the node budget ran out first, and the
     //! plain cost rule steered).
     int lookahead_nodes() const { return lookahead_nodes_; }
     bool lookahead_found() const { return lookahead_found_; }
+    //! The chosen branch's discounted cost (0 when none was found).
+    double lookahead_cost() const { return lookahead_cost_; }
 
     const double* polar_histogram() const { return h_; }      //!< h_k, eq. 5.8
     const double* smoothed_histogram() const { return hs_; }  //!< h^_k, eq. 5.9
@@ -323,8 +331,11 @@ private:
     bool have_lookahead_goal_ = false;
     double lookahead_goal_x_m_ = 0.0;
     double lookahead_goal_y_m_ = 0.0;
+    double final_goal_x_m_ = 0.0;
+    double final_goal_y_m_ = 0.0;
     int lookahead_nodes_ = 0;
     bool lookahead_found_ = false;
+    double lookahead_cost_ = 0.0;
     LookaheadNode nodes_[kMaxLookaheadNodes];
     Candidate root_candidates_[kMaxCandidates];
 };

@@ -14,10 +14,12 @@
 namespace app {
 namespace nav {
 
-void Vfh::set_lookahead_goal(double x_m, double y_m) {
+void Vfh::set_lookahead_goal(double aim_x_m, double aim_y_m, double goal_x_m, double goal_y_m) {
     have_lookahead_goal_ = true;
-    lookahead_goal_x_m_ = x_m;
-    lookahead_goal_y_m_ = y_m;
+    lookahead_goal_x_m_ = aim_x_m;
+    lookahead_goal_y_m_ = aim_y_m;
+    final_goal_x_m_ = goal_x_m;
+    final_goal_y_m_ = goal_y_m;
 }
 
 Steering Vfh::lookahead(const HistogramGrid& grid, double x_m, double y_m, double heading_rad, double target_rad,
@@ -29,25 +31,36 @@ Steering Vfh::lookahead(const HistogramGrid& grid, double x_m, double y_m, doubl
     const DirectionCost cost = direction_cost_of(config_);
     const int depth_goal = config_.lookahead_depth;
     const double step_m = config_.lookahead_step_m;
-    // The heuristic: from a node whose way in was `direction`, any next step
+    // The heuristic: from a node whose branch goes on and whose way in was
+    // `direction`, any next step
     // c costs mu_1 |c - goal| + (mu_2 + mu_3) |c - direction| >= min(mu_1,
     // mu_2 + mu_3) |goal - direction| (the triangle inequality on the
     // circle), discounted to its level: admissible, so the first node popped
     // at the depth ends the cheapest branch.
     const double heuristic_weight = std::fmin(cost.target, cost.heading + cost.previous);
+    // In [0, 2 pi), as every direction here: direction_cost() reads a
+    // negative previous direction as "none".
     const auto goal_direction = [&](double px_m, double py_m) {
-        return std::atan2(lookahead_goal_y_m_ - py_m, lookahead_goal_x_m_ - px_m);
+        return wrap_2pi(std::atan2(lookahead_goal_y_m_ - py_m, lookahead_goal_x_m_ - px_m));
+    };
+    // A node that ends its branch (the depth, the aim within a step, the
+    // grid's edge: see the search) has nothing left to pay.
+    const auto ends_branch = [&](double px_m, double py_m, int depth) {
+        const int ix = cell_index(px_m), iy = cell_index(py_m);
+        return depth >= depth_goal ||
+               std::hypot(lookahead_goal_x_m_ - px_m, lookahead_goal_y_m_ - py_m) <= step_m ||
+               !grid.contains(ix - kHalfWindow, iy - kHalfWindow) || !grid.contains(ix + kHalfWindow, iy + kHalfWindow);
     };
     const auto heuristic = [&](const LookaheadNode& node) {
-        if (node.depth >= depth_goal) {
+        if (ends_branch(node.x_m, node.y_m, node.depth)) {
             return 0.0;
         }
         return std::pow(config_.lookahead_discount, node.depth) * heuristic_weight *
                std::fabs(angle_diff_rad(goal_direction(node.x_m, node.y_m), node.direction_rad));
     };
     // The limit beyond the goal (set_distance_limit) moves with each node:
-    // the same margin past the goal as the robot's.
-    const double goal_distance_m = std::hypot(lookahead_goal_x_m_ - x_m, lookahead_goal_y_m_ - y_m);
+    // the same margin past the goal (the mission's, not the aim) as the robot's.
+    const double goal_distance_m = std::hypot(final_goal_x_m_ - x_m, final_goal_y_m_ - y_m);
     const double beyond_margin_m = distance_limit_m_ < 0.0 ? -1.0 : distance_limit_m_ - goal_distance_m;
     const double a = config_.b_per_m * kWindowMaxDistance_m;
 
@@ -106,17 +119,17 @@ Steering Vfh::lookahead(const HistogramGrid& grid, double x_m, double y_m, doubl
         }
         LookaheadNode node = nodes_[best];
         nodes_[best].open = false;
-        const int ix = cell_index(node.x_m);
-        const int iy = cell_index(node.y_m);
-        const double to_goal_m = std::hypot(lookahead_goal_x_m_ - node.x_m, lookahead_goal_y_m_ - node.y_m);
-        // The depth, the goal within a step, or the edge of what the grid
+        // The depth, the aim within a step, or the edge of what the grid
         // holds: the branch is as good as the look-ahead can tell.
-        if (node.depth >= depth_goal || to_goal_m <= step_m ||
-            !grid.contains(ix - kHalfWindow, iy - kHalfWindow) || !grid.contains(ix + kHalfWindow, iy + kHalfWindow)) {
+        if (ends_branch(node.x_m, node.y_m, node.depth)) {
             reached = best;
             break;
         }
-        const double limit_m = beyond_margin_m < 0.0 ? -1.0 : to_goal_m + beyond_margin_m;
+        const int ix = cell_index(node.x_m);
+        const int iy = cell_index(node.y_m);
+        const double limit_m =
+            beyond_margin_m < 0.0 ? -1.0
+                                  : std::hypot(final_goal_x_m_ - node.x_m, final_goal_y_m_ - node.y_m) + beyond_margin_m;
         polar_histogram_at(grid, ix, iy, limit_m < 0.0 ? -1.0 : a - config_.b_per_m * limit_m, h);
         smooth_polar_histogram(h, hs, config_.smoothing_l);
         for (int k = 0; k < kSectors; ++k) {
@@ -138,12 +151,14 @@ Steering Vfh::lookahead(const HistogramGrid& grid, double x_m, double y_m, doubl
         }
     }
     lookahead_nodes_ = count;
+    lookahead_cost_ = 0.0;
     if (reached < 0) {
         // No branch reached the depth: keep the plain cost rule's choice (a
         // trap wider than the look-ahead, or the budget spent).
         return plain;
     }
     lookahead_found_ = true;
+    lookahead_cost_ = nodes_[reached].g;
     const Candidate& first = root_candidates_[nodes_[reached].first];
     Steering steering = plain;
     steering.theta_star_rad = wrap_2pi(first.direction_rad);

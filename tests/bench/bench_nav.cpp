@@ -176,7 +176,7 @@ void bench_vfh_star() {
     g_star_grid.clear();
     g_star_grid.recenter(5.05, 5.05);
     scenes::two_gaps_one_a_dead_end(g_star_grid, 50, 50, 15);
-    g_star_vfh.set_lookahead_goal(8.05, 5.05);
+    g_star_vfh.set_lookahead_goal(8.05, 5.05, 8.05, 5.05);
     star_update();
     char name[128];
     std::snprintf(name, sizeof name, "nav/vfh: one VFH* update, two gaps and a dead end (%d nodes)",

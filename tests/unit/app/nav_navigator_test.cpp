@@ -106,6 +106,21 @@ TEST(Navigator, AimsTheLookaheadAtTheGoalSoItLeavesTheDeadEndGapAlone) {
     CHECK_TRUE_TEXT(steer_deg > 270.0 && steer_deg < 335.0, "to the right, towards gap B");
 }
 
+TEST(Navigator, SeesTheBareFloorFromWhereTheFrameWasTaken) {
+    // The robot heads east; the frame was taken facing north (turning on the
+    // spot): the floor the camera saw bare lies north, 0.8-1.5 m off.
+    config.camera_clears_floor = true;
+    config.camera_footprint = app::nav::CameraFootprint{{{0.8, 0.5}, {0.8, -0.5}, {1.5, -0.8}, {1.5, 0.8}}};
+    g_nav.configure(config);
+    NavInput in = input_at(0.0);
+    in.new_frame = true;
+    in.has_frame_pose = true;
+    in.frame_pose = app::nav::Pose2{5.05, 5.05, deg(90.0)};
+    (void)g_nav.step(in);
+    LONGS_EQUAL(1, g_nav.floor_grid().at(50, 61));  // 1.1 m north: seen bare
+    LONGS_EQUAL(0, g_nav.floor_grid().at(61, 50));  // 1.1 m east, ahead of the robot now: not seen
+}
+
 TEST(Navigator, DrivesStraightAtTheGoalInFreeSpace) {
     const NavOutput out = g_nav.step(input_at(0.0));
     CHECK_TRUE(out.controller == Controller::none);

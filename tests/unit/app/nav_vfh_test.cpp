@@ -557,26 +557,65 @@ TEST(NavVfh, TheDirectionCostAloneTakesTheGapNearerTheTarget) {
 TEST(NavVfh, LookaheadTakesTheGapThatLeadsOnOverTheDeadEndNearerTheTarget) {
     g_vfh.configure(lookahead_config());
     scenes::two_gaps_one_a_dead_end(g_grid, 50, 50, kSeen);
-    g_vfh.set_lookahead_goal(kRobot_m + 3.0, kRobot_m);
+    g_vfh.set_lookahead_goal(kRobot_m + 3.0, kRobot_m, kRobot_m + 3.0, kRobot_m);
     const Steering s = g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, 0.0);
     CHECK_TRUE(g_vfh.lookahead_found());
     CHECK_TRUE_TEXT(degrees_of(s) > 270.0 && degrees_of(s) < 335.0, "to the right, towards gap B");
 }
 
 TEST(NavVfh, LookaheadOfDepthOneIsTheDirectionCostAlone) {
+    // Every candidate's first step is clear here, so one level of look-ahead
+    // picks what the cost rule picks.
     VfhConfig config = lookahead_config();
     config.lookahead_depth = 1;
     g_vfh.configure(config);
     scenes::two_gaps_one_a_dead_end(g_grid, 50, 50, kSeen);
-    g_vfh.set_lookahead_goal(kRobot_m + 3.0, kRobot_m);
+    g_vfh.set_lookahead_goal(kRobot_m + 3.0, kRobot_m, kRobot_m + 3.0, kRobot_m);
     const Steering s = g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, 0.0);
+    config.lookahead = false;
+    Vfh plain_vfh;
+    plain_vfh.configure(config);
+    const Steering plain = plain_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, 0.0);
     CHECK_TRUE(g_vfh.lookahead_found());
-    CHECK_TRUE_TEXT(degrees_of(s) > 5.0 && degrees_of(s) < 50.0, "gap A");
+    DOUBLES_EQUAL(plain.theta_star_rad, s.theta_star_rad, 1e-12);
+}
+
+TEST(NavVfh, LookaheadForgetsItsGoalWhenConfigured) {
+    g_vfh.configure(lookahead_config());
+    g_vfh.set_lookahead_goal(kRobot_m + 3.0, kRobot_m, kRobot_m + 3.0, kRobot_m);
+    g_vfh.configure(lookahead_config());
+    (void)g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, 0.0);
+    LONGS_EQUAL(0, g_vfh.lookahead_nodes());  // not run without a goal
+}
+
+TEST(NavVfh, LookaheadCostsAMirroredSceneTheSame) {
+    // A short wall 1 m ahead, just left of the robot's row (off the row, so
+    // that its mirror image falls in the mirrored sectors), then its mirror
+    // image: the same branch mirrored, at the same cost (left and right are
+    // searched alike).
+    g_vfh.configure(lookahead_config());
+    for (int j = 1; j <= 3; ++j) {
+        put(10, j, 50);
+    }
+    g_vfh.set_lookahead_goal(kRobot_m + 3.0, kRobot_m, kRobot_m + 3.0, kRobot_m);
+    const Steering left_wall = g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, 0.0);
+    const double cost = g_vfh.lookahead_cost();
+    g_grid.clear();
+    for (int j = 1; j <= 3; ++j) {
+        put(10, -j, 50);
+    }
+    g_vfh.reset();
+    g_vfh.set_lookahead_goal(kRobot_m + 3.0, kRobot_m, kRobot_m + 3.0, kRobot_m);
+    const Steering right_wall = g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, 0.0);
+    CHECK_TRUE(g_vfh.lookahead_found());
+    CHECK_TRUE(cost > 0.0);
+    DOUBLES_EQUAL(cost, g_vfh.lookahead_cost(), 1e-9);
+    DOUBLES_EQUAL(360.0 - degrees_of(left_wall), degrees_of(right_wall), 1e-9);
 }
 
 TEST(NavVfh, LookaheadSteersAtTheTargetWhenTheWayIsOpen) {
     g_vfh.configure(lookahead_config());
-    g_vfh.set_lookahead_goal(kRobot_m + 3.0, kRobot_m + 3.0);
+    g_vfh.set_lookahead_goal(kRobot_m + 3.0, kRobot_m + 3.0, kRobot_m + 3.0, kRobot_m + 3.0);
     const Steering s = g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, deg(45.0));
     CHECK_TRUE(g_vfh.lookahead_found());
     CHECK_TRUE(s.kind == SteerKind::target_free);
@@ -598,7 +637,7 @@ TEST(NavVfh, LookaheadKeepsThePlainChoiceWhenEveryBranchIsADeadEnd) {
             }
         }
     }
-    g_vfh.set_lookahead_goal(kRobot_m + 3.0, kRobot_m);
+    g_vfh.set_lookahead_goal(kRobot_m + 3.0, kRobot_m, kRobot_m + 3.0, kRobot_m);
     VfhConfig plain_config = config;
     plain_config.lookahead = false;
     Vfh plain_vfh;
@@ -613,15 +652,16 @@ TEST(NavVfh, LookaheadKeepsThePlainChoiceWhenEveryBranchIsADeadEnd) {
 
 TEST(NavVfh, LookaheadCreatesNoMoreNodesThanItsBudget) {
     // The two gaps take 8 nodes unbounded; a budget of 5 stops there and
-    // still steers by what the five told.
+    // still steers.
     VfhConfig config = lookahead_config();
     scenes::two_gaps_one_a_dead_end(g_grid, 50, 50, kSeen);
     g_vfh.configure(config);
-    g_vfh.set_lookahead_goal(kRobot_m + 3.0, kRobot_m);
+    g_vfh.set_lookahead_goal(kRobot_m + 3.0, kRobot_m, kRobot_m + 3.0, kRobot_m);
     (void)g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, 0.0);
     LONGS_EQUAL(8, g_vfh.lookahead_nodes());
     config.lookahead_max_nodes = 5;
     g_vfh.configure(config);
+    g_vfh.set_lookahead_goal(kRobot_m + 3.0, kRobot_m, kRobot_m + 3.0, kRobot_m);
     const Steering s = g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, 0.0);
     LONGS_EQUAL(5, g_vfh.lookahead_nodes());
     CHECK_TRUE(s.kind != SteerKind::blocked);
