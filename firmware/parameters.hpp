@@ -42,12 +42,12 @@ struct NavParameters {
     //! near a blue base the camera saw cut by its view's edge are obstacles
     //! until it has seen them bare (NavigatorConfig::camera_doubt_m); 0 off.
     double camera_doubt_m = 0.3;
-    //! Options of the best method only (off by default, see
-    //! app/nav/methods.cpp; the seed method reads neither): the camera's
-    //! least spread of a blue cell's points (VisionGridConfig::min_spread_m)
-    //! and the frame's own pose (NavigatorConfig::pose_at_frame_time).
-    double camera_min_spread_m = 0.0;
-    bool pose_at_frame = false;
+    //! The best method's camera model (app/nav/methods.cpp, where the
+    //! defaults are explained; the seed method reads neither): the least
+    //! spread of a blue cell's points (VisionGridConfig::min_spread_m) and
+    //! the frame's own pose (NavigatorConfig::pose_at_frame_time).
+    double camera_min_spread_m = 0.02;
+    bool pose_at_frame = true;
     //! The options beyond the thesis, one by one, on top of the method (so
     //! each can be measured against the seed method alone; best has them all
     //! but enlarge, hysteresis, slow_near and slow_turning, which it does

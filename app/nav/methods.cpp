@@ -52,10 +52,16 @@ void apply_best_method(NavigatorConfig* config) {
     apply_sonar_model(config);
     config->camera_clears_floor = true;
     apply_planner(config);
-    // Not on (measured, README "Navigation"): the frame's own pose and the
-    // camera's spread (nav.pose_at_frame, nav.camera_min_spread_m) give the
-    // fields 85 of 100 against 83, but each alone turns room 18's 3 mm pass
-    // by a short box into a collision.
+    // The camera's map where it was taken and without slivers (README
+    // "Navigation"; nav.pose_at_frame, nav.camera_min_spread_m): the frame's
+    // own pose for its blue points, footprint, floor and doubt (turning on
+    // the spot, a base 1.6 m off fell 8.4 cm short of its face, 1.7 cm with
+    // it), and a cell blue only when its points spread 2 cm across it (a
+    // base's edge on a cell border, every 0.3 m in the fields, puts a sliver
+    // into the next cell). Fields 87 of 100 against 83; rooms 200 of 200
+    // still, 197 of 200 at 0.10 m/s (199 without), no collision anywhere.
+    config->pose_at_frame_time = true;
+    config->vision.min_spread_m = 0.02;
     apply_safety(config);
 }
 
