@@ -48,6 +48,12 @@ struct NavParameters {
     //! the frame's own pose (NavigatorConfig::pose_at_frame_time).
     double camera_min_spread_m = 0.02;
     bool pose_at_frame = true;
+    //! The best method's smear rule (PlannerConfig::smear_floor_frames,
+    //! smear_reach_cells): a sonar cell seen bare this many frames within
+    //! smear_reach_m of a blue cell is not an obstacle; 0 frames is off (the
+    //! default: app/nav/methods.cpp says why; 3 and 0.3 m measured).
+    int32_t smear_floor_frames = 0;
+    double smear_reach_m = 0.3;
     //! The options beyond the thesis, one by one, on top of the method (so
     //! each can be measured against the seed method alone; best has them all
     //! but enlarge, hysteresis, slow_near and slow_turning, which it does

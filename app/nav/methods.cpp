@@ -62,6 +62,12 @@ void apply_best_method(NavigatorConfig* config) {
     // still, 197 of 200 at 0.10 m/s (199 without), no collision anywhere.
     config->pose_at_frame_time = true;
     config->vision.min_spread_m = 0.02;
+    // Not on: the sonar smear rule (nav.smear_floor_frames 3,
+    // nav.smear_reach_m 0.3; PlannerConfig::smear_floor_frames) takes the
+    // fields from 87 to 90 of 100 at the benchmark's seed (88 and 87 against
+    // 86 and 87 at simulation seeds 2 and 3) with no collision, but in the
+    // 1.2 m corridor the plan's map flickers and the heading's standard
+    // deviation is 3.7 deg, over issue 6's 3 (2.95 without).
     apply_safety(config);
 }
 

@@ -53,6 +53,7 @@ void Planner::configure(const PlannerConfig& config) {
     FW_ASSERT(config.clearance_cost_per_cell >= 0 && config.clearance_cost_per_cell < kImpassable);
     FW_ASSERT(config.relaxed_sonar_cost > config.clearance_cost_per_cell && config.relaxed_sonar_cost < kImpassable);
     FW_ASSERT(config.off_path_cost >= 0 && config.off_path_cost < config.clearance_cost_per_cell);
+    FW_ASSERT(config.smear_reach_cells >= 0 && config.smear_reach_cells <= 5);  // the smear rule's look round a cell
     config_ = config;
     // The band's cost by squared distance in cells, built once, so the
     // per-plan work is table lookups: for what the sonar sees, and, wider by
@@ -149,7 +150,8 @@ void Planner::build_cost_map(const HistogramGrid& sonar, bool use_sonar, const H
     // kind is 1 exactly where either sensor is sure of it: computed for
     // a whole row at once.
     static_assert(kSolidObstacle == 1, "a sure cell's mark is its kind");
-    const bool one_kind = !relaxed && !camera_only_kind;
+    const bool smear = config_.smear_floor_frames > 0 && floor_seen != nullptr && use_vision;
+    const bool one_kind = !relaxed && !camera_only_kind && !smear;
     const uint8_t sonar_sure = use_sonar ? config_.sonar_occupied : uint8_t{255};  // 255: never (a certainty is <= 50)
     const uint8_t camera_sure = use_vision ? config_.vision_occupied : uint8_t{255};
     FW_ASSERT(sonar.config().max_certainty < 255 && vision.config().max_certainty < 255);
@@ -186,8 +188,20 @@ void Planner::build_cost_map(const HistogramGrid& sonar, bool use_sonar, const H
         } else {
             for (int lx = scan_x0; lx <= scan_x1; ++lx) {
                 const unsigned column = HistogramGrid::storage_column(origin_ix_ + lx);
-                const bool seen_by_sonar = use_sonar && sonar_row[column] >= config_.sonar_occupied;
+                bool seen_by_sonar = use_sonar && sonar_row[column] >= config_.sonar_occupied;
                 const bool seen_by_camera = use_vision && vision_row[column] >= config_.vision_occupied;
+                if (seen_by_sonar && !seen_by_camera && smear && floor_row[column] >= config_.smear_floor_frames) {
+                    // A blue base's echo on the beam's axis? (The vision grid round the cell.)
+                    const int reach = config_.smear_reach_cells;
+                    bool blue_near = false;
+                    for (int dy = -reach; dy <= reach && !blue_near; ++dy) {
+                        const uint8_t* row = vision.storage_row(iy + dy);
+                        for (int dx = -reach; dx <= reach && !blue_near; ++dx) {
+                            blue_near = row[HistogramGrid::storage_column(origin_ix_ + lx + dx)] >= config_.vision_occupied;
+                        }
+                    }
+                    seen_by_sonar = !blue_near;
+                }
                 if (!seen_by_sonar && !seen_by_camera) {
                     continue;
                 }
@@ -472,10 +486,12 @@ Planner::Outcome Planner::plan_with_fallbacks(const HistogramGrid& sonar, bool u
                                               double goal_y_m, const HistogramGrid* floor_seen, bool last_failed) {
     // In a run of failed plans (a goal walled in) the region's try most
     // likely fails too: then it asks first whether a way exists at all.
-    if (plan_try(sonar, use_sonar, vision, use_vision, robot_x_m, robot_y_m, goal_x_m, goal_y_m, false, nullptr, false,
-                 last_failed) ||
-        plan_try(sonar, use_sonar, vision, use_vision, robot_x_m, robot_y_m, goal_x_m, goal_y_m, false, nullptr, true,
-                 true)) {
+    // (The floor seen bare matters to the strict plans only for the smear rule.)
+    const HistogramGrid* strict_floor = config_.smear_floor_frames > 0 ? floor_seen : nullptr;
+    if (plan_try(sonar, use_sonar, vision, use_vision, robot_x_m, robot_y_m, goal_x_m, goal_y_m, false, strict_floor,
+                 false, last_failed) ||
+        plan_try(sonar, use_sonar, vision, use_vision, robot_x_m, robot_y_m, goal_x_m, goal_y_m, false, strict_floor,
+                 true, true)) {
         return Outcome{true, false};
     }
     // The relaxed plan's map differs from the whole window's just built only

@@ -78,6 +78,12 @@ struct PlannerConfig {
     //! Off: measured, 0.15 m cut the cellular-automaton fields' success from
     //! 25 of 30 to 9 (their 0.75 m ways close).
     double camera_only_extra_m = 0.0;
+    //! Sonar smear (0 off): in every plan, a sonar cell that the camera has
+    //! seen bare at least this many frames, within smear_reach_cells of a
+    //! cell the camera sees blue, is taken for the echo of that blue base
+    //! placed on the beam's axis, not for an obstacle of its own.
+    uint8_t smear_floor_frames = 0;
+    int smear_reach_cells = 2;
 };
 
 constexpr int kMaxPathCells = 512;  //!< the remembered path: 51 m of 10 cm steps

@@ -276,6 +276,50 @@ TEST(NavPlanner, ARelaxedPlanWithTheFloorGridCrossesOnlyWhatTheCameraSawBare) {
     CHECK_TRUE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, true, &floor));
 }
 
+namespace {
+// A wall 1 m ahead: sonar cells up to iy 45, camera (blue) cells from
+// `blue_from` up; in the gap between, a sonar cell at (60, 50) that the
+// camera saw bare `bare_frames` times. The smear rule on (3 frames, 3 cells).
+bool plans_through_the_smeared_gap(int blue_from, uint8_t bare_frames) {
+    static HistogramGrid floor;
+    floor.clear();
+    floor.recenter(5.05, 5.05);
+    sonar_wall(60, kBottom, 45);
+    for (int iy = blue_from; iy < g_vision.origin_iy() + 128; ++iy) {
+        g_vision.set(60, iy, 10);
+    }
+    g_sonar.set(60, 50, 15);
+    floor.set(60, 50, bare_frames);
+    PlannerConfig config;
+    config.smear_floor_frames = 3;
+    config.smear_reach_cells = 3;
+    g_planner.configure(config);
+    return g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, false, &floor);
+}
+}  // namespace
+
+TEST(NavPlanner, TakesASonarCellSeenBareBesideABlueBaseForItsSmear) {
+    CHECK_TRUE(plans_through_the_smeared_gap(53, 3));  // the blue 3 cells off
+}
+
+TEST(NavPlanner, KeepsASonarCellTheCameraSawBareTooFewTimes) {
+    CHECK_FALSE(plans_through_the_smeared_gap(53, 2));
+}
+
+TEST(NavPlanner, KeepsASonarCellSeenBareWithNoBlueBaseNearIt) {
+    CHECK_FALSE(plans_through_the_smeared_gap(54, 3));  // the blue 4 cells off
+}
+
+TEST(NavPlanner, KeepsASonarCellSeenBareWhenTheSmearRuleIsOff) {
+    (void)plans_through_the_smeared_gap(53, 3);
+    static HistogramGrid floor;
+    floor.clear();
+    floor.recenter(5.05, 5.05);
+    floor.set(60, 50, 3);
+    g_planner.configure(PlannerConfig{});
+    CHECK_FALSE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, false, &floor));
+}
+
 TEST(NavSonarCone, ClearsExactlyTheCellsATestOfItsWholeBoundingBoxFindsOnRandomReadings) {
     // The reference tests every cell of a box round the cone with the same
     // test: centre nearer than the range less a cell, inside the half-angle.
