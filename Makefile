@@ -412,8 +412,11 @@ $(FUZZ_DIR)/fuzz_%: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_%.o $(FUZZ_DIR)/libcode.a
 	@$(if $(Q),echo "  LINK    $@")
 	$(Q)$(FUZZ_CXX) $(FUZZ_FLAGS) -fsanitize=fuzzer -o $@ $^
 
-# The targets' objects are kept (make would delete them as intermediates).
-.SECONDARY: $(patsubst %,$(FUZZ_DIR)/obj/tests/fuzz/fuzz_%.o,$(FUZZ_NAMES))
+# The targets' objects are kept (make would delete them as intermediates of
+# the pattern rules, and say so after make test's summary line, which must
+# stay the last).
+.SECONDARY: $(patsubst %,$(FUZZ_DIR)/obj/tests/fuzz/fuzz_%.o,$(FUZZ_NAMES)) \
+            $(call fw_obj,$(FUZZ_SRC) $(FUZZ_REPLAY_MAIN))
 
 fuzz: $(FUZZ_BINS)
 	@tools/run-fuzz.sh $(FUZZ_DIR) $(FUZZ_SECONDS) $(FUZZ_NAMES)
