@@ -445,20 +445,17 @@ void Firmware::step_navigation(uint64_t now_us) {
             g_blue_mask.view(), app::vision::view_of(g_tape_finder.topview_table()), g_blue_cells, kMaxBluePoints);
         // The pose the frame was taken at (best): the odometry's is older or
         // newer by up to a frame period and a report period.
-        app::nav::Pose2 at_frame{pose.x_m, pose.y_m, pose.theta_rad};
         if (g_navigator.config().pose_at_frame_time) {
             const double shift_s =
                 (static_cast<double>(m_camera.frame_timestamp_us()) - static_cast<double>(odometry.stamp_us)) * 1e-6;
-            at_frame = app::nav::frame_pose(at_frame, odometry.v_mps, odometry.omega_radps, shift_s);
+            frame_pose = app::nav::frame_pose(frame_pose, odometry.v_mps, odometry.omega_radps, shift_s);
             has_frame_pose = true;
-            frame_pose = at_frame;
         }
-        const double frame_x_m = at_frame.x_m, frame_y_m = at_frame.y_m, frame_theta_rad = at_frame.theta_rad;
-        const double fc = std::cos(frame_theta_rad), fs = std::sin(frame_theta_rad);
+        const double fc = std::cos(frame_pose.theta_rad), fs = std::sin(frame_pose.theta_rad);
         for (int k = 0; k < cells; ++k) {
             const app::vision::FloorPoint p = app::vision::cell_to_floor(g_blue_cells[k], m_parameters.camera);
-            g_blue_points[blue_count++] = app::nav::FloorPoint{frame_x_m + fc * p.x_m - fs * p.y_m,
-                                                               frame_y_m + fs * p.x_m + fc * p.y_m};
+            g_blue_points[blue_count++] = app::nav::FloorPoint{frame_pose.x_m + fc * p.x_m - fs * p.y_m,
+                                                               frame_pose.y_m + fs * p.x_m + fc * p.y_m};
         }
     }
     m_last_nav_us = now_us;

@@ -315,11 +315,10 @@ int main(int argc, char** argv) {
                          : mission.stuck     ? "stuck"
                                              : "timeout";
     // A timeout says what the firmware was stopped for, if it was.
-    char timeout_note[128];
-    (void)std::snprintf(timeout_note, sizeof timeout_note, "--max-time reached%s%s%s",
-                        std::strcmp(mission.end_reason, "-") != 0 ? " (stopped: " : "",
-                        std::strcmp(mission.end_reason, "-") != 0 ? mission.end_reason : "",
-                        std::strcmp(mission.end_reason, "-") != 0 ? ")" : "");
+    char timeout_note[128] = "--max-time reached";
+    if (std::strcmp(mission.end_reason, "-") != 0) {
+        (void)std::snprintf(timeout_note, sizeof timeout_note, "--max-time reached (stopped: %s)", mission.end_reason);
+    }
     const char* note = localization_failed ? (mission.localization_started ? g_firmware.localization().reason()
                                                                            : "the link or the camera never came up")
                        : !g_world.has_goal ? "the world has no goal"

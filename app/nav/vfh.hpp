@@ -313,6 +313,7 @@ private:
         int depth;             //!< 1 for the root's children
         int first;             //!< the root candidate its branch starts with
         bool open;
+        bool ends_branch;  //!< the depth, the aim within a step, or the grid's edge
     };
 
     VfhConfig config_;

@@ -52,7 +52,7 @@ Steering Vfh::lookahead(const HistogramGrid& grid, double x_m, double y_m, doubl
                !grid.contains(ix - kHalfWindow, iy - kHalfWindow) || !grid.contains(ix + kHalfWindow, iy + kHalfWindow);
     };
     const auto heuristic = [&](const LookaheadNode& node) {
-        if (ends_branch(node.x_m, node.y_m, node.depth)) {
+        if (node.ends_branch) {
             return 0.0;
         }
         return std::pow(config_.lookahead_discount, node.depth) * heuristic_weight *
@@ -86,7 +86,8 @@ Steering Vfh::lookahead(const HistogramGrid& grid, double x_m, double y_m, doubl
         }
         LookaheadNode& node = nodes_[count++];
         node = LookaheadNode{px_m + step_m * std::cos(direction_rad), py_m + step_m * std::sin(direction_rad),
-                             direction_rad, g, 0.0, depth, first, true};
+                             direction_rad, g, 0.0, depth, first, true, false};
+        node.ends_branch = ends_branch(node.x_m, node.y_m, node.depth);
         node.f = node.g + heuristic(node);
     };
 
@@ -121,7 +122,7 @@ Steering Vfh::lookahead(const HistogramGrid& grid, double x_m, double y_m, doubl
         nodes_[best].open = false;
         // The depth, the aim within a step, or the edge of what the grid
         // holds: the branch is as good as the look-ahead can tell.
-        if (ends_branch(node.x_m, node.y_m, node.depth)) {
+        if (node.ends_branch) {
             reached = best;
             break;
         }

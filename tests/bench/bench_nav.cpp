@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "bench.hpp"
+#include "support/rng.hpp"
 #include "nav/methods.hpp"
 #include "nav/navigator.hpp"
 #include "unit/app/nav_scenes.hpp"
@@ -30,16 +31,8 @@ constexpr int kBluePoints = 1200;     // about 6 % of a 160 x 120 frame
 constexpr int kPointSets = 4;
 constexpr double kPi = 3.14159265358979323846;
 
-// A small deterministic generator (xorshift64*), so every run measures the same work.
-struct Rng {
-    uint64_t state;
-    double uniform() {
-        state ^= state >> 12;
-        state ^= state << 25;
-        state ^= state >> 27;
-        return static_cast<double>((state * 2685821657736338717ull) >> 11) * (1.0 / 9007199254740992.0);
-    }
-};
+// A deterministic generator, so every run measures the same work.
+using Rng = support::Xorshift64Star;
 
 app::nav::SonarSample g_sonar[kVariants][kSonars];
 app::nav::FloorPoint g_points[kPointSets][kBluePoints];

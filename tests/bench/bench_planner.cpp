@@ -14,6 +14,7 @@
 #include <cstdio>
 
 #include "bench.hpp"
+#include "support/rng.hpp"
 #include "nav/planner.hpp"
 
 namespace {
@@ -21,15 +22,8 @@ namespace {
 constexpr int kRuns = 200;
 constexpr double kFill = 0.05;  // the share of 2 x 2 cell clumps
 
-struct Rng {
-    uint64_t state;
-    double uniform() {
-        state ^= state >> 12;
-        state ^= state << 25;
-        state ^= state >> 27;
-        return static_cast<double>((state * 2685821657736338717ull) >> 11) * (1.0 / 9007199254740992.0);
-    }
-};
+// A deterministic generator, so every run measures the same work.
+using Rng = support::Xorshift64Star;
 
 app::nav::HistogramGrid g_sonar;
 app::nav::HistogramGrid g_vision;

@@ -9,6 +9,7 @@
 #include "nav/histogram_grid.hpp"
 #include "nav/navigator.hpp"
 #include "nav/planner.hpp"
+#include "support/rng.hpp"
 
 using app::nav::HistogramGrid;
 using app::nav::kCellSize_m;
@@ -324,13 +325,8 @@ TEST(NavSonarCone, ClearsExactlyTheCellsATestOfItsWholeBoundingBoxFindsOnRandomR
     // The reference tests every cell of a box round the cone with the same
     // test: centre nearer than the range less a cell, inside the half-angle.
     static HistogramGrid expected;
-    uint64_t state = 0x2545F4914F6CDD1Dull;
-    auto uniform = [&state]() {
-        state ^= state >> 12;
-        state ^= state << 25;
-        state ^= state >> 27;
-        return static_cast<double>((state * 2685821657736338717ull) >> 11) * (1.0 / 9007199254740992.0);
-    };
+    support::Xorshift64Star rng{0x2545F4914F6CDD1Dull};
+    auto uniform = [&rng]() { return rng.uniform(); };
     config.clear_amount = 1;
     for (int k = 0; k < 400; ++k) {
         g_sonar.clear();
@@ -662,16 +658,7 @@ TEST(NavSafetyLayer, CreepsPastACellBetweenTheSqueezeAndTheSafetyRadius) {
 
 namespace {
 
-struct TestRng {
-    uint64_t state;
-    uint32_t next() {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        return static_cast<uint32_t>(state >> 11);
-    }
-    int below(int n) { return static_cast<int>(next() % static_cast<uint32_t>(n)); }
-};
+using TestRng = support::Xorshift64;
 
 // Clumps of sonar and camera cells (some of both, some sonar below the
 // relaxed plan's solid certainty) over a window centred on (x, y).

@@ -8,18 +8,11 @@
 
 #include "sim/geometry.hpp"
 #include "sim/world.hpp"
+#include "support/rng.hpp"
 
 namespace {
 
-struct Rng {
-    uint64_t state;
-    double uniform() {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        return static_cast<double>(state >> 11) * (1.0 / 9007199254740992.0);
-    }
-};
+using Rng = support::Xorshift64;
 
 // A 10 x 10 m room (its walls are primitives too) with boxes at any yaw and cylinders.
 bool random_world(Rng& rng, sim::World* world) {
