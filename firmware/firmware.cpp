@@ -128,7 +128,10 @@ bool Firmware::start(const FirmwareSetup& setup, const Parameters& parameters) {
     }
     app::localization::TapeFinderConfig finder_config;
     finder_config.camera = parameters.camera;
-    if (!g_tape_finder.configure(finder_config)) {
+    // Without a camera no frame ever comes: the top-view table is not built.
+    const auto top_view = camera_config.enabled ? app::localization::TapeFinder::TopView::build
+                                                : app::localization::TapeFinder::TopView::skip;
+    if (!g_tape_finder.configure(finder_config, top_view)) {
         drv::log_printf(drv::LogLevel::error, "localization: the camera geometry does not fit the pipeline");
     }
     app::nav::NavigatorConfig nav_config;

@@ -44,13 +44,18 @@ TapeFinderResult failed(const vision::ClassCounts& counts, int points, const cha
 
 }  // namespace
 
-bool TapeFinder::configure(const TapeFinderConfig& config) {
+bool TapeFinder::configure(const TapeFinderConfig& config, TopView top_view) {
     m_config = config;
+    m_configured = false;
+    m_table_built = false;
     const vision::ThesisCamera camera(config.camera);
     if (config.camera.cols != vision::kFrameWidth || config.camera.rows != vision::kFrameHeight) {
         return false;
     }
-    (void)vision::build_topview_table(camera, &m_table);
+    if (top_view == TopView::build) {
+        (void)vision::build_topview_table(camera, &m_table);
+        m_table_built = true;
+    }
     vision::HoughConfig hough = vision::topview_hough_config();
     hough.rho_step = config.hough_rho_cells;
     m_configured = m_hough.configure(hough);
@@ -71,6 +76,7 @@ void TapeFinder::stage_dilate() { vision::dilate3x3(m_tape_mask.view(), m_work.v
 vision::ThinStats TapeFinder::stage_thin() { return vision::xia_thin(m_work.view(), m_xia); }  // section 4.4
 
 int TapeFinder::stage_project() {
+    FW_ASSERT(m_table_built);
     // Section 4.5: each skeleton pixel to its top-view cell, with the colour
     // of the raw pixel under it (a skeleton pixel the dilation added has
     // none, and then names no line).
@@ -182,7 +188,7 @@ TapeFinderResult TapeFinder::stage_solve(const vision::ClassCounts& counts, cons
 }
 
 TapeFinderResult TapeFinder::find(vision::ConstRgbView frame) {
-    FW_ASSERT(m_configured);
+    FW_ASSERT(m_configured && m_table_built);
     const vision::ClassCounts counts = stage_classify(frame);
     const bool red_seen = counts.red >= m_config.min_tape_pixels;
     const bool green_seen = counts.green >= m_config.min_tape_pixels;

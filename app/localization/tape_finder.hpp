@@ -90,9 +90,21 @@ public:
     //! few hundred; 4096 leaves room for clutter without a big buffer.
     static constexpr int kMaxPoints = 4096;
 
-    //! Builds the top-view table and the Hough tables. False if the camera
-    //! geometry does not fit the top view or the accumulator.
-    bool configure(const TapeFinderConfig& config);
+    //! Whether configure() builds the top-view table: a firmware without a
+    //! camera never looks at a frame, and the table (a camera model's
+    //! inverse per pixel, 2.6 M instructions) was a fifth of b21r-sim's
+    //! sonar-only start.
+    enum class TopView {
+        build,
+        skip,
+    };
+
+    //! Builds the top-view table (unless `top_view` is skip) and the Hough
+    //! tables. False if the camera geometry does not fit the top view or the
+    //! accumulator. Without the table the finder must not be given a frame
+    //! (find() and stage_project() assert it).
+    bool configure(const TapeFinderConfig& config, TopView top_view = TopView::build);
+    bool has_topview_table() const { return m_table_built; }
 
     //! The whole pipeline on a 160x120 frame.
     TapeFinderResult find(vision::ConstRgbView frame);
@@ -130,6 +142,7 @@ private:
     uint8_t m_point_classes[kMaxPoints];
     int m_point_count;
     bool m_configured = false;
+    bool m_table_built = false;
 };
 
 }  // namespace localization

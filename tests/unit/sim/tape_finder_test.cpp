@@ -69,6 +69,24 @@ TEST(TapeFinder, FindsThePoseFacingTheCornerWithinTheTargets) {
     DOUBLES_EQUAL(heading, result.pose.theta_rad, deg(0.5));
 }
 
+TEST(TapeFinder, BuildsItsTopViewTableOnlyWhenAskedAndFindsTheSamePoseAfterASkip) {
+    // A firmware without a camera configures the finder without the table
+    // (firmware.cpp); configured again with it, the finder is as before.
+    CHECK_TRUE(g_finder.configure(app::localization::TapeFinderConfig{}, app::localization::TapeFinder::TopView::skip));
+    CHECK_FALSE(g_finder.has_topview_table());
+    CHECK_TRUE(g_finder.configure(app::localization::TapeFinderConfig{}));
+    CHECK_TRUE(g_finder.has_topview_table());
+    const auto after_skip = look_from(0.9, 0.8, deg(-135));
+    static app::localization::TapeFinder fresh;
+    CHECK_TRUE(fresh.configure(app::localization::TapeFinderConfig{}));
+    g_renderer.render(frame.x_m + 0.9, frame.y_m + 0.8, deg(-135), g_frame.view());
+    const auto from_fresh = fresh.find(g_frame.view());
+    CHECK_TRUE(after_skip.found && from_fresh.found);
+    DOUBLES_EQUAL(from_fresh.pose.x_m, after_skip.pose.x_m, 0.0);
+    DOUBLES_EQUAL(from_fresh.pose.y_m, after_skip.pose.y_m, 0.0);
+    DOUBLES_EQUAL(from_fresh.pose.theta_rad, after_skip.pose.theta_rad, 0.0);
+}
+
 TEST(TapeFinder, FindsThePoseFromAnotherAngle) {
     const double heading = deg(-110);
     const auto result = look_from(0.7, 1.2, heading);
