@@ -359,25 +359,39 @@ void Planner::run_search(int goal_local, int stop_local) {
         }
         place(position, item, key);
     };
-    auto sift_down = [&](int position, int item, uint32_t key) {
+    // The root's removal: the hole at the root goes down the path of smaller
+    // children to a leaf (each child moved up, one comparison a level: the
+    // two children's), and the last slot's cell, which belongs near the
+    // bottom, climbs back from there past the moved keys that are not
+    // smaller than its own. It ends where the textbook sift-down (stop at the
+    // first child that is not smaller) puts it: the path's keys rise, and
+    // it stands just below those smaller than its key, above any equal one,
+    // so the heap's slots, and the order of equal keys, are the same.
+    // The slot after the heap's last holds kUnreached (a key no cell has: a
+    // cost is under 2^24), so a left child that is the last needs no check
+    // of its right: kUnreached is never smaller; which child is smaller is
+    // a coin toss to the branch predictor, so it is chosen without a branch.
+    auto pop_root = [&]() {
+        const int item = heap_[heap_size_];  // the old last slot, out of the heap
+        const uint32_t key = heap_key_[heap_size_];
+        heap_key_[heap_size_] = kUnreached;
+        int position = 0;
         for (;;) {
             int child = 2 * position + 1;
             if (child >= heap_size_) {
                 break;
             }
-            // The right child when it is in the heap and strictly smaller,
-            // chosen without a branch: which child is smaller is a coin
-            // toss to the branch predictor, and the mispredictions were most
-            // of the search's time. heap_key_[right] is always inside the
-            // array (one slot beyond the cells: right <= heap_size_); a
-            // slot beyond the heap is read and ignored.
-            const int right = child + 1;
-            child += static_cast<int>(right < heap_size_) & static_cast<int>(heap_key_[right] < heap_key_[child]);
-            if (!(heap_key_[child] < key)) {
-                break;
-            }
+            child += static_cast<int>(heap_key_[child + 1] < heap_key_[child]);
             place(position, heap_[child], heap_key_[child]);
             position = child;
+        }
+        while (position > 0) {
+            const int parent = (position - 1) / 2;
+            if (heap_key_[parent] < key) {
+                break;
+            }
+            place(position, heap_[parent], heap_key_[parent]);
+            position = parent;
         }
         place(position, item, key);
     };
@@ -391,19 +405,24 @@ void Planner::run_search(int goal_local, int stop_local) {
             return;
         }
         cost_to_goal_[next] = candidate;
-        const int position = heap_position_[next] < 0 ? heap_size_++ : heap_position_[next];
+        int position = heap_position_[next];
+        if (position < 0) {
+            position = heap_size_++;
+            heap_key_[heap_size_] = kUnreached;  // the slot after the last (pop_root)
+        }
         sift_up(position, next, priority(cx + dx, cy + dy, candidate));
     };
 
     cost_to_goal_[goal_local] = 0;
     place(0, goal_local, priority(goal_local % kGridCells, goal_local / kGridCells, 0));
     heap_size_ = 1;
+    heap_key_[1] = kUnreached;
     while (heap_size_ > 0) {
         const int current = heap_[0];
         heap_position_[current] = -1;
         --heap_size_;
         if (heap_size_ > 0) {
-            sift_down(0, heap_[heap_size_], heap_key_[heap_size_]);
+            pop_root();
         }
         ++settled_cells_;
         if (current == stop_local) {
@@ -582,6 +601,116 @@ bool Planner::plan_try(const HistogramGrid& sonar, bool use_sonar, const Histogr
     return true;
 }
 
+// Whether the search from goal_local would reach stop_local. The search's
+// moves are 8-connected onto passable cells inside the region, but a
+// diagonal step needs both cells beside it passable, and then the two
+// straight steps through either of them reach the same cell: the cells the
+// search can reach are the 4-connected component of goal_local among the
+// passable cells of the region. connected_by_rows() answers that with one
+// bit a cell, a row at a time; in a maze that needs more sweeps than
+// kMaxConnectSweeps, the floods (bounded by the cells) answer instead.
+bool Planner::connected(int goal_local, int stop_local) {
+    if (goal_local == stop_local) {
+        return true;
+    }
+    const int by_rows = connected_by_rows(goal_local, stop_local);
+    if (by_rows >= 0) {
+        return by_rows == 1;
+    }
+    return connected_by_floods(goal_local, stop_local);
+}
+
+namespace {
+
+using RowBits = unsigned __int128;  // one bit a window column (x = bit x)
+
+// Within a row, every passable cell (a bit of `passable`) joined to a
+// reached one by passable cells: the reached bits spread up each run of
+// passable bits by a carry (adding the run to its reached bits carries
+// through the run from the lowest reached bit up), and down each run by
+// doubling shifts (after the shift by k, a bit knows of a reached one up to
+// 2k - 1 bits above it across passable bits).
+RowBits fill_runs(RowBits reached, RowBits passable) {
+    RowBits up = (((reached + passable) ^ passable) & passable) | reached;
+    RowBits run = passable;
+    for (int shift = 1; shift < 128; shift *= 2) {
+        up |= run & (up >> shift);
+        run &= run >> shift;
+    }
+    return up;
+}
+
+}  // namespace
+
+// The region's rows as bit masks of passable cells; from the goal's bit,
+// sweeps down and up the rows spread the reached bits to the row before or
+// after (straight steps) and along each row (fill_runs), until the robot's
+// bit is reached (1) or a sweep changes nothing (0). settled_cells_ counts
+// the cells reached. -1: no answer within kMaxConnectSweeps sweeps.
+int Planner::connected_by_rows(int goal_local, int stop_local) {
+    static_assert(kGridCells == 128, "a window row is one 128-bit mask");
+    static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the row's bytes read eight at a time, the first lowest");
+    const RowBits one = 1;
+    const RowBits region_columns = (region_x1_ - region_x0_ + 1 == 128 ? ~RowBits{0}
+                                                                        : ((one << (region_x1_ - region_x0_ + 1)) - 1))
+                                   << region_x0_;
+    for (int y = region_y0_; y <= region_y1_; ++y) {
+        const uint8_t* costs = cell_cost_ + y * kGridCells;
+        RowBits bits = 0;
+        // Eight cells a step: a byte of 255 (impassable) is the only one whose
+        // complement is 0; the exact zero-byte test marks those bytes' high
+        // bits, and a multiplication gathers the eight marks into one byte.
+        for (int x = 0; x < kGridCells; x += 8) {
+            uint64_t word = 0;
+            std::memcpy(&word, costs + x, sizeof word);
+            const uint64_t inverted = ~word;
+            const uint64_t low7 = 0x7F7F7F7F7F7F7F7Full;
+            const uint64_t zero_bytes = ~(((inverted & low7) + low7) | inverted | low7);  // 0x80 where a byte was 255
+            const uint64_t impassable = ((zero_bytes >> 7) * 0x0102040810204080ull) >> 56;  // byte k's mark at bit k
+            bits |= static_cast<RowBits>(~impassable & 0xFFu) << x;
+        }
+        passable_rows_[y] = bits & region_columns;
+        reached_rows_[y] = 0;
+    }
+    const int goal_x = goal_local % kGridCells, goal_y = goal_local / kGridCells;
+    const int stop_x = stop_local % kGridCells, stop_y = stop_local / kGridCells;
+    const RowBits stop_bit = one << stop_x;
+    reached_rows_[goal_y] = fill_runs(one << goal_x, passable_rows_[goal_y]);
+    auto answer = [&](int result) {
+        int cells = 0;
+        for (int y = region_y0_; y <= region_y1_; ++y) {
+            const RowBits r = reached_rows_[y];
+            cells += __builtin_popcountll(static_cast<uint64_t>(r)) + __builtin_popcountll(static_cast<uint64_t>(r >> 64));
+        }
+        settled_cells_ = cells;
+        return result;
+    };
+    // Each sweep starts at the goal's row, where the reached cells are.
+    for (int sweep = 0; sweep < kMaxConnectSweeps; ++sweep) {
+        bool changed = false;
+        const bool down = sweep % 2 == 0;
+        const int step = down ? -1 : 1;
+        const int first = down ? region_y1_ - 1 : region_y0_ + 1;
+        const int end = down ? region_y0_ - 1 : region_y1_ + 1;
+        for (int y = first; y != end; y += step) {
+            const RowBits from_next = reached_rows_[y - step] & passable_rows_[y];
+            if ((from_next & ~reached_rows_[y]) == 0) {
+                continue;  // nothing more from the row before
+            }
+            const RowBits now = fill_runs(reached_rows_[y] | from_next, passable_rows_[y]);
+            reached_rows_[y] = now;
+            changed = true;
+        }
+        if ((reached_rows_[stop_y] & stop_bit) != 0) {
+            return answer(1);
+        }
+        if (!changed && sweep > 0) {
+            return answer(0);
+        }
+    }
+    return -1;
+}
+
 // Whether the search from goal_local would reach stop_local: the same moves
 // (8-connected inside the region, onto passable cells, no diagonal step past
 // an impassable corner), which join cells both ways, so two breadth-first
@@ -591,7 +720,7 @@ bool Planner::plan_try(const HistogramGrid& sonar, bool use_sonar, const Histogr
 // twice the smaller side's cells, a byte per cell. Scratch: the transform's
 // array as the marks, two of the heap's arrays as the two queues.
 // settled_cells_ counts the cells flooded.
-bool Planner::connected(int goal_local, int stop_local) {
+bool Planner::connected_by_floods(int goal_local, int stop_local) {
     if (goal_local == stop_local) {
         return true;
     }

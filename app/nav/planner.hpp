@@ -156,6 +156,10 @@ private:
     bool any_crossable_cell(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
                             const HistogramGrid* floor_seen) const;
     bool connected(int goal_local, int stop_local);  // whether the search would reach stop_local
+    // connected()'s two ways: row masks swept until nothing changes (0 or 1;
+    // -1 when it gave up after kMaxConnectSweeps), and the breadth-first floods.
+    int connected_by_rows(int goal_local, int stop_local);
+    bool connected_by_floods(int goal_local, int stop_local);
     int nearest_passable(int local) const;  // within 3 cells, in the region; -1 none
     int nearest_reached(int local) const;   // the lowest cost to go within 3 cells; -1 none
     bool line_passable(int from_local, int to_local) const;
@@ -191,8 +195,12 @@ private:
     int16_t path_iy_[kMaxPathCells];
     int path_length_ = 0;
     void remember_path();
+    // connected_by_rows(): one bit a window column (kGridCells is 128), per row of the region.
+    static constexpr int kMaxConnectSweeps = 24;  // sweeps down and up before the floods take over
+    unsigned __int128 passable_rows_[kGridCells];
+    unsigned __int128 reached_rows_[kGridCells];
     int16_t heap_[kPlannerCells];           // binary heap of local indices, ordered by cost_to_goal_
-    uint32_t heap_key_[kPlannerCells + 1];  // the priority of the cell in each heap slot (+1: sift_down's read)
+    uint32_t heap_key_[kPlannerCells + 1];  // the priority of the cell in each heap slot (+1: the slot after the last)
     int16_t heap_position_[kPlannerCells];  // -1 not in the heap (every entry, between searches)
     int heap_size_ = 0;
 };

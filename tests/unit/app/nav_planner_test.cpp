@@ -993,3 +993,61 @@ TEST(NavPlanner, ItsCostMapInARegionEqualsOneFromScratchWhereverTheWindowLiesOnS
     }
     CHECK_TRUE(cells_checked > 20000);
 }
+
+TEST(NavPlanner, ItsConnectivityCheckAnswersAsTheSearchInSerpentinesOfAnyLength) {
+    // Walls across a half of the window (a wall between the halves), each
+    // open at the other end from the last, 8 cells apart (a lane of one passable cell between two walls'
+    // lethal radii): the way winds up and down through every gap, a sweep of
+    // the row masks per lane. With both halves (a wall between them, open at
+    // the right) the way has 29 lanes, more than kMaxConnectSweeps: the
+    // floods answer. The whole-window plan asks first whether a way exists;
+    // a region as large as the window searches. Then one wall has no gap:
+    // no way, which both must say too.
+    static Planner searching;
+    PlannerConfig everything;
+    everything.region_margin_m = 12.8;
+    int ways = 0, none = 0;
+    for (int lanes = 1; lanes <= 15; lanes += 2) {
+        for (int halves = 1; halves <= 2; ++halves) {
+            for (int shut = 0; shut <= 1; ++shut) {
+                g_sonar.clear();
+                g_vision.clear();
+                centre_on(5.05, 5.05);
+                const int x0 = g_sonar.origin_ix(), y0 = g_sonar.origin_iy();
+                // The top half: y0 + 66 ... y0 + 127; the bottom half: y0 ... y0 + 62.
+                auto serpentine = [&](int low, int high, bool shut_one) {
+                    for (int k = 0; k + 1 < lanes; ++k) {
+                        const int wx = x0 + 4 + 8 * (k + 1);
+                        const bool gap_high = k % 2 == 0;
+                        for (int iy = low; iy <= high; ++iy) {
+                            const bool gap = gap_high ? iy > high - 14 : iy < low + 14;
+                            if (!gap || (shut_one && k == (lanes - 1) / 2)) g_sonar.set(wx, iy, 15);
+                        }
+                    }
+                };
+                serpentine(y0 + 66, y0 + 127, shut == 1 && halves == 1);
+                double goal_y = kCellSize_m * (y0 + 100 + 0.5);
+                double goal_x = kCellSize_m * (x0 + 4 + 8 * lanes);
+                // The wall between the halves: whole, or open right of the last lane's wall.
+                const int middle_end = halves == 1 ? x0 + 127 : x0 + 4 + 8 * (lanes - 1);
+                for (int ix = x0; ix <= middle_end; ++ix) g_sonar.set(ix, y0 + 64, 15);
+                if (halves == 2) {
+                    serpentine(y0, y0 + 62, shut == 1);
+                    goal_x = kCellSize_m * (x0 + 2 + 0.5);
+                    goal_y = kCellSize_m * (y0 + 30 + 0.5);
+                }
+                const double robot_x = kCellSize_m * (x0 + 2 + 0.5), robot_y = kCellSize_m * (y0 + 100 + 0.5);
+                g_planner.configure(PlannerConfig{});
+                searching.configure(everything);
+                const bool a = g_planner.plan(g_sonar, true, g_vision, true, robot_x, robot_y, goal_x, goal_y, false,
+                                              nullptr, true);
+                const bool b = searching.plan(g_sonar, true, g_vision, true, robot_x, robot_y, goal_x, goal_y);
+                CHECK_EQUAL(b, a);
+                if (lanes > 1) CHECK_EQUAL(shut == 0, b);  // the serpentine is built as meant
+                ++(b ? ways : none);
+            }
+        }
+    }
+    CHECK_TRUE(ways >= 14);
+    CHECK_TRUE(none >= 12);
+}
