@@ -149,6 +149,17 @@ struct ConeTrig {
     double cos_half, sin_half;  // of the half angle
 };
 
+// Within this of a row interval's end the cone's exact test decides a cell
+// (clear_cone); the interval's rounding is some 1e-7 m at worst.
+constexpr double kUnsure_m = 1e-5;
+
+// The first cell whose centre is at or above x_m, and the last at or below it
+// (cell_index's rounding may make either one cell more or less where a
+// centre lies within 1e-15 m of x_m: the callers' x_m lie kUnsure_m beyond
+// an interval's end, where a cell is outside the cone either way).
+int first_centre_at_or_above(double x_m) { return cell_index(x_m - 0.5 * kCellSize_m) + 1; }
+int last_centre_at_or_below(double x_m) { return cell_index(x_m - 0.5 * kCellSize_m); }
+
 void clear_cone(HistogramGrid& grid, const SonarSample& sample, const ConeTrig& trig, uint8_t amount) {
     const double reach_m = sample.range_m - kCellSize_m;
     if (reach_m <= 0.0) {
@@ -187,6 +198,12 @@ void clear_cone(HistogramGrid& grid, const SonarSample& sample, const ConeTrig& 
         return EdgeBound{!(std::fabs(nx) < 1e-9), nx > 0.0, std::fabs(nx) < 1e-9 ? 0.0 : -ny / nx};
     };
     const EdgeBound edges[2] = {edge_bound(n1x, n1y), edge_bound(n2x, n2y)};
+    // An edge nearly along the rows meets a row at an x that rounding moves
+    // far (its error over the edge's |nx|): then every cell near the
+    // interval's ends is tested, as the widened interval's walk does. Else
+    // the interval's ends are good to far better than kUnsure_m (the chord's
+    // square root near the tangent rows included: about 1e-7 m at worst).
+    const bool well_conditioned = std::fabs(n1x) >= 1e-3 && std::fabs(n2x) >= 1e-3;
     for (int iy = y0; iy <= y1; ++iy) {
         const double oy = cell_centre_m(iy) - sample.sensor_y_m;
         const double half_chord2 = reach2 - oy * oy;
@@ -215,18 +232,40 @@ void clear_cone(HistogramGrid& grid, const SonarSample& sample, const ConeTrig& 
         };
         // The cells inside are one run (a sector of less than a half disc is
         // convex, and so is its meeting with a row): its ends are found with
-        // the exact test, from each end of the widened interval inwards, and
-        // the cells between them are inside without a test of their own.
+        // the exact test, and the cells between them are inside without a
+        // test of their own.
         int first = row_x0;
-        while (first <= row_x1 && !inside(first)) {
-            ++first;
-        }
-        if (first > row_x1) {
-            continue;
-        }
         int last = row_x1;
-        while (last > first && !inside(last)) {
-            --last;
+        if (well_conditioned) {
+            // The interval [lo, hi] is where the exact test holds, up to
+            // rounding far below kUnsure_m: a centre farther than that inside
+            // it passes the test, one farther outside fails it. Only centres
+            // within kUnsure_m of an end are tested (a cell in a hundred
+            // thousand); the ends start at the first and last centres not
+            // surely outside.
+            const double lo_m = sample.sensor_x_m + lo, hi_m = sample.sensor_x_m + hi;
+            first = std::max(first, first_centre_at_or_above(lo_m - kUnsure_m));
+            last = std::min(last, last_centre_at_or_below(hi_m + kUnsure_m));
+            while (first <= last && cell_centre_m(first) <= lo_m + kUnsure_m && !inside(first)) {
+                ++first;
+            }
+            while (last >= first && cell_centre_m(last) >= hi_m - kUnsure_m && !inside(last)) {
+                --last;
+            }
+            if (first > last) {
+                continue;
+            }
+        } else {
+            // From each end of the widened interval inwards.
+            while (first <= row_x1 && !inside(first)) {
+                ++first;
+            }
+            if (first > row_x1) {
+                continue;
+            }
+            while (last > first && !inside(last)) {
+                --last;
+            }
         }
         grid.decrement_run(first, last, iy, amount);
     }

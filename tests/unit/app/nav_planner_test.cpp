@@ -361,6 +361,63 @@ TEST(NavSonarCone, ClearsExactlyTheCellsATestOfItsWholeBoundingBoxFindsOnRandomR
     }
 }
 
+TEST(NavSonarCone, ClearsExactlyTheCellsATestOfItsWholeBoundingBoxFindsWhereCellCentresLieOnTheConesEdges) {
+    // Sensors on cell centres and corners, axes at multiples of 7.5 deg (an
+    // edge along the columns, or through a line of centres), ranges of
+    // whole cells (the reach's arc through centres): the cells whose test is
+    // decided by rounding, which clear_cone tests one by one. Not an edge
+    // along the rows (axes 7.5, 172.5, 187.5, 352.5 deg): through a row of
+    // centres, the test's answers along it are rounding's, not one run,
+    // there and in the first written cone alike (clear_cone then walks the
+    // widened interval as that did).
+    static HistogramGrid expected;
+    support::Xorshift64 rng{0x9E3779B97F4A7C15ull};
+    config.clear_amount = 1;
+    int boundary_cases = 0;
+    for (int k = 0; k < 300; ++k) {
+        g_sonar.clear();
+        g_sonar.recenter(5.05, 5.05);
+        for (int iy = -15; iy < 115; ++iy) {
+            for (int ix = -15; ix < 115; ++ix) {
+                g_sonar.set(ix, iy, 40);
+            }
+        }
+        expected = g_sonar;
+        int step = rng.below(48);  // multiples of 7.5 deg
+        if (step == 1 || step == 23 || step == 25 || step == 47) {
+            step = 0;  // an edge along the rows
+        }
+        const double axis = (kPi / 24.0) * static_cast<double>(step);
+        const double offset = rng.below(2) == 0 ? 0.05 : 0.0;                  // a centre or a corner
+        const double x = 0.1 * (40 + rng.below(20)) + offset, y = 0.1 * (40 + rng.below(20)) + offset;
+        const double range = 0.1 * (3 + rng.below(36));
+        const app::nav::SonarSample sample{range, x, y, axis, true};
+        (void)app::nav::add_sonar_readings(g_sonar, config, &sample, 1);
+        const double reach_m = sample.range_m - kCellSize_m;
+        const double c = std::cos(axis), s = std::sin(axis), cos_half = std::cos(config.cone_half_angle_rad);
+        const int hit_ix = app::nav::cell_index(sample.sensor_x_m + sample.range_m * c);
+        const int hit_iy = app::nav::cell_index(sample.sensor_y_m + sample.range_m * s);
+        for (int iy = 0; iy < 100; ++iy) {
+            for (int ix = 0; ix < 100; ++ix) {
+                const double ox = app::nav::cell_centre_m(ix) - sample.sensor_x_m;
+                const double oy = app::nav::cell_centre_m(iy) - sample.sensor_y_m;
+                const double d2 = ox * ox + oy * oy, along = ox * c + oy * s;
+                const bool in_cone = reach_m > 0.0 && !(d2 > reach_m * reach_m || along <= 0.0 ||
+                                                        along * along < cos_half * cos_half * d2);
+                // A centre within a micrometre of the arc or an edge.
+                const double d = std::sqrt(d2);
+                if (d > 0.0 && (std::fabs(d - reach_m) < 1e-6 || std::fabs(along / d - cos_half) < 1e-9)) {
+                    ++boundary_cases;
+                }
+                int value = expected.at(ix, iy) - (in_cone ? 1 : 0);
+                if (ix == hit_ix && iy == hit_iy) value += g_sonar.config().increment;  // the echo's own cell
+                LONGS_EQUAL(value, g_sonar.at(ix, iy));
+            }
+        }
+    }
+    CHECK_TRUE(boundary_cases >= 100);
+}
+
 TEST(NavSonarCone, ASilentSonarClearsItsConeOutToTheNoEchoRangeWhenTheOptionIsOn) {
     config.clear_on_no_echo = true;
     config.no_echo_clear_range_m = 1.0;
