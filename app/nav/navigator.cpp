@@ -1,6 +1,7 @@
 // The navigation core: see navigator.hpp.
 #include "nav/navigator.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "hal/assert.hpp"
@@ -138,18 +139,59 @@ void Navigator::clearance_ahead(const Pose2& pose, double* free_m, double* squee
     *free_m = kFreeCap_m;
     *squeeze_free_m = kFreeCap_m;
     double nearest2 = kFreeCap_m * kFreeCap_m;
-    for (int dy = -kHalfWindow; dy <= kHalfWindow; ++dy) {
-        for (int dx = -kHalfWindow; dx <= kHalfWindow; ++dx) {
-            const int ix = rx + dx, iy = ry + dy;
-            const bool obstacle = (config_.sonar_enabled && sonar_grid_.at(ix, iy) >= config_.planner.sonar_occupied) ||
-                                  (config_.vision_enabled && vision_grid_.at(ix, iy) >= config_.planner.vision_occupied);
-            if (!obstacle) {
-                continue;
+    auto take = [&](int ix, int iy) {
+        const double ox = cell_centre_m(ix) - pose.x_m, oy = cell_centre_m(iy) - pose.y_m;
+        nearest2 = std::fmin(nearest2, ox * ox + oy * oy);
+        *free_m = std::fmin(*free_m, free_along_m(ox, oy, c, s, config_.safety_radius_m));
+        *squeeze_free_m = std::fmin(*squeeze_free_m, free_along_m(ox, oy, c, s, config_.squeeze_radius_m));
+    };
+    const uint8_t sonar_sure = config_.planner.sonar_occupied, camera_sure = config_.planner.vision_occupied;
+    const bool same_window = sonar_grid_.origin_ix() == vision_grid_.origin_ix() &&
+                             sonar_grid_.origin_iy() == vision_grid_.origin_iy();
+    if (!same_window || sonar_sure == 0 || camera_sure == 0) {
+        // (A threshold of 0 makes the cells outside the window obstacles: at() says 0 there.)
+        for (int dy = -kHalfWindow; dy <= kHalfWindow; ++dy) {
+            for (int dx = -kHalfWindow; dx <= kHalfWindow; ++dx) {
+                const int ix = rx + dx, iy = ry + dy;
+                if ((config_.sonar_enabled && sonar_grid_.at(ix, iy) >= sonar_sure) ||
+                    (config_.vision_enabled && vision_grid_.at(ix, iy) >= camera_sure)) {
+                    take(ix, iy);
+                }
             }
-            const double ox = cell_centre_m(ix) - pose.x_m, oy = cell_centre_m(iy) - pose.y_m;
-            nearest2 = std::fmin(nearest2, ox * ox + oy * oy);
-            *free_m = std::fmin(*free_m, free_along_m(ox, oy, c, s, config_.safety_radius_m));
-            *squeeze_free_m = std::fmin(*squeeze_free_m, free_along_m(ox, oy, c, s, config_.squeeze_radius_m));
+        }
+        *nearest_m = std::sqrt(nearest2);
+        return;
+    }
+    // Cell by cell with at() this was a tenth of the navigator's time: the
+    // marks are worked out a whole storage row at a time (a fixed-length
+    // loop the compiler vectorizes), and the window's cells read from them;
+    // a row or column outside the grids' window holds no obstacle (at()'s 0
+    // is below both thresholds). The cells are taken in the same order.
+    const uint8_t sonar_mark = config_.sonar_enabled ? sonar_sure : uint8_t{255};  // 255: never (a certainty is < 255)
+    const uint8_t camera_mark = config_.vision_enabled ? camera_sure : uint8_t{255};
+    FW_ASSERT(sonar_grid_.config().max_certainty < 255 && vision_grid_.config().max_certainty < 255);
+    const int x_lo = std::max(rx - kHalfWindow, sonar_grid_.origin_ix());
+    const int x_hi = std::min(rx + kHalfWindow, sonar_grid_.origin_ix() + kGridCells - 1);
+    for (int dy = -kHalfWindow; dy <= kHalfWindow; ++dy) {
+        const int iy = ry + dy;
+        if (iy < sonar_grid_.origin_iy() || iy >= sonar_grid_.origin_iy() + kGridCells) {
+            continue;
+        }
+        const uint8_t* sonar_row = sonar_grid_.storage_row(iy);
+        const uint8_t* vision_row = vision_grid_.storage_row(iy);
+        uint8_t marks[kGridCells];
+        uint8_t any = 0;
+        for (int k = 0; k < kGridCells; ++k) {
+            marks[k] = static_cast<uint8_t>((sonar_row[k] >= sonar_mark) | (vision_row[k] >= camera_mark));
+            any |= marks[k];
+        }
+        if (any == 0) {
+            continue;
+        }
+        for (int ix = x_lo; ix <= x_hi; ++ix) {
+            if (marks[HistogramGrid::storage_column(ix)] != 0) {
+                take(ix, iy);
+            }
         }
     }
     *nearest_m = std::sqrt(nearest2);

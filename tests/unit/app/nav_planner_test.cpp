@@ -235,6 +235,70 @@ TEST(NavSafetyLayer, IgnoresObstaclesBesideThePathBeyondTheRobotsWidth) {
     DOUBLES_EQUAL(2.0, out.free_ahead_m, 1e-9);
 }
 
+namespace {
+
+// The safety layer's free distance for one obstacle cell (navigator.cpp's
+// free_along_m), written out again.
+double reference_free_along_m(double ox, double oy, double c, double s, double reach_m) {
+    const double along = ox * c + oy * s;
+    const double across = std::fabs(-ox * s + oy * c);
+    if (along <= 0.0 || across >= reach_m) return 2.0;
+    const double distance_m = std::sqrt(ox * ox + oy * oy);
+    if (distance_m < reach_m && distance_m - across < 0.02) return 2.0;
+    return std::fmax(0.0, along - std::sqrt(reach_m * reach_m - across * across));
+}
+
+}  // namespace
+
+TEST(NavSafetyLayer, MeasuresTheWayAheadAsACellByCellLookAtBothGridsWouldOnRandomGrids) {
+    // The clearance ahead reads whole storage rows of marks: against every
+    // cell of the active window looked at with at(), on random clutter of
+    // both grids round random poses, windows at any offset in the storage,
+    // each sensor on and off.
+    support::Xorshift64 rng{0xC0FFEEull};
+    int with_obstacle = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+        app::nav::NavigatorConfig config = safety_config();
+        config.sonar_enabled = trial % 4 != 1;
+        config.vision_enabled = trial % 4 != 2;
+        g_navigator.configure(config);
+        const double x = -30.0 + 0.01 * rng.below(6000), y = -30.0 + 0.01 * rng.below(6000);
+        const double heading = 2.0 * kPi * rng.below(3600) / 3600.0;
+        HistogramGrid& sonar = g_navigator.sonar_grid();
+        HistogramGrid& vision = g_navigator.vision_grid();
+        sonar.recenter(x, y);
+        vision.recenter(x, y);
+        const int rx = app::nav::cell_index(x), ry = app::nav::cell_index(y);
+        const int cells = 2 + rng.below(40);
+        for (int k = 0; k < cells; ++k) {
+            const int ix = rx - 18 + rng.below(37), iy = ry - 18 + rng.below(37);
+            if (rng.below(2) == 0) {
+                sonar.set(ix, iy, static_cast<uint8_t>(rng.below(8)));
+            } else {
+                vision.set(ix, iy, static_cast<uint8_t>(rng.below(4)));
+            }
+        }
+        const app::nav::NavInput input{{x, y, heading}, {x + 3.0, y}, nullptr, 0, nullptr, 0, false};
+        const double c = std::cos(heading), s = std::sin(heading);
+        double nearest2 = 4.0, free_m = 2.0;
+        for (int iy = ry - 16; iy <= ry + 16; ++iy) {
+            for (int ix = rx - 16; ix <= rx + 16; ++ix) {
+                const bool obstacle = (config.sonar_enabled && sonar.at(ix, iy) >= config.planner.sonar_occupied) ||
+                                      (config.vision_enabled && vision.at(ix, iy) >= config.planner.vision_occupied);
+                if (!obstacle) continue;
+                const double ox = app::nav::cell_centre_m(ix) - x, oy = app::nav::cell_centre_m(iy) - y;
+                nearest2 = std::fmin(nearest2, ox * ox + oy * oy);
+                free_m = std::fmin(free_m, reference_free_along_m(ox, oy, c, s, config.safety_radius_m));
+            }
+        }
+        with_obstacle += nearest2 < 4.0 ? 1 : 0;
+        const app::nav::NavOutput out = g_navigator.step(input);
+        DOUBLES_EQUAL(std::sqrt(nearest2), out.nearest_obstacle_m, 0.0);
+        DOUBLES_EQUAL(free_m, out.free_ahead_m, 0.0);
+    }
+    CHECK_TRUE(with_obstacle >= 100);
+}
+
 TEST(NavPlanner, KeepsToItsLastWayWhenAnotherBecomesAsGood) {
     // A wall ahead with two 1 m openings equally far up and down.
     sonar_wall(60, kBottom, 30);
