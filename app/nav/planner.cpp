@@ -123,7 +123,11 @@ void Planner::build_cost_map(const HistogramGrid& sonar, bool use_sonar, const H
     // Off the remembered path every cell costs off_path_cost; on it (three
     // cells wide) nothing. The obstacles' stamps then take the larger cost.
     const bool hysteresis = path_length_ > 0 && config_.off_path_cost > 0;
-    std::memset(cell_cost_, hysteresis ? config_.off_path_cost : 0, sizeof cell_cost_);
+    // Only the region's cells are ever read (the search, the connectivity
+    // check, the waypoint's lines of sight and cell_cost() stay inside it):
+    // its rows are filled, the rest of the window keeps what it had.
+    std::memset(cell_cost_ + region_y0_ * kGridCells, hysteresis ? config_.off_path_cost : 0,
+                static_cast<size_t>(region_y1_ - region_y0_ + 1) * kGridCells);
     for (int k = 0; hysteresis && k < path_length_; ++k) {
         for (int dy = -1; dy <= 1; ++dy) {
             for (int dx = -1; dx <= 1; ++dx) {
@@ -135,7 +139,6 @@ void Planner::build_cost_map(const HistogramGrid& sonar, bool use_sonar, const H
         }
     }
     obstacle_cells_ = 0;
-    std::memset(obstacle_, 0, sizeof obstacle_);
     // Obstacles up to the band's reach outside the region still reach into it.
     const int r = stamp_radius_;
     const int scan_y0 = clamp_int(region_y0_ - r, 0, kGridCells - 1), scan_y1 = clamp_int(region_y1_ + r, 0, kGridCells - 1);
@@ -152,6 +155,14 @@ void Planner::build_cost_map(const HistogramGrid& sonar, bool use_sonar, const H
     static_assert(kSolidObstacle == 1, "a sure cell's mark is its kind");
     const bool smear = config_.smear_floor_frames > 0 && floor_seen != nullptr && use_vision;
     const bool one_kind = !relaxed && !camera_only_kind && !smear;
+    // The marks: zero outside the scanned box (the transform reads whole
+    // rows); with one kind the scan writes every cell of its rows itself.
+    if (one_kind) {
+        std::memset(obstacle_, 0, static_cast<size_t>(scan_y0) * kGridCells);
+        std::memset(obstacle_ + (scan_y1 + 1) * kGridCells, 0, static_cast<size_t>(kGridCells - 1 - scan_y1) * kGridCells);
+    } else {
+        std::memset(obstacle_, 0, sizeof obstacle_);
+    }
     const uint8_t sonar_sure = use_sonar ? config_.sonar_occupied : uint8_t{255};  // 255: never (a certainty is <= 50)
     const uint8_t camera_sure = use_vision ? config_.vision_occupied : uint8_t{255};
     FW_ASSERT(sonar.config().max_certainty < 255 && vision.config().max_certainty < 255);
@@ -485,16 +496,32 @@ bool Planner::any_crossable_cell(const HistogramGrid& sonar, bool use_sonar, con
     if (!use_sonar) {
         return false;
     }
+    FW_ASSERT(vision.config().max_certainty < 255);
     for (int ly = 0; ly < kGridCells; ++ly) {
         const int iy = origin_iy_ + ly;
         const uint8_t* sonar_row = sonar.storage_row(iy);
         const uint8_t* vision_row = vision.storage_row(iy);
         const uint8_t* floor_row = floor_seen != nullptr ? floor_seen->storage_row(iy) : nullptr;
-        for (unsigned column = 0; column < static_cast<unsigned>(kGridCells); ++column) {
-            if (sonar_row[column] >= config_.sonar_occupied && !(use_vision && vision_row[column] >= config_.vision_occupied) &&
-                crossable_sonar_cell(sonar_row, floor_row, column)) {
-                return true;
+        // A whole row at once, without a branch a cell (a fixed-length
+        // loop the compiler vectorizes); the first row with one answers.
+        const uint8_t sonar_sure = config_.sonar_occupied;
+        const uint8_t camera_sure = use_vision ? config_.vision_occupied : uint8_t{255};  // 255: never (< 255 always)
+        uint8_t any = 0;
+        if (floor_row != nullptr) {
+            const uint8_t frames = config_.relaxed_floor_frames;
+            for (int column = 0; column < kGridCells; ++column) {
+                any |= static_cast<uint8_t>((sonar_row[column] >= sonar_sure) & (vision_row[column] < camera_sure) &
+                                            (floor_row[column] >= frames));
             }
+        } else {
+            const uint8_t solid = config_.relaxed_sonar_solid;
+            for (int column = 0; column < kGridCells; ++column) {
+                any |= static_cast<uint8_t>((sonar_row[column] >= sonar_sure) & (vision_row[column] < camera_sure) &
+                                            (sonar_row[column] < solid));
+            }
+        }
+        if (any != 0) {
+            return true;
         }
     }
     return false;
@@ -507,10 +534,16 @@ Planner::Outcome Planner::plan_with_fallbacks(const HistogramGrid& sonar, bool u
     // likely fails too: then it asks first whether a way exists at all.
     // (The floor seen bare matters to the strict plans only for the smear rule.)
     const HistogramGrid* strict_floor = config_.smear_floor_frames > 0 ? floor_seen : nullptr;
+    // Then, too, the two strict tries share one cost map, the whole
+    // window's: inside the region its cells cost what the region's own map
+    // gives them (the region's transform scans the band's reach beyond it),
+    // and nothing outside the region is read. Both maps lack the
+    // hysteresis, which a failed plan has forgotten (path_length_ 0).
+    const bool share_map = last_failed && path_length_ == 0;
     if (plan_try(sonar, use_sonar, vision, use_vision, robot_x_m, robot_y_m, goal_x_m, goal_y_m, false, strict_floor,
-                 false, last_failed) ||
+                 false, last_failed, share_map ? CostMap::build_whole_window : CostMap::build) ||
         plan_try(sonar, use_sonar, vision, use_vision, robot_x_m, robot_y_m, goal_x_m, goal_y_m, false, strict_floor,
-                 true, true)) {
+                 true, true, share_map ? CostMap::reuse : CostMap::build)) {
         return Outcome{true, false};
     }
     // The relaxed plan's map differs from the whole window's just built only
@@ -520,7 +553,7 @@ Planner::Outcome Planner::plan_with_fallbacks(const HistogramGrid& sonar, bool u
         return Outcome{false, false};
     }
     const bool relaxed = plan_try(sonar, use_sonar, vision, use_vision, robot_x_m, robot_y_m, goal_x_m, goal_y_m, true,
-                                  floor_seen, true, true);
+                                  floor_seen, true, true, CostMap::build);
     return Outcome{relaxed, relaxed};
 }
 
@@ -528,13 +561,14 @@ bool Planner::plan(const HistogramGrid& sonar, bool use_sonar, const HistogramGr
                    double robot_x_m, double robot_y_m, double goal_x_m, double goal_y_m, bool relaxed,
                    const HistogramGrid* floor_seen, bool whole_window) {
     return plan_try(sonar, use_sonar, vision, use_vision, robot_x_m, robot_y_m, goal_x_m, goal_y_m, relaxed, floor_seen,
-                    whole_window, whole_window);
+                    whole_window, whole_window, CostMap::build);
 }
 
 bool Planner::plan_try(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
                        double robot_x_m, double robot_y_m, double goal_x_m, double goal_y_m, bool relaxed,
-                       const HistogramGrid* floor_seen, bool whole_window, bool ask_first) {
+                       const HistogramGrid* floor_seen, bool whole_window, bool ask_first, CostMap map) {
     FW_ASSERT(sonar.origin_ix() == vision.origin_ix() && sonar.origin_iy() == vision.origin_iy());
+    FW_ASSERT(map != CostMap::reuse || (origin_ix_ == sonar.origin_ix() && origin_iy_ == sonar.origin_iy()));
     origin_ix_ = sonar.origin_ix();
     origin_iy_ = sonar.origin_iy();
 
@@ -566,7 +600,20 @@ bool Planner::plan_try(const HistogramGrid& sonar, bool use_sonar, const Histogr
     region_x1_ = clamp_int((robot_lx > goal_lx ? robot_lx : goal_lx) + margin, 0, kGridCells - 1);
     region_y0_ = clamp_int((robot_ly < goal_ly ? robot_ly : goal_ly) - margin, 0, kGridCells - 1);
     region_y1_ = clamp_int((robot_ly > goal_ly ? robot_ly : goal_ly) + margin, 0, kGridCells - 1);
-    build_cost_map(sonar, use_sonar, vision, use_vision, relaxed, floor_seen);
+    if (map == CostMap::build) {
+        build_cost_map(sonar, use_sonar, vision, use_vision, relaxed, floor_seen);
+    } else if (map == CostMap::build_whole_window) {
+        const int x0 = region_x0_, x1 = region_x1_, y0 = region_y0_, y1 = region_y1_;
+        region_x0_ = 0;
+        region_y0_ = 0;
+        region_x1_ = kGridCells - 1;
+        region_y1_ = kGridCells - 1;
+        build_cost_map(sonar, use_sonar, vision, use_vision, relaxed, floor_seen);
+        region_x0_ = x0;
+        region_x1_ = x1;
+        region_y0_ = y0;
+        region_y1_ = y1;
+    }
     // The goal's own cell may be inside an inflated obstacle (a goal next to
     // a wall): the plan starts there anyway, so the robot gets as near as it can.
     cell_cost_[goal_local] = 0;

@@ -149,9 +149,17 @@ private:
     void build_cost_map(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
                         bool relaxed, const HistogramGrid* floor_seen);
     void run_search(int goal_local, int stop_local);
+    // A try's cost map: its own (the region's, or the window's), the whole
+    // window's though the try is the region's, or the last try's as it is
+    // (the same grids and kind of plan, the whole window's map).
+    enum class CostMap {
+        build,
+        build_whole_window,
+        reuse,
+    };
     bool plan_try(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
                   double robot_x_m, double robot_y_m, double goal_x_m, double goal_y_m, bool relaxed,
-                  const HistogramGrid* floor_seen, bool whole_window, bool ask_first);
+                  const HistogramGrid* floor_seen, bool whole_window, bool ask_first, CostMap map);
     bool crossable_sonar_cell(const uint8_t* sonar_row, const uint8_t* floor_row, unsigned column) const;
     bool any_crossable_cell(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
                             const HistogramGrid* floor_seen) const;

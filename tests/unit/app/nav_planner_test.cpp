@@ -956,6 +956,15 @@ TEST(NavPlanner, ItsThreeTriesInOneCallPlanAsTheThreeCallsWouldOnRandomGrids) {
         CHECK_EQUAL(three_calls.waypoint(5.05, 5.05, &bx, &by), g_planner.waypoint(5.05, 5.05, &ax, &ay));
         DOUBLES_EQUAL(bx, ax, 0.0);
         DOUBLES_EQUAL(by, ay, 0.0);
+        // Every cell's cost to the goal too (after a failed plan the two strict
+        // tries share the whole window's cost map).
+        for (int iy = g_sonar.origin_iy(); iy < g_sonar.origin_iy() + 128; ++iy) {
+            for (int ix = g_sonar.origin_ix(); ix < g_sonar.origin_ix() + 128; ++ix) {
+                if (three_calls.cost_to_goal(ix, iy) != g_planner.cost_to_goal(ix, iy)) {
+                    FAIL("a cell's cost to the goal differs from the three calls'");
+                }
+            }
+        }
     }
     CHECK_TRUE(outcomes[0] >= 5);
     CHECK_TRUE(outcomes[1] >= 5);
