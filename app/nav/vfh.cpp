@@ -234,6 +234,42 @@ Steering select_steering_by_cost(const bool* blocked, double target_rad, double 
     return steering;
 }
 
+namespace {
+
+// The window's geometry, the same for every controller and configuration:
+// each cell's distance and direction from the centre (eq. 5.6) and its
+// sector (eq. 5.7), worked out once. configure() ran the hypot and atan2 of all 1,089 cells each time,
+// six times at the firmware's start (two controllers, each built and
+// configured twice): a tenth of b21r-sim's start-up instructions.
+// A trivial type, so the static is zeroed before any constructor runs (a
+// controller built during another file's static initialisation finds
+// `built` false, not yet to be reset by a constructor of its own).
+struct WindowGeometry {
+    double distance_m[kWindowCellCount];
+    double direction_rad[kWindowCellCount];
+    uint8_t sector[kWindowCellCount];  // eq. 5.7 (0 for the centre)
+    bool built;
+};
+WindowGeometry g_window_geometry;
+
+const WindowGeometry& window_geometry() {
+    if (!g_window_geometry.built) {
+        for (int j = -kHalfWindow; j <= kHalfWindow; ++j) {
+            for (int i = -kHalfWindow; i <= kHalfWindow; ++i) {
+                const int t = (j + kHalfWindow) * kWindowCells + (i + kHalfWindow);
+                g_window_geometry.distance_m[t] = kCellSize_m * std::hypot(static_cast<double>(i), static_cast<double>(j));
+                g_window_geometry.direction_rad[t] = std::atan2(static_cast<double>(j), static_cast<double>(i));
+                g_window_geometry.sector[t] =
+                    static_cast<uint8_t>(i == 0 && j == 0 ? 0 : sector_of(g_window_geometry.direction_rad[t]));
+            }
+        }
+        g_window_geometry.built = true;
+    }
+    return g_window_geometry;
+}
+
+}  // namespace
+
 Vfh::Vfh() { configure(VfhConfig{}); }
 
 void Vfh::configure(const VfhConfig& config) {
@@ -244,15 +280,16 @@ void Vfh::configure(const VfhConfig& config) {
     have_lookahead_goal_ = false;  // set again before each update (set_lookahead_goal)
     const double a = config.b_per_m * kWindowMaxDistance_m;  // a - b d_max = 0
     const double enlarge_m = config.robot_radius_m + config.safety_margin_m;
+    const WindowGeometry& geometry = window_geometry();
     for (int j = -kHalfWindow; j <= kHalfWindow; ++j) {
         for (int i = -kHalfWindow; i <= kHalfWindow; ++i) {
             const int t = table_index(i, j);
-            const double d_m = kCellSize_m * std::hypot(static_cast<double>(i), static_cast<double>(j));
-            const double beta = std::atan2(static_cast<double>(j), static_cast<double>(i));  // eq. 5.6
+            const double d_m = geometry.distance_m[t];
+            const double beta = geometry.direction_rad[t];  // eq. 5.6
             const bool centre = i == 0 && j == 0;
             // Eq. 5.5's distance term; the corners give exactly 0, never less.
             weight_[t] = centre ? 0.0 : std::fmax(0.0, a - config.b_per_m * d_m);
-            sector_[t] = static_cast<uint8_t>(centre ? 0 : sector_of(beta));
+            sector_[t] = geometry.sector[t];
             if (config.enlarge && !centre) {
                 // VFH+: gamma = asin(r / d), all sectors within it (a cell
                 // inside the enlarged robot covers a half-circle).

@@ -78,6 +78,32 @@ TEST(NavVfh, TabulatesTheSectorOfEveryWindowCell) {
     LONGS_EQUAL(9, g_vfh.table_sector(1, 1));  // 45 deg
 }
 
+TEST(NavVfh, TabulatesEveryWindowCellFromItsOwnDistanceAndDirectionHoweverOftenConfigured) {
+    // The window's distances and directions are worked out once for all
+    // controllers: tables after configurations with other b and another
+    // controller's in between are what eqs. 5.5-5.7 give each cell.
+    static app::nav::Vfh other;
+    app::nav::VfhConfig steep;
+    steep.b_per_m = 2.5;
+    other.configure(steep);
+    for (int round = 0; round < 3; ++round) {
+        app::nav::VfhConfig config;
+        config.b_per_m = round == 1 ? 2.5 : 1.0;
+        static app::nav::Vfh vfh;
+        vfh.configure(config);
+        const double a = config.b_per_m * app::nav::kWindowMaxDistance_m;
+        for (int j = -app::nav::kHalfWindow; j <= app::nav::kHalfWindow; ++j) {
+            for (int i = -app::nav::kHalfWindow; i <= app::nav::kHalfWindow; ++i) {
+                if (i == 0 && j == 0) continue;
+                const double d_m = 0.1 * std::hypot(static_cast<double>(i), static_cast<double>(j));
+                DOUBLES_EQUAL(std::fmax(0.0, a - config.b_per_m * d_m), vfh.table_weight(i, j), 0.0);
+                LONGS_EQUAL(app::nav::sector_of(std::atan2(static_cast<double>(j), static_cast<double>(i))),
+                            vfh.table_sector(i, j));
+            }
+        }
+    }
+}
+
 TEST(NavVfh, MapsASingleCellToOneSector) {
     // c = 10 at (5, 0): d = 50 cm, m = 100 x (226.27417 - 50) = 17627.417 in sector 0.
     put(5, 0, 10);
