@@ -391,16 +391,26 @@ void Geometry::add_candidate(uint32_t index, double x_m, double y_m, double reac
     }
 }
 
+ConeTrig cone_trig(const ConeParams& cone) {
+    return ConeTrig{std::tan(cone.half_angle_rad), std::cos(cone.half_angle_rad), std::sin(cone.half_angle_rad),
+                    std::cos(cone.smooth_max_incidence_rad)};
+}
+
 double Geometry::cast(const SensorMount& mount, double part_heading_rad, const ConeParams& cone) const {
+    return cast(mount, part_heading_rad, cone, cone_trig(cone));
+}
+
+double Geometry::cast(const SensorMount& mount, double part_heading_rad, const ConeParams& cone,
+                      const ConeTrig& trig) const {
     const double phi = part_heading_rad + mount.angle_rad;
     const double ux = std::cos(phi);
     const double uy = std::sin(phi);
     const double sx = m_gather_x + mount.radius_m * ux;
     const double sy = m_gather_y + mount.radius_m * uy;
-    const double tan_a = std::tan(cone.half_angle_rad);
-    const double cos_a = std::cos(cone.half_angle_rad);
-    const double sin_a = std::sin(cone.half_angle_rad);
-    const double cos_incidence_min = std::cos(cone.smooth_max_incidence_rad);
+    const double tan_a = trig.tan_half;
+    const double cos_a = trig.cos_half;
+    const double sin_a = trig.sin_half;
+    const double cos_incidence_min = trig.cos_incidence_min;
     const double phi_wrapped = wrap_angle_rad(phi);
     double best = cone.max_range_m;
     bool hit = false;

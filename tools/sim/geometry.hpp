@@ -71,6 +71,17 @@ struct ConeParams {
     bool specular_smooth;             //!< sonar: apply the smooth-surface rule
 };
 
+//! The trigonometry of a cone's fixed angles, for cast(): worked out once
+//! a cone, not once a reading (four library calls of the same constants were
+//! a quarter of a reading's work).
+struct ConeTrig {
+    double tan_half;
+    double cos_half;
+    double sin_half;
+    double cos_incidence_min;  //!< of smooth_max_incidence_rad
+};
+ConeTrig cone_trig(const ConeParams& cone);
+
 //! Result of a clearance query: the body's distance to the nearest obstacle.
 struct Clearance {
     double distance_m;     //!< from the robot centre to the nearest obstacle point (negative inside a box)
@@ -124,6 +135,8 @@ class Geometry {
     //! the robot centre at the last gather() point. Returns the range in
     //! metres, or a negative number for "no echo".
     double cast(const SensorMount& mount, double part_heading_rad, const ConeParams& cone) const;
+    //! The same with the cone's trigonometry given (cone_trig(cone)).
+    double cast(const SensorMount& mount, double part_heading_rad, const ConeParams& cone, const ConeTrig& trig) const;
 
     size_t candidate_count() const { return m_candidate_count; }
 

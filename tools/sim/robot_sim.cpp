@@ -121,6 +121,8 @@ bool RobotSim::init(const World& world, const SimConfig& config, char* error, si
                               config.sonar_max_range_m, config.sonar_smooth_max_incidence_deg * kRadiansPerDegree,
                               false, true};
     m_ir_cone = ConeParams{kIrHalfAngle_rad, 0.0, kIrMaxRange_m, kPi, true, false};
+    m_sonar_trig = cone_trig(m_sonar_cone);
+    m_ir_trig = cone_trig(m_ir_cone);
     m_reach_m = std::max(config.body_ring_radius_m, config.base_ring_radius_m) + config.sonar_max_range_m + 0.01;
 
     m_started = false;
@@ -577,7 +579,7 @@ double RobotSim::sonar_range_m(int sonar_index, bool with_noise) {
         return m_config.sonar_min_range_m +
                m_sonar_rng.uniform() * (m_sonar_cone.max_range_m - m_config.sonar_min_range_m);
     }
-    return m_geometry.cast(m_sonar_mounts[sonar_index], heading, m_sonar_cone);
+    return m_geometry.cast(m_sonar_mounts[sonar_index], heading, m_sonar_cone, m_sonar_trig);
 }
 
 namespace {
@@ -638,7 +640,7 @@ void RobotSim::send_ir_report() {
         uint8_t* b = data + 1 + static_cast<size_t>(bank) * kIrBank_bytes;
         put_u32(b, timestamp_ms());
         for (int j = 0; j < kIrPerBank; ++j) {
-            const double r = m_geometry.cast(m_ir_mounts[bank * kIrPerBank + j], m_drive.heading_rad(), m_ir_cone);
+            const double r = m_geometry.cast(m_ir_mounts[bank * kIrPerBank + j], m_drive.heading_rad(), m_ir_cone, m_ir_trig);
             uint8_t raw = 0;  // nothing within 0.8 m: no light returns
             if (r >= 0.0) {
                 raw = static_cast<uint8_t>(std::min(255.0, std::round(std::sqrt(kIrA / std::max(r, 1e-3)))));

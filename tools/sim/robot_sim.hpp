@@ -242,6 +242,8 @@ class RobotSim {
     SensorMount m_ir_mounts[kIrSensors] = {};
     ConeParams m_sonar_cone = {};
     ConeParams m_ir_cone = {};
+    ConeTrig m_sonar_trig = {};  // cone_trig() of each (their angles are set once, at init)
+    ConeTrig m_ir_trig = {};
     double m_base_heading = 0.0;
     double m_reach_m = 4.5;
 

@@ -85,3 +85,40 @@ TEST(NearestMemo, AnswersEveryQueryOfAWalkAsTheSearchItselfWouldWithASearchNowAn
     CHECK_TRUE(searches * 10 < found);
     CHECK_TRUE(searches * 10 < not_found);
 }
+
+TEST_GROUP(ConeTrig){};
+
+TEST(ConeTrig, ACastWithTheConesTrigonometryGivenReadsAsOneThatWorksItOut) {
+    // RobotSim works out each cone's trigonometry once (cone_trig) and
+    // passes it to every cast: the same ranges, bit for bit, for sonar and
+    // IR cones (smooth surfaces' incidence rule on and off) from random
+    // places and headings in random worlds, some readings an echo, some none.
+    Rng rng{0x0DDBA11ull};
+    int echoes = 0, silent = 0;
+    for (int world_index = 0; world_index < 4; ++world_index) {
+        sim::World world;
+        CHECK_TRUE(random_world(rng, &world));
+        sim::Geometry geometry;
+        geometry.init(world);
+        const sim::ConeParams cones[2] = {{0.5 * 15.0 * 3.14159265358979323846 / 180.0, 0.15, 4.0, 0.7, false, true},
+                                          {0.1, 0.0, 0.5, 3.14159265358979323846, true, false}};
+        for (int k = 0; k < 2000; ++k) {
+            const double x = 0.3 + 9.4 * rng.uniform(), y = 0.3 + 9.4 * rng.uniform();
+            geometry.gather(x, y, 4.5);
+            const sim::SensorMount mount{0.25, 6.283185307179586 * rng.uniform(), 0.3};
+            const sim::ConeParams& cone = cones[k % 2];
+            const double heading = 6.283185307179586 * rng.uniform();
+            const double expected = geometry.cast(mount, heading, cone);
+            const sim::ConeTrig by_hand{std::tan(cone.half_angle_rad), std::cos(cone.half_angle_rad),
+                                        std::sin(cone.half_angle_rad), std::cos(cone.smooth_max_incidence_rad)};
+            const double got = geometry.cast(mount, heading, cone, by_hand);
+            const sim::ConeTrig trig = sim::cone_trig(cone);
+            DOUBLES_EQUAL(by_hand.tan_half, trig.tan_half, 0.0);
+            DOUBLES_EQUAL(by_hand.cos_incidence_min, trig.cos_incidence_min, 0.0);
+            DOUBLES_EQUAL(expected, got, 0.0);
+            ++(expected >= 0.0 ? echoes : silent);
+        }
+    }
+    CHECK_TRUE(echoes >= 1000);
+    CHECK_TRUE(silent >= 100);
+}
