@@ -221,8 +221,6 @@ void clear_cone(HistogramGrid& grid, const SonarSample& sample, const ConeTrig& 
                 hi = bound < hi ? bound : hi;
             }
         }
-        const int row_x0 = std::max(x0, cell_index(sample.sensor_x_m + lo) - 1);
-        const int row_x1 = std::min(x1, cell_index(sample.sensor_x_m + hi) + 1);
         auto inside = [&](int ix) {
             const double ox = cell_centre_m(ix) - sample.sensor_x_m;
             const double d2 = ox * ox + oy * oy;
@@ -234,8 +232,7 @@ void clear_cone(HistogramGrid& grid, const SonarSample& sample, const ConeTrig& 
         // convex, and so is its meeting with a row): its ends are found with
         // the exact test, and the cells between them are inside without a
         // test of their own.
-        int first = row_x0;
-        int last = row_x1;
+        int first = 0, last = 0;
         if (well_conditioned) {
             // The interval [lo, hi] is where the exact test holds, up to
             // rounding far below kUnsure_m: a centre farther than that inside
@@ -243,9 +240,11 @@ void clear_cone(HistogramGrid& grid, const SonarSample& sample, const ConeTrig& 
             // within kUnsure_m of an end are tested (a cell in a hundred
             // thousand); the ends start at the first and last centres not
             // surely outside.
+            // (Those lie inside the widened interval below, so only the
+            // bounding box clamps them.)
             const double lo_m = sample.sensor_x_m + lo, hi_m = sample.sensor_x_m + hi;
-            first = std::max(first, first_centre_at_or_above(lo_m - kUnsure_m));
-            last = std::min(last, last_centre_at_or_below(hi_m + kUnsure_m));
+            first = std::max(x0, first_centre_at_or_above(lo_m - kUnsure_m));
+            last = std::min(x1, last_centre_at_or_below(hi_m + kUnsure_m));
             while (first <= last && cell_centre_m(first) <= lo_m + kUnsure_m && !inside(first)) {
                 ++first;
             }
@@ -256,7 +255,11 @@ void clear_cone(HistogramGrid& grid, const SonarSample& sample, const ConeTrig& 
                 continue;
             }
         } else {
-            // From each end of the widened interval inwards.
+            // From each end of the interval widened by a cell inwards.
+            const int row_x0 = std::max(x0, cell_index(sample.sensor_x_m + lo) - 1);
+            const int row_x1 = std::min(x1, cell_index(sample.sensor_x_m + hi) + 1);
+            first = row_x0;
+            last = row_x1;
             while (first <= row_x1 && !inside(first)) {
                 ++first;
             }
