@@ -330,11 +330,11 @@ void Planner::run_search(int goal_local, int stop_local) {
     // writes costs only inside its region, so clearing the last search's
     // region restores that (a whole-window memset per search was a tenth of
     // the planner's instructions in the walled lab, the region being smaller).
+    // (kUnreached is all ones: a byte fill.)
+    static_assert(kUnreached == 0xFFFFFFFFu, "a row of kUnreached is a row of 0xFF bytes");
     for (int y = searched_y0_; y <= searched_y1_; ++y) {
-        uint32_t* row = cost_to_goal_ + y * kGridCells;
-        for (int x = searched_x0_; x <= searched_x1_; ++x) {
-            row[x] = kUnreached;
-        }
+        std::memset(cost_to_goal_ + y * kGridCells + searched_x0_, 0xFF,
+                    static_cast<size_t>(searched_x1_ - searched_x0_ + 1) * sizeof(uint32_t));
     }
     searched_x0_ = region_x0_;
     searched_x1_ = region_x1_;
