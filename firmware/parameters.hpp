@@ -52,6 +52,13 @@ struct NavParameters {
     //! smear_reach_cells): a sonar cell seen bare this many frames within
     //! smear_reach_m of a blue cell is not an obstacle; 0 frames is off (the
     //! default: app/nav/methods.cpp says why; 3 and 0.3 m measured).
+    //! The best method's look rule (PlannerConfig::relaxed_unseen_below): a
+    //! relaxed plan may cross a sonar cell the camera has not looked at yet
+    //! held below this certainty; 0 is off.
+    int32_t relaxed_unseen_below = 8;
+    //! The best method's body rule (NavigatorConfig::clear_under_body_m):
+    //! cells nearer the robot's centre than this are emptied; 0 is off.
+    double clear_under_body_m = 0.18;
     int32_t smear_floor_frames = 0;
     double smear_reach_m = 0.3;
     //! The options beyond the thesis, one by one, on top of the method (so

@@ -62,6 +62,12 @@ void apply_best_method(NavigatorConfig* config) {
     // still, 197 of 200 at 0.10 m/s (199 without), no collision anywhere.
     config->pose_at_frame_time = true;
     config->vision.min_spread_m = 0.02;
+    // A relaxed plan may go and look at a sonar cell the camera has not
+    // looked at yet and fewer than two near echoes hold (below 8): the
+    // fields' 0.75 m ways smeared shut from afar (PlannerConfig). Fields 89,
+    // 91, 90 of 100 at simulation seeds 1-3 against 87, 86, 87.
+    config->planner.relaxed_unseen_below = 8;
+    config->clear_under_body_m = 0.18;
     // Not on: the sonar smear rule (nav.smear_floor_frames 3,
     // nav.smear_reach_m 0.3; PlannerConfig::smear_floor_frames) takes the
     // fields from 87 to 90 of 100 at the benchmark's seed (88 and 87 against

@@ -185,6 +185,22 @@ void Navigator::remember_blockers(const Pose2& pose) {
     }
 }
 
+// clear_under_body_m: the cells under the body are empty (both grids).
+void Navigator::clear_under_body(const Pose2& pose) {
+    const int reach = static_cast<int>(config_.clear_under_body_m / kCellSize_m) + 1;
+    const int rx = cell_index(pose.x_m), ry = cell_index(pose.y_m);
+    const double radius2 = config_.clear_under_body_m * config_.clear_under_body_m;
+    for (int iy = ry - reach; iy <= ry + reach; ++iy) {
+        for (int ix = rx - reach; ix <= rx + reach; ++ix) {
+            const double ox = cell_centre_m(ix) - pose.x_m, oy = cell_centre_m(iy) - pose.y_m;
+            if (ox * ox + oy * oy < radius2) {
+                sonar_grid_.set(ix, iy, 0);
+                vision_grid_.set(ix, iy, 0);
+            }
+        }
+    }
+}
+
 namespace {
 
 // The slowest approach to the goal under the safety layer: 5 cm/s covers the
@@ -223,6 +239,10 @@ NavOutput Navigator::step(const NavInput& input) {
         }
     }
 
+    if (config_.clear_under_body_m > 0.0) {
+        clear_under_body(pose);
+    }
+
     out.theta_target_rad = target_direction_rad(pose, input.goal);
     out.distance_to_goal_m = distance_m(pose, input.goal);
     if (config_.use_planner) {
@@ -231,9 +251,15 @@ NavOutput Navigator::step(const NavInput& input) {
             have_planned_ = true;
             cycles_since_plan_ = 0;
             // What has held the robot is not floor a relaxed plan may cross,
-            // whatever the camera saw (held_cycles).
+            // whatever the camera saw (held_cycles), and no longer a cell
+            // worth a look either: it is held at least at the certainty the
+            // relaxed plan leaves alone (PlannerConfig::relaxed_unseen_below).
+            const uint8_t confirmed = config_.planner.relaxed_unseen_below;
             for (int k = 0; k < held_count_; ++k) {
                 floor_grid_.set(held_ix_[k], held_iy_[k], 0);
+                if (sonar_grid_.at(held_ix_[k], held_iy_[k]) < confirmed) {
+                    sonar_grid_.set(held_ix_[k], held_iy_[k], confirmed);
+                }
             }
             // The region round the robot and the goal, then the whole window,
             // then the relaxed plan of last resort (planner.hpp).

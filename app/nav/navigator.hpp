@@ -77,6 +77,14 @@ struct NavigatorConfig {
     //! robot's own cells (within robot_radius_m of its centre).
     double camera_doubt_m = 0.0;
     double robot_radius_m = 0.26;
+    //! Nothing stands where the robot stands: every cycle, the sonar and
+    //! camera cells whose centre is nearer than this to the robot's centre
+    //! are emptied (0 is off). A cell wholly under the body has its centre
+    //! within the radius less the half-diagonal of a cell (0.26 - 0.07 m);
+    //! best's 0.18 leaves a centimetre for the pose's error. A phantom echo
+    //! mapped there from afar otherwise stays, and with the plan's 0.36 m
+    //! lethal radius walls the robot in where it stands.
+    double clear_under_body_m = 0.0;
     //! Option (issue 8 item 3): one blocked mask for both controllers, a
     //! sector blocked when either's is (fuse_densities()), steered by the
     //! sonar controller's rule (its cost_selection and s_max), instead of
@@ -122,7 +130,9 @@ struct NavigatorConfig {
     //! was declared stuck. With the planner, a robot the layer has held still
     //! for held_cycles cycles while facing its way remembers the sonar cells
     //! that hold it (the last kMaxHeldCells of them) as not floor, whatever
-    //! the camera says, and plans again at once. 0 is off.
+    //! the camera says, and as confirmed (at least the certainty a relaxed
+    //! plan leaves alone, PlannerConfig::relaxed_unseen_below), and plans
+    //! again at once. 0 is off.
     int held_cycles = 0;
     //! Option (off: the thesis projects a frame from the pose of the cycle
     //! that uses it): the firmware projects a frame's blue pixels from the
@@ -262,6 +272,7 @@ private:
     int held_count_ = 0;
     int held_next_ = 0;
     void remember_blockers(const Pose2& pose);
+    void clear_under_body(const Pose2& pose);
     double best_distance_m_ = 1e300;
 };
 

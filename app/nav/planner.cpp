@@ -457,8 +457,15 @@ void Planner::run_search(int goal_local, int stop_local) {
 }
 
 bool Planner::crossable_sonar_cell(const uint8_t* sonar_row, const uint8_t* floor_row, unsigned column) const {
-    return floor_row != nullptr ? floor_row[column] >= config_.relaxed_floor_frames
-                                : sonar_row[column] < config_.relaxed_sonar_solid;
+    if (floor_row == nullptr) {
+        return sonar_row[column] < config_.relaxed_sonar_solid;
+    }
+    // Seen bare often enough: what the sonar put there is a wide beam's smear.
+    if (floor_row[column] >= config_.relaxed_floor_frames) {
+        return true;
+    }
+    // Not looked at yet and weakly held: worth going to look (see the config).
+    return floor_row[column] == 0 && sonar_row[column] < config_.relaxed_unseen_below;
 }
 
 bool Planner::any_crossable_cell(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision,

@@ -278,6 +278,53 @@ TEST(NavPlanner, ARelaxedPlanWithTheFloorGridCrossesOnlyWhatTheCameraSawBare) {
 }
 
 namespace {
+// A sonar wall 1 m ahead across the window at `certainty`, its floor counted
+// `bare_frames` by the camera everywhere; the look rule below 8.
+bool relaxed_plan_through_a_wall(uint8_t certainty, uint8_t bare_frames) {
+    static HistogramGrid floor;
+    floor.clear();
+    floor.recenter(5.05, 5.05);
+    for (int iy = g_sonar.origin_iy(); iy < g_sonar.origin_iy() + 128; ++iy) {
+        g_sonar.set(60, iy, certainty);
+        floor.set(60, iy, bare_frames);
+    }
+    PlannerConfig config;
+    config.relaxed_unseen_below = 8;
+    g_planner.configure(config);
+    return g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, true, &floor);
+}
+}  // namespace
+
+TEST(NavPlanner, ARelaxedPlanGoesToLookAtAWeaklyHeldSonarCellTheCameraHasNotSeen) {
+    CHECK_TRUE(relaxed_plan_through_a_wall(7, 0));
+}
+
+TEST(NavPlanner, ARelaxedPlanKeepsASonarCellTwoNearEchoesHoldThoughTheCameraHasNotSeenIt) {
+    CHECK_FALSE(relaxed_plan_through_a_wall(8, 0));
+}
+
+TEST(NavPlanner, ARelaxedPlanKeepsAWeaklyHeldSonarCellTheCameraLookedAtTooFewTimes) {
+    CHECK_FALSE(relaxed_plan_through_a_wall(7, PlannerConfig{}.relaxed_floor_frames - 1));
+}
+
+TEST(NavPlanner, AStrictPlanKeepsAWeaklyHeldSonarCellTheCameraHasNotSeen) {
+    (void)relaxed_plan_through_a_wall(7, 0);
+    static HistogramGrid floor;
+    floor.clear();
+    floor.recenter(5.05, 5.05);
+    CHECK_FALSE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, false, &floor));
+}
+
+TEST(NavPlanner, ARelaxedPlanKeepsEveryUnseenSonarCellWithTheLookRuleOff) {
+    (void)relaxed_plan_through_a_wall(7, 0);
+    static HistogramGrid floor;
+    floor.clear();
+    floor.recenter(5.05, 5.05);
+    g_planner.configure(PlannerConfig{});
+    CHECK_FALSE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, true, &floor));
+}
+
+namespace {
 // A wall 1 m ahead: sonar cells up to iy 45, camera (blue) cells from
 // `blue_from` up; in the gap between, a sonar cell at (60, 50) that the
 // camera saw bare `bare_frames` times. The smear rule on (3 frames, 3 cells).
@@ -584,6 +631,53 @@ TEST(NavSafetyLayer, NoLongerCrossesTheCellsThatHeldItOnARelaxedPlan) {
     }
     LONGS_EQUAL(0, g_navigator.floor_grid().at(54, 50));  // no longer bare floor to the plan
     LONGS_EQUAL(5, g_navigator.floor_grid().at(54, 45));  // 0.5 m aside: did not hold it
+}
+
+TEST(NavSafetyLayer, ConfirmsTheWeakSonarCellsThatHeldItSoTheLookRuleLeavesThem) {
+    app::nav::NavigatorConfig config = held_config();
+    config.planner.relaxed_unseen_below = 8;
+    g_navigator.configure(config);
+    wall_seen_bare_ahead();
+    g_navigator.sonar_grid().set(54, 50, 5);  // straight ahead: one near echo, less a beam's clearing
+    for (int k = 0; k < 4; ++k) {
+        (void)step_at(0.0);
+    }
+    LONGS_EQUAL(0, g_navigator.floor_grid().at(54, 50));
+    LONGS_EQUAL(8, g_navigator.sonar_grid().at(54, 50));   // held it: now held as two near echoes
+    LONGS_EQUAL(14, g_navigator.sonar_grid().at(54, 45));  // 0.5 m aside: as it was
+}
+
+namespace {
+// A sonar echo under the body's edge (0.14 m from the centre), a camera cell
+// under it (0.1 m) and a sonar echo just beyond the cleared disc (0.2 m).
+void map_cells_under_and_beside_the_body(double clear_under_body_m) {
+    app::nav::NavigatorConfig config = safety_config();
+    config.clear_under_body_m = clear_under_body_m;
+    g_navigator.configure(config);
+    g_navigator.sonar_grid().recenter(5.05, 5.05);
+    g_navigator.vision_grid().recenter(5.05, 5.05);
+    g_navigator.sonar_grid().set(51, 51, 15);
+    g_navigator.vision_grid().set(49, 50, 10);
+    g_navigator.sonar_grid().set(52, 50, 15);
+    (void)step_at(0.0);
+}
+}  // namespace
+
+TEST(NavSafetyLayer, EmptiesTheCellsUnderTheRobotsBody) {
+    map_cells_under_and_beside_the_body(0.18);
+    LONGS_EQUAL(0, g_navigator.sonar_grid().at(51, 51));
+    LONGS_EQUAL(0, g_navigator.vision_grid().at(49, 50));
+}
+
+TEST(NavSafetyLayer, KeepsTheCellsBeyondTheDiscUnderTheBody) {
+    map_cells_under_and_beside_the_body(0.18);
+    LONGS_EQUAL(15, g_navigator.sonar_grid().at(52, 50));
+}
+
+TEST(NavSafetyLayer, KeepsTheCellsUnderTheBodyWithTheBodyRuleOff) {
+    map_cells_under_and_beside_the_body(0.0);
+    LONGS_EQUAL(15, g_navigator.sonar_grid().at(51, 51));
+    LONGS_EQUAL(10, g_navigator.vision_grid().at(49, 50));
 }
 
 TEST(NavSafetyLayer, RemembersNothingWhileTurningOnTheSpot) {
