@@ -358,7 +358,8 @@ $(BENCH_MISSION): $(BENCH_MISSION_OBJ)
 # The navigation benchmark (issues 6 and 8): b21r-sim over the scenario suite
 # and seeded rooms and fields, seed against best (tools/nav_bench.py; about
 # 20 minutes on 2 cores at the defaults; NAV_ROOMS=20 NAV_CAVES=10 for a taste),
-# then each option alone against the seed method on the suite and 30 rooms.
+# then each option alone against the seed method on the suite and 30 rooms,
+# then the crossing sweep of obstacles that move (tools/mover_sweep.py, 64 runs).
 NAV_ROOMS ?= 200
 NAV_CAVES ?= 100
 # Each option beyond the thesis alone on top of the seed method (nav.opt.*).
@@ -369,6 +370,7 @@ bench: $(BENCH) $(BENCH_MISSION) $(FIRMWARE) $(SIMULATOR) $(WORLDGEN)
 	@tools/nav_bench.py --bin $(BIN) --out $(BUILD)/bench/nav --rooms $(NAV_ROOMS) --caves $(NAV_CAVES)
 	@tools/nav_bench.py --bin $(BIN) --out $(BUILD)/bench/nav-options --rooms 30 --caves 0 --methods seed \
 	  --options $(NAV_OPTIONS)
+	@tools/mover_sweep.py --bin $(BIN) --out $(BUILD)/bench/movers
 
 # ---- fuzzing ----------------------------------------------------------------------
 # The parsers that take outside input (world files, --config files, the rFLEX
