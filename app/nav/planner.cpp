@@ -205,7 +205,8 @@ void Planner::build_cost_map(const HistogramGrid& sonar, bool use_sonar, const H
                 if (!seen_by_sonar && !seen_by_camera) {
                     continue;
                 }
-                const bool crossable = relaxed && !seen_by_camera && crossable_sonar_cell(sonar_row, floor_row, column);
+                const bool crossable =
+                    relaxed && !seen_by_camera && crossable_sonar_cell(sonar_row, floor_row, column, use_vision);
                 const uint8_t kind = crossable                                                       ? kCrossableObstacle
                                      : camera_only_kind && seen_by_camera && sonar_row[column] == 0 ? kCameraOnlyObstacle
                                                                                                      : kSolidObstacle;
@@ -456,7 +457,8 @@ void Planner::run_search(int goal_local, int stop_local) {
     heap_size_ = 0;
 }
 
-bool Planner::crossable_sonar_cell(const uint8_t* sonar_row, const uint8_t* floor_row, unsigned column) const {
+bool Planner::crossable_sonar_cell(const uint8_t* sonar_row, const uint8_t* floor_row, unsigned column,
+                                   bool camera_looks) const {
     if (floor_row == nullptr) {
         return sonar_row[column] < config_.relaxed_sonar_solid;
     }
@@ -464,8 +466,10 @@ bool Planner::crossable_sonar_cell(const uint8_t* sonar_row, const uint8_t* floo
     if (floor_row[column] >= config_.relaxed_floor_frames) {
         return true;
     }
-    // Not looked at yet and weakly held: worth going to look (see the config).
-    return floor_row[column] == 0 && sonar_row[column] < config_.relaxed_unseen_below;
+    // Not looked at yet and weakly held: worth going to look (see the
+    // config), when there is a camera to look (without one, every cell is
+    // unseen for good).
+    return camera_looks && floor_row[column] == 0 && sonar_row[column] < config_.relaxed_unseen_below;
 }
 
 bool Planner::any_crossable_cell(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision,
@@ -480,7 +484,7 @@ bool Planner::any_crossable_cell(const HistogramGrid& sonar, bool use_sonar, con
         const uint8_t* floor_row = floor_seen != nullptr ? floor_seen->storage_row(iy) : nullptr;
         for (unsigned column = 0; column < static_cast<unsigned>(kGridCells); ++column) {
             if (sonar_row[column] >= config_.sonar_occupied && !(use_vision && vision_row[column] >= config_.vision_occupied) &&
-                crossable_sonar_cell(sonar_row, floor_row, column)) {
+                crossable_sonar_cell(sonar_row, floor_row, column, use_vision)) {
                 return true;
             }
         }

@@ -73,8 +73,8 @@ struct PlannerConfig {
     //! With the camera's floor grid, a relaxed plan crosses the sonar cells
     //! the camera has seen bare this many frames (a wide beam's smear) ...
     uint8_t relaxed_floor_frames = 3;
-    //! ... and those it has not looked at yet (floor count 0) held at less
-    //! than this certainty (0: none). A 15 deg beam 1-2 m off paints the
+    //! ... and, when the camera is in use, those it has not looked at yet
+    //! (floor count 0) held at less than this certainty (0: none). A 15 deg beam 1-2 m off paints the
     //! nearest reflector anywhere in its cone onto its axis, so a 0.75 m way
     //! between two bases looks closed from afar; until the camera has looked,
     //! a cell held by fewer than two near echoes (the HIMM model's +4, best's
@@ -165,7 +165,8 @@ private:
     bool plan_try(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
                   double robot_x_m, double robot_y_m, double goal_x_m, double goal_y_m, bool relaxed,
                   const HistogramGrid* floor_seen, bool whole_window, bool ask_first);
-    bool crossable_sonar_cell(const uint8_t* sonar_row, const uint8_t* floor_row, unsigned column) const;
+    bool crossable_sonar_cell(const uint8_t* sonar_row, const uint8_t* floor_row, unsigned column,
+                              bool camera_looks) const;
     bool any_crossable_cell(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
                             const HistogramGrid* floor_seen) const;
     bool connected(int goal_local, int stop_local);  // whether the search would reach stop_local

@@ -307,6 +307,14 @@ TEST(NavPlanner, ARelaxedPlanKeepsAWeaklyHeldSonarCellTheCameraLookedAtTooFewTim
     CHECK_FALSE(relaxed_plan_through_a_wall(7, PlannerConfig{}.relaxed_floor_frames - 1));
 }
 
+TEST(NavPlanner, ARelaxedPlanWithoutTheCameraHasNothingToGoAndLookWith) {
+    (void)relaxed_plan_through_a_wall(7, 0);
+    static HistogramGrid floor;
+    floor.clear();
+    floor.recenter(5.05, 5.05);
+    CHECK_FALSE(g_planner.plan(g_sonar, true, g_vision, false, 5.05, 5.05, 8.05, 5.05, true, &floor));
+}
+
 TEST(NavPlanner, AStrictPlanKeepsAWeaklyHeldSonarCellTheCameraHasNotSeen) {
     (void)relaxed_plan_through_a_wall(7, 0);
     static HistogramGrid floor;
