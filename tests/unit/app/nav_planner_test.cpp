@@ -278,12 +278,18 @@ TEST(NavPlanner, ARelaxedPlanWithTheFloorGridCrossesOnlyWhatTheCameraSawBare) {
 }
 
 namespace {
-// A sonar wall 1 m ahead across the window at `certainty`, its floor counted
-// `bare_frames` by the camera everywhere; the look rule below 8.
-bool relaxed_plan_through_a_wall(uint8_t certainty, uint8_t bare_frames) {
+// A floor grid round the robot that the camera has not looked at anywhere.
+HistogramGrid& unseen_floor() {
     static HistogramGrid floor;
     floor.clear();
     floor.recenter(5.05, 5.05);
+    return floor;
+}
+
+// A sonar wall 1 m ahead across the window at `certainty`, its floor counted
+// `bare_frames` by the camera everywhere; the look rule below 8.
+bool relaxed_plan_through_a_wall(uint8_t certainty, uint8_t bare_frames) {
+    HistogramGrid& floor = unseen_floor();
     for (int iy = g_sonar.origin_iy(); iy < g_sonar.origin_iy() + 128; ++iy) {
         g_sonar.set(60, iy, certainty);
         floor.set(60, iy, bare_frames);
@@ -309,25 +315,19 @@ TEST(NavPlanner, ARelaxedPlanKeepsAWeaklyHeldSonarCellTheCameraLookedAtTooFewTim
 
 TEST(NavPlanner, ARelaxedPlanWithoutTheCameraHasNothingToGoAndLookWith) {
     (void)relaxed_plan_through_a_wall(7, 0);
-    static HistogramGrid floor;
-    floor.clear();
-    floor.recenter(5.05, 5.05);
+    HistogramGrid& floor = unseen_floor();
     CHECK_FALSE(g_planner.plan(g_sonar, true, g_vision, false, 5.05, 5.05, 8.05, 5.05, true, &floor));
 }
 
 TEST(NavPlanner, AStrictPlanKeepsAWeaklyHeldSonarCellTheCameraHasNotSeen) {
     (void)relaxed_plan_through_a_wall(7, 0);
-    static HistogramGrid floor;
-    floor.clear();
-    floor.recenter(5.05, 5.05);
+    HistogramGrid& floor = unseen_floor();
     CHECK_FALSE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, false, &floor));
 }
 
 TEST(NavPlanner, ARelaxedPlanKeepsEveryUnseenSonarCellWithTheLookRuleOff) {
     (void)relaxed_plan_through_a_wall(7, 0);
-    static HistogramGrid floor;
-    floor.clear();
-    floor.recenter(5.05, 5.05);
+    HistogramGrid& floor = unseen_floor();
     g_planner.configure(PlannerConfig{});
     CHECK_FALSE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, true, &floor));
 }
@@ -337,9 +337,7 @@ namespace {
 // `blue_from` up; in the gap between, a sonar cell at (60, 50) that the
 // camera saw bare `bare_frames` times. The smear rule on (3 frames, 3 cells).
 bool plans_through_the_smeared_gap(int blue_from, uint8_t bare_frames) {
-    static HistogramGrid floor;
-    floor.clear();
-    floor.recenter(5.05, 5.05);
+    HistogramGrid& floor = unseen_floor();
     sonar_wall(60, kBottom, 45);
     for (int iy = blue_from; iy < g_vision.origin_iy() + 128; ++iy) {
         g_vision.set(60, iy, 10);
@@ -368,9 +366,7 @@ TEST(NavPlanner, KeepsASonarCellSeenBareWithNoBlueBaseNearIt) {
 
 TEST(NavPlanner, KeepsASonarCellSeenBareWhenTheSmearRuleIsOff) {
     (void)plans_through_the_smeared_gap(53, 3);
-    static HistogramGrid floor;
-    floor.clear();
-    floor.recenter(5.05, 5.05);
+    HistogramGrid& floor = unseen_floor();
     floor.set(60, 50, 3);
     g_planner.configure(PlannerConfig{});
     CHECK_FALSE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, false, &floor));
