@@ -48,10 +48,6 @@ struct NavParameters {
     //! the frame's own pose (NavigatorConfig::pose_at_frame_time).
     double camera_min_spread_m = 0.02;
     bool pose_at_frame = true;
-    //! The best method's smear rule (PlannerConfig::smear_floor_frames,
-    //! smear_reach_cells): a sonar cell seen bare this many frames within
-    //! smear_reach_m of a blue cell is not an obstacle; 0 frames is off (the
-    //! default: app/nav/methods.cpp says why; 3 and 0.3 m measured).
     //! The best method's look rule (PlannerConfig::relaxed_unseen_below): a
     //! relaxed plan may cross a sonar cell the camera has not looked at yet
     //! held below this certainty; 0 is off.
@@ -59,6 +55,10 @@ struct NavParameters {
     //! The best method's body rule (NavigatorConfig::clear_under_body_m):
     //! cells nearer the robot's centre than this are emptied; 0 is off.
     double clear_under_body_m = 0.18;
+    //! The best method's smear rule (PlannerConfig::smear_floor_frames,
+    //! smear_reach_cells): a sonar cell seen bare this many frames within
+    //! smear_reach_m of a blue cell is not an obstacle; 0 frames is off (the
+    //! default: app/nav/methods.cpp says why; 3 and 0.3 m measured).
     int32_t smear_floor_frames = 0;
     double smear_reach_m = 0.3;
     //! The options beyond the thesis, one by one, on top of the method (so

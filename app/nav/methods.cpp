@@ -62,10 +62,13 @@ void apply_best_method(NavigatorConfig* config) {
     // still, 197 of 200 at 0.10 m/s (199 without), no collision anywhere.
     config->pose_at_frame_time = true;
     config->vision.min_spread_m = 0.02;
-    // A relaxed plan may go and look at a sonar cell the camera has not
-    // looked at yet and fewer than two near echoes hold (below 8): the
-    // fields' 0.75 m ways smeared shut from afar (PlannerConfig). Fields 89,
-    // 91, 90 of 100 at simulation seeds 1-3 against 87, 86, 87.
+    // The look rule: a relaxed plan may go and look at a sonar cell the
+    // camera has not looked at yet and fewer than two near echoes hold
+    // (below 8), the fields' 0.75 m ways smeared shut from afar
+    // (PlannerConfig::relaxed_unseen_below); and the body rule: the cells
+    // under the body are empty (NavigatorConfig::clear_under_body_m). Fields
+    // 90, 91, 90, 91, 89 of 100 at simulation seeds 1-5 against 87, 86, 87,
+    // 88, 86; suite 14/14 and rooms 200/200 as before, no collision.
     config->planner.relaxed_unseen_below = 8;
     config->clear_under_body_m = 0.18;
     // Not on: the sonar smear rule (nav.smear_floor_frames 3,

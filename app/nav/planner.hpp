@@ -74,15 +74,16 @@ struct PlannerConfig {
     //! the camera has seen bare this many frames (a wide beam's smear) ...
     uint8_t relaxed_floor_frames = 3;
     //! ... and, when the camera is in use, those it has not looked at yet
-    //! (floor count 0) held at less than this certainty (0: none). A 15 deg beam 1-2 m off paints the
-    //! nearest reflector anywhere in its cone onto its axis, so a 0.75 m way
-    //! between two bases looks closed from afar; until the camera has looked,
-    //! a cell held by fewer than two near echoes (the HIMM model's +4, best's
-    //! 8) may be such a smear, and the relaxed plan takes the robot there to
-    //! look: the camera then sees it bare or blue, the cone's beams through
-    //! the way clear it, or the safety layer holds the robot and the cell is
-    //! confirmed (NavigatorConfig::held_cycles). Measured (best, 100 fields,
-    //! simulation seeds 1-3): 89, 91, 90 reached against 87, 86, 87 with 0.
+    //! (floor count 0) held at less than this certainty (0: none). A 15 deg
+    //! beam 1-2 m off paints the nearest reflector anywhere in its cone onto
+    //! its axis, so a 0.75 m way between two bases looks closed from afar;
+    //! until the camera has looked, a cell held by fewer than two near
+    //! echoes (the HIMM model's +4, best's 8) may be such a smear, and the
+    //! relaxed plan takes the robot there to look: the camera then sees it
+    //! bare or blue, the cone's beams through the way clear it, or the
+    //! safety layer holds the robot and the cell is confirmed
+    //! (NavigatorConfig::held_cycles). Measured (best, 100 fields, simulation
+    //! seeds 1-5): 89, 91, 90, 91, 89 reached against 87, 86, 87, 88, 86.
     uint8_t relaxed_unseen_below = 0;
     //! A cell only the camera sees (a short blue base, no sonar echo ever)
     //! keeps the robot this much farther off: the forward camera sees a short
