@@ -209,6 +209,18 @@ TEST(SimTelemetry, ThePlotScriptNamesTheFileAndLineOfABadRow) {
     STRCMP_CONTAINS((dir / "bad.csv:2: 4 fields, the header has 9").c_str(), r.err.c_str());
 }
 
+TEST(SimTelemetry, ThePlotScriptNamesTheFileAndLineOfAMoverWithAPathOfOnePoint) {
+    TempDir dir;
+    { std::ofstream(dir / "bad.world") << "world v1\nbounds 0 0 8 6\nmover circle 0.25 path 4.5 1.0 speed=0.5\n"; }
+    {
+        std::ofstream(dir / "run.csv") << "# world=" + (dir / "bad.world") + " seed=1\n" + kContractColumns +
+                                              "\n0.000,1,3,0,0,0,none,nan,nan\n";
+    }
+    const support::CommandResult r = support::run_command({kPython, kPlotScript, dir / "run.csv"}, 30000);
+    LONGS_EQUAL(2, r.exit_code);
+    STRCMP_CONTAINS((dir / "bad.world:3: cannot read 'mover'").c_str(), r.err.c_str());
+}
+
 TEST(SimTelemetry, FirmwareRecordsTelemetryAndSavesGridsFromItsConsoleIntoRealFiles) {
     TempDir dir;
     Pty link;

@@ -130,6 +130,7 @@ class World:
         self.boxes = []      # (cx, cy, sx, sy, yaw_deg, attrs)
         self.circles = []    # (cx, cy, r, attrs)
         self.grids = []      # (image array, resolution, ox, oy, attrs)
+        self.movers = []     # (shape "circle" | "box", size tuple, [(x, y), ...] path, attrs)
         self.start = None
         self.goal = None
         self._read()
@@ -174,6 +175,15 @@ class World:
                     image_path = numbers[0] if os.path.isabs(numbers[0]) else os.path.join(base, numbers[0])
                     image, _ = read_pgm(image_path)
                     self.grids.append((image, float(numbers[1]), float(numbers[2]), float(numbers[3]), attrs))
+                elif keyword == "mover":
+                    # mover circle R path X1 Y1 X2 Y2 ... | mover box SX SY [YAW] path X1 Y1 ...
+                    shape, after = numbers[0], numbers[1:]
+                    cut = after.index("path")
+                    size = tuple(float(v) for v in after[:cut])
+                    points = [float(v) for v in after[cut + 1:]]
+                    if shape not in ("circle", "box") or len(points) < 4 or len(points) % 2:
+                        raise ValueError("a circle or box and a path of two points or more")
+                    self.movers.append((shape, size, list(zip(points[0::2], points[1::2])), attrs))
                 elif keyword == "start":
                     self.start = tuple(float(v) for v in numbers[:3])
                 elif keyword == "goal":
@@ -328,6 +338,25 @@ def draw_world(ax, world, faint=False):
         ax.add_patch(Polygon(corners, closed=True, alpha=alpha, zorder=4, **obstacle_style(attrs)))
     for cx, cy, r, attrs in world.circles:
         ax.add_patch(Circle((cx, cy), r, alpha=alpha, zorder=4, **obstacle_style(attrs)))
+    for shape, size, path, attrs in world.movers:
+        # Where it sets off, hatched, and its path (the simulator's README
+        # "World files": it follows the path at its speed, once, back and
+        # forth or round).
+        style = dict(obstacle_style(attrs), hatch="xx", alpha=0.55 * alpha, zorder=4)
+        x0, y0 = path[0]
+        if shape == "circle":
+            ax.add_patch(Circle((x0, y0), size[0], **style))
+        else:
+            yaw = math.radians(size[2]) if len(size) > 2 else 0.0
+            c, s = math.cos(yaw), math.sin(yaw)
+            corners = [(x0 + c * dx - s * dy, y0 + s * dx + c * dy) for dx, dy in
+                       ((-size[0] / 2, -size[1] / 2), (size[0] / 2, -size[1] / 2), (size[0] / 2, size[1] / 2),
+                        (-size[0] / 2, size[1] / 2))]
+            ax.add_patch(Polygon(corners, closed=True, **style))
+        xs, ys = zip(*path)
+        ax.plot(xs, ys, ls=(0, (4, 2)), lw=1.3, color="tab:orange", alpha=alpha, zorder=5)
+        ax.annotate("", xy=path[1], xytext=path[0], zorder=5,
+                    arrowprops={"arrowstyle": "->", "color": "tab:orange", "lw": 1.3, "alpha": alpha})
 
 
 def label_heights(ax, world):
@@ -359,6 +388,10 @@ def world_legend_handles(world):
         handles.append(Patch(**obstacle_style({}), label="obstacle, plain (sonar only)"))
     if any(a.get("surface") == "glass" for a in attrs):
         handles.append(Patch(**obstacle_style({"surface": "glass"}), label="glass (sonar only)"))
+    if world.movers:
+        from matplotlib.lines import Line2D
+        handles.append(Line2D([], [], ls=(0, (4, 2)), lw=1.3, color="tab:orange",
+                              label="a mover's path, hatched where it sets off"))
     return handles
 
 
@@ -441,7 +474,7 @@ def figure_trajectory(run, world, fix, out_path, title):
     ax.set_title(title or "Top view and the trajectory (Figure 5.16)")
     ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=2, fontsize=8, frameon=False)
     fig.tight_layout()
-    fig.savefig(out_path, dpi=110)
+    fig.savefig(out_path, dpi=110, bbox_inches="tight")  # the legend below the axes whole
     plt.close(fig)
 
 
