@@ -48,6 +48,13 @@ struct NavParameters {
     //! the frame's own pose (NavigatorConfig::pose_at_frame_time).
     double camera_min_spread_m = 0.02;
     bool pose_at_frame = true;
+    //! The best method's look rule (PlannerConfig::relaxed_unseen_below): a
+    //! relaxed plan may cross a sonar cell the camera has not looked at yet
+    //! held below this certainty; 0 is off.
+    int32_t relaxed_unseen_below = 8;
+    //! The best method's body rule (NavigatorConfig::clear_under_body_m):
+    //! cells nearer the robot's centre than this are emptied; 0 is off.
+    double clear_under_body_m = 0.18;
     //! The best method's smear rule (PlannerConfig::smear_floor_frames,
     //! smear_reach_cells): a sonar cell seen bare this many frames within
     //! smear_reach_m of a blue cell is not an obstacle; 0 frames is off (the

@@ -216,7 +216,8 @@ void Planner::build_cost_map(const HistogramGrid& sonar, bool use_sonar, const H
                 if (!seen_by_sonar && !seen_by_camera) {
                     continue;
                 }
-                const bool crossable = relaxed && !seen_by_camera && crossable_sonar_cell(sonar_row, floor_row, column);
+                const bool crossable =
+                    relaxed && !seen_by_camera && crossable_sonar_cell(sonar_row, floor_row, column, use_vision);
                 const uint8_t kind = crossable                                                       ? kCrossableObstacle
                                      : camera_only_kind && seen_by_camera && sonar_row[column] == 0 ? kCameraOnlyObstacle
                                                                                                      : kSolidObstacle;
@@ -486,9 +487,19 @@ void Planner::run_search(int goal_local, int stop_local) {
     heap_size_ = 0;
 }
 
-bool Planner::crossable_sonar_cell(const uint8_t* sonar_row, const uint8_t* floor_row, unsigned column) const {
-    return floor_row != nullptr ? floor_row[column] >= config_.relaxed_floor_frames
-                                : sonar_row[column] < config_.relaxed_sonar_solid;
+bool Planner::crossable_sonar_cell(const uint8_t* sonar_row, const uint8_t* floor_row, unsigned column,
+                                   bool camera_looks) const {
+    if (floor_row == nullptr) {
+        return sonar_row[column] < config_.relaxed_sonar_solid;
+    }
+    // Seen bare often enough: what the sonar put there is a wide beam's smear.
+    if (floor_row[column] >= config_.relaxed_floor_frames) {
+        return true;
+    }
+    // Not looked at yet and weakly held: worth going to look (see the
+    // config), when there is a camera to look (without one, every cell is
+    // unseen for good).
+    return camera_looks && floor_row[column] == 0 && sonar_row[column] < config_.relaxed_unseen_below;
 }
 
 bool Planner::any_crossable_cell(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision,
@@ -504,14 +515,20 @@ bool Planner::any_crossable_cell(const HistogramGrid& sonar, bool use_sonar, con
         const uint8_t* floor_row = floor_seen != nullptr ? floor_seen->storage_row(iy) : nullptr;
         // A whole row at once, without a branch a cell (a fixed-length
         // loop the compiler vectorizes); the first row with one answers.
+        // The same rule as crossable_sonar_cell() (with camera_looks =
+        // use_vision), cell by cell.
         const uint8_t sonar_sure = config_.sonar_occupied;
         const uint8_t camera_sure = use_vision ? config_.vision_occupied : uint8_t{255};  // 255: never (< 255 always)
         uint8_t any = 0;
         if (floor_row != nullptr) {
             const uint8_t frames = config_.relaxed_floor_frames;
+            const uint8_t unseen_below = use_vision ? config_.relaxed_unseen_below : uint8_t{0};  // 0: none
             for (int column = 0; column < kGridCells; ++column) {
+                const uint8_t seen_bare = static_cast<uint8_t>(floor_row[column] >= frames);
+                const uint8_t unseen_weak =
+                    static_cast<uint8_t>((floor_row[column] == 0) & (sonar_row[column] < unseen_below));
                 any |= static_cast<uint8_t>((sonar_row[column] >= sonar_sure) & (vision_row[column] < camera_sure) &
-                                            (floor_row[column] >= frames));
+                                            (seen_bare | unseen_weak));
             }
         } else {
             const uint8_t solid = config_.relaxed_sonar_solid;

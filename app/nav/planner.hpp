@@ -70,7 +70,21 @@ struct PlannerConfig {
     //! ... but a sonar cell at this certainty or more stays impassable even
     //! then (a wall seen again and again, never cleared by a beam through it).
     uint8_t relaxed_sonar_solid = 15;
+    //! With the camera's floor grid, a relaxed plan crosses the sonar cells
+    //! the camera has seen bare this many frames (a wide beam's smear) ...
     uint8_t relaxed_floor_frames = 3;
+    //! ... and, when the camera is in use, those it has not looked at yet
+    //! (floor count 0) held at less than this certainty (0: none). A 15 deg
+    //! beam 1-2 m off paints the nearest reflector anywhere in its cone onto
+    //! its axis, so a 0.75 m way between two bases looks closed from afar;
+    //! until the camera has looked, a cell held by fewer than two near
+    //! echoes (the HIMM model's +4, best's 8) may be such a smear, and the
+    //! relaxed plan takes the robot there to look: the camera then sees it
+    //! bare or blue, the cone's beams through the way clear it, or the
+    //! safety layer holds the robot and the cell is confirmed
+    //! (NavigatorConfig::held_cycles). Measured (best, 100 fields, simulation
+    //! seeds 1-5): 89, 91, 90, 91, 89 reached against 87, 86, 87, 88, 86.
+    uint8_t relaxed_unseen_below = 0;
     //! A cell only the camera sees (a short blue base, no sonar echo ever)
     //! keeps the robot this much farther off: the forward camera sees a short
     //! obstacle only in part, and nothing within 0.77 m of the robot (its
@@ -160,7 +174,8 @@ private:
     bool plan_try(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
                   double robot_x_m, double robot_y_m, double goal_x_m, double goal_y_m, bool relaxed,
                   const HistogramGrid* floor_seen, bool whole_window, bool ask_first, CostMap map);
-    bool crossable_sonar_cell(const uint8_t* sonar_row, const uint8_t* floor_row, unsigned column) const;
+    bool crossable_sonar_cell(const uint8_t* sonar_row, const uint8_t* floor_row, unsigned column,
+                              bool camera_looks) const;
     bool any_crossable_cell(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
                             const HistogramGrid* floor_seen) const;
     bool connected(int goal_local, int stop_local);  // whether the search would reach stop_local

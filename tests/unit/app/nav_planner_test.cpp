@@ -342,13 +342,66 @@ TEST(NavPlanner, ARelaxedPlanWithTheFloorGridCrossesOnlyWhatTheCameraSawBare) {
 }
 
 namespace {
+// A floor grid round the robot that the camera has not looked at anywhere.
+HistogramGrid& unseen_floor() {
+    static HistogramGrid floor;
+    floor.clear();
+    floor.recenter(5.05, 5.05);
+    return floor;
+}
+
+// A sonar wall 1 m ahead across the window at `certainty`, its floor counted
+// `bare_frames` by the camera everywhere; the look rule below 8.
+bool relaxed_plan_through_a_wall(uint8_t certainty, uint8_t bare_frames) {
+    HistogramGrid& floor = unseen_floor();
+    for (int iy = g_sonar.origin_iy(); iy < g_sonar.origin_iy() + 128; ++iy) {
+        g_sonar.set(60, iy, certainty);
+        floor.set(60, iy, bare_frames);
+    }
+    PlannerConfig config;
+    config.relaxed_unseen_below = 8;
+    g_planner.configure(config);
+    return g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, true, &floor);
+}
+}  // namespace
+
+TEST(NavPlanner, ARelaxedPlanGoesToLookAtAWeaklyHeldSonarCellTheCameraHasNotSeen) {
+    CHECK_TRUE(relaxed_plan_through_a_wall(7, 0));
+}
+
+TEST(NavPlanner, ARelaxedPlanKeepsASonarCellTwoNearEchoesHoldThoughTheCameraHasNotSeenIt) {
+    CHECK_FALSE(relaxed_plan_through_a_wall(8, 0));
+}
+
+TEST(NavPlanner, ARelaxedPlanKeepsAWeaklyHeldSonarCellTheCameraLookedAtTooFewTimes) {
+    CHECK_FALSE(relaxed_plan_through_a_wall(7, PlannerConfig{}.relaxed_floor_frames - 1));
+}
+
+TEST(NavPlanner, ARelaxedPlanWithoutTheCameraHasNothingToGoAndLookWith) {
+    (void)relaxed_plan_through_a_wall(7, 0);
+    HistogramGrid& floor = unseen_floor();
+    CHECK_FALSE(g_planner.plan(g_sonar, true, g_vision, false, 5.05, 5.05, 8.05, 5.05, true, &floor));
+}
+
+TEST(NavPlanner, AStrictPlanKeepsAWeaklyHeldSonarCellTheCameraHasNotSeen) {
+    (void)relaxed_plan_through_a_wall(7, 0);
+    HistogramGrid& floor = unseen_floor();
+    CHECK_FALSE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, false, &floor));
+}
+
+TEST(NavPlanner, ARelaxedPlanKeepsEveryUnseenSonarCellWithTheLookRuleOff) {
+    (void)relaxed_plan_through_a_wall(7, 0);
+    HistogramGrid& floor = unseen_floor();
+    g_planner.configure(PlannerConfig{});
+    CHECK_FALSE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, true, &floor));
+}
+
+namespace {
 // A wall 1 m ahead: sonar cells up to iy 45, camera (blue) cells from
 // `blue_from` up; in the gap between, a sonar cell at (60, 50) that the
 // camera saw bare `bare_frames` times. The smear rule on (3 frames, 3 cells).
 bool plans_through_the_smeared_gap(int blue_from, uint8_t bare_frames) {
-    static HistogramGrid floor;
-    floor.clear();
-    floor.recenter(5.05, 5.05);
+    HistogramGrid& floor = unseen_floor();
     sonar_wall(60, kBottom, 45);
     for (int iy = blue_from; iy < g_vision.origin_iy() + 128; ++iy) {
         g_vision.set(60, iy, 10);
@@ -377,9 +430,7 @@ TEST(NavPlanner, KeepsASonarCellSeenBareWithNoBlueBaseNearIt) {
 
 TEST(NavPlanner, KeepsASonarCellSeenBareWhenTheSmearRuleIsOff) {
     (void)plans_through_the_smeared_gap(53, 3);
-    static HistogramGrid floor;
-    floor.clear();
-    floor.recenter(5.05, 5.05);
+    HistogramGrid& floor = unseen_floor();
     floor.set(60, 50, 3);
     g_planner.configure(PlannerConfig{});
     CHECK_FALSE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, false, &floor));
@@ -707,6 +758,53 @@ TEST(NavSafetyLayer, NoLongerCrossesTheCellsThatHeldItOnARelaxedPlan) {
     LONGS_EQUAL(5, g_navigator.floor_grid().at(54, 45));  // 0.5 m aside: did not hold it
 }
 
+TEST(NavSafetyLayer, ConfirmsTheWeakSonarCellsThatHeldItSoTheLookRuleLeavesThem) {
+    app::nav::NavigatorConfig config = held_config();
+    config.planner.relaxed_unseen_below = 8;
+    g_navigator.configure(config);
+    wall_seen_bare_ahead();
+    g_navigator.sonar_grid().set(54, 50, 5);  // straight ahead: one near echo, less a beam's clearing
+    for (int k = 0; k < 4; ++k) {
+        (void)step_at(0.0);
+    }
+    LONGS_EQUAL(0, g_navigator.floor_grid().at(54, 50));
+    LONGS_EQUAL(8, g_navigator.sonar_grid().at(54, 50));   // held it: now held as two near echoes
+    LONGS_EQUAL(14, g_navigator.sonar_grid().at(54, 45));  // 0.5 m aside: as it was
+}
+
+namespace {
+// A sonar echo under the body's edge (0.14 m from the centre), a camera cell
+// under it (0.1 m) and a sonar echo just beyond the cleared disc (0.2 m).
+void map_cells_under_and_beside_the_body(double clear_under_body_m) {
+    app::nav::NavigatorConfig config = safety_config();
+    config.clear_under_body_m = clear_under_body_m;
+    g_navigator.configure(config);
+    g_navigator.sonar_grid().recenter(5.05, 5.05);
+    g_navigator.vision_grid().recenter(5.05, 5.05);
+    g_navigator.sonar_grid().set(51, 51, 15);
+    g_navigator.vision_grid().set(49, 50, 10);
+    g_navigator.sonar_grid().set(52, 50, 15);
+    (void)step_at(0.0);
+}
+}  // namespace
+
+TEST(NavSafetyLayer, EmptiesTheCellsUnderTheRobotsBody) {
+    map_cells_under_and_beside_the_body(0.18);
+    LONGS_EQUAL(0, g_navigator.sonar_grid().at(51, 51));
+    LONGS_EQUAL(0, g_navigator.vision_grid().at(49, 50));
+}
+
+TEST(NavSafetyLayer, KeepsTheCellsBeyondTheDiscUnderTheBody) {
+    map_cells_under_and_beside_the_body(0.18);
+    LONGS_EQUAL(15, g_navigator.sonar_grid().at(52, 50));
+}
+
+TEST(NavSafetyLayer, KeepsTheCellsUnderTheBodyWithTheBodyRuleOff) {
+    map_cells_under_and_beside_the_body(0.0);
+    LONGS_EQUAL(15, g_navigator.sonar_grid().at(51, 51));
+    LONGS_EQUAL(10, g_navigator.vision_grid().at(49, 50));
+}
+
 TEST(NavSafetyLayer, RemembersNothingWhileTurningOnTheSpot) {
     g_navigator.configure(held_config());
     wall_seen_bare_ahead();
@@ -924,8 +1022,12 @@ TEST(NavPlanner, ItsThreeTriesInOneCallPlanAsTheThreeCallsWouldOnRandomGrids) {
     static HistogramGrid floor;
     int outcomes[3] = {0, 0, 0};  // none, planned, relaxed
     for (int trial = 0; trial < 60; ++trial) {
-        g_planner.configure(PlannerConfig{});
-        three_calls.configure(PlannerConfig{});
+        // Every fourth trial with the look rule too (the sonar cells of 10
+        // the camera has not looked at are crossable then).
+        PlannerConfig config;
+        config.relaxed_unseen_below = trial % 4 == 0 ? 12 : 0;
+        g_planner.configure(config);
+        three_calls.configure(config);
         const bool with_floor = trial % 2 == 0;
         random_clutter(rng, 5.05, 5.05, trial % 3 == 1 ? 40 : 60 + 8 * trial, with_floor ? &floor : nullptr);
         const HistogramGrid* floor_seen = with_floor ? &floor : nullptr;
@@ -1180,4 +1282,29 @@ TEST(NavPlanner, ItsConnectivityCheckAnswersAsTheSearchInSerpentinesOfAnyLength)
     }
     CHECK_TRUE(ways >= 14);
     CHECK_TRUE(none >= 12);
+}
+
+TEST(NavPlanner, ARelaxedPlanAfterAFailedOneGoesToLookAtAWallOnlyTheLookRuleLetsItCross) {
+    // A wall of sonar cells held at 6 across the whole window, the camera
+    // in use but nowhere looked yet (floor counts 0): no strict plan, and
+    // only the look rule (relaxed_unseen_below 8) makes the wall crossable,
+    // which the three tries' quick question (any crossable cell, a row at a
+    // time) must see as the relaxed plan itself does.
+    static HistogramGrid floor;
+    floor.clear();
+    floor.recenter(5.05, 5.05);
+    for (int iy = g_sonar.origin_iy(); iy < g_sonar.origin_iy() + 128; ++iy) {
+        g_sonar.set(65, iy, 6);
+    }
+    for (int unseen_below = 0; unseen_below <= 8; unseen_below += 8) {
+        PlannerConfig config;
+        config.relaxed_unseen_below = static_cast<uint8_t>(unseen_below);
+        g_planner.configure(config);
+        for (int last_failed = 0; last_failed <= 1; ++last_failed) {
+            const Planner::Outcome outcome =
+                g_planner.plan_with_fallbacks(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, &floor, last_failed == 1);
+            CHECK_EQUAL(unseen_below > 0, outcome.planned);
+            CHECK_EQUAL(unseen_below > 0, outcome.relaxed);
+        }
+    }
 }
