@@ -69,7 +69,6 @@ Firmware::Firmware()
       m_parameters{},
       m_loop(kBasePeriod_us),
       m_link(drv::rflex::LinkConfig{}),
-      m_camera(),
       m_last_camera_state(drv::camera::CameraState::off),
       m_port(hal::kNoSerialPort),
       m_console_open(false),

@@ -181,6 +181,10 @@ private:
     Parameters m_parameters;
     Superloop m_loop;
     drv::rflex::RflexLink m_link;
+    //! Default-initialized (not in the constructor's list): its members
+    //! carry their own initializers, and its 57.6 KB frame is written before
+    //! it is read; value-initialization zeroed it at every start, faulting 14
+    //! pages that a run without the camera never touches.
     drv::camera::CameraDriver m_camera;
     drv::camera::CameraState m_last_camera_state;
     hal::SerialPort m_port;

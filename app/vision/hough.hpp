@@ -133,7 +133,11 @@ private:
     int32_t m_row_base[kHoughMaxThetaBins + 4] = {};  // cell index of rho bin 0 minus kRhoBias
     int16_t m_rho_lo[kHoughMaxThetaBins] = {};
     int16_t m_rho_hi[kHoughMaxThetaBins] = {};
-    uint16_t m_votes[kHoughMaxCells] = {};
+    // Not zeroed here: configure() clears the cells it uses, and nothing
+    // reads a vote before it (a 256 KB fill at every start faulted 64 pages
+    // that a run without the camera never touches; static storage is zero
+    // anyway).
+    uint16_t m_votes[kHoughMaxCells];
 };
 
 //! Converts a half-circle peak to the full-circle view (rho >= 0).
