@@ -161,6 +161,7 @@ bool Firmware::start(const FirmwareSetup& setup, const Parameters& parameters) {
         nav_config.pose_at_frame_time = nav.pose_at_frame;
         nav_config.planner.relaxed_unseen_below = static_cast<uint8_t>(nav.relaxed_unseen_below);
         nav_config.clear_under_body_m = nav.clear_under_body_m;
+        nav_config.relaxed_plan_mps = nav.relaxed_plan_mps;
         nav_config.planner.smear_floor_frames = static_cast<uint8_t>(nav.smear_floor_frames);
         nav_config.planner.smear_reach_cells = static_cast<int>(std::lround(nav.smear_reach_m / app::nav::kCellSize_m));
     }

@@ -55,6 +55,9 @@ struct NavParameters {
     //! The best method's body rule (NavigatorConfig::clear_under_body_m):
     //! cells nearer the robot's centre than this are emptied; 0 is off.
     double clear_under_body_m = 0.18;
+    //! The best method's speed on a relaxed plan
+    //! (NavigatorConfig::relaxed_plan_mps); 0 is no cap.
+    double relaxed_plan_mps = 0.6;
     //! The best method's smear rule (PlannerConfig::smear_floor_frames,
     //! smear_reach_cells): a sonar cell seen bare this many frames within
     //! smear_reach_m of a blue cell is not an obstacle; 0 frames is off (the

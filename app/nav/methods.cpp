@@ -39,6 +39,13 @@ void apply_safety(NavigatorConfig* config) {
     config->held_cycles = 10;
     config->slow_by_clearance = true;
     config->clearance_slow_mps = 0.3;
+    // A relaxed plan at 0.6 m/s at most: in the walled lab with the camera,
+    // one at 0.9 m/s met a glass pane the sonar mapped 0.16 m off, too late
+    // to stop (coasting at 0.5 m/s^2 from 0.9 m/s takes 0.8 m; from 0.6,
+    // 0.36 m). Measured over eight simulation seeds of that world: 3
+    // collisions at 1 m/s, none at 0.6 (nor at 0.3 or 0.45, but those cost
+    // the fields 5 of 100: approaches that slow time out).
+    config->relaxed_plan_mps = 0.6;
     config->law.cruise_speed_mps = 1.0;
 }
 

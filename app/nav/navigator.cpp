@@ -414,6 +414,13 @@ NavOutput Navigator::step(const NavInput& input) {
                 std::fmin(1.0, std::fmax(0.0, (out.nearest_obstacle_m - config_.clearance_near_m) / span_m));
             v = std::fmin(v, config_.clearance_slow_mps + (config_.law.cruise_speed_mps - config_.clearance_slow_mps) * fraction);
         }
+        if (config_.relaxed_plan_mps > 0.0 && out.relaxed_plan) {
+            // The relaxed plan crosses what a sensor reported, to look again
+            // (planner.hpp), and what is about may be mapped only at the
+            // last moment (glass answers the sonar only near square on): not
+            // at the open floor's speed.
+            v = std::fmin(v, config_.relaxed_plan_mps);
+        }
         const double room_m = std::fmax(0.0, out.free_ahead_m - config_.min_clearance_m);
         const double squeeze_room_m = std::fmax(0.0, squeeze_free_m - config_.min_clearance_m);
         // Through a gap the plan found, the robot may squeeze at a crawl past

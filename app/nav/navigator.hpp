@@ -147,6 +147,10 @@ struct NavigatorConfig {
     //! robot's, v <= slow + (cruise - slow) x clamp((c - near) / (far - near)).
     bool slow_by_clearance = false;
     double clearance_slow_mps = 0.2;
+    //! With the safety layer: a relaxed plan (the planner's last resort,
+    //! across sonar cells, to look again) is driven no faster than this
+    //! (0: no cap).
+    double relaxed_plan_mps = 0.0;
     double clearance_near_m = 0.40;
     double clearance_far_m = 1.10;
 

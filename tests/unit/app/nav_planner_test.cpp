@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "nav/histogram_grid.hpp"
 #include "nav/navigator.hpp"
@@ -803,6 +804,41 @@ TEST(NavSafetyLayer, KeepsTheCellsUnderTheBodyWithTheBodyRuleOff) {
     map_cells_under_and_beside_the_body(0.0);
     LONGS_EQUAL(15, g_navigator.sonar_grid().at(51, 51));
     LONGS_EQUAL(10, g_navigator.vision_grid().at(49, 50));
+}
+
+namespace {
+// The planner and the layer at 1 m/s, a sonar wall 2 m ahead across the
+// window whose floor the camera saw bare in rows 45-55: only a relaxed plan
+// reaches the goal, and nothing is near enough to slow the robot.
+app::nav::NavOutput step_towards_a_wall_seen_bare_far_ahead(double relaxed_plan_mps) {
+    app::nav::NavigatorConfig config = held_config();
+    config.law.cruise_speed_mps = 1.0;
+    config.relaxed_plan_mps = relaxed_plan_mps;
+    g_navigator.configure(config);
+    app::nav::HistogramGrid& sonar = g_navigator.sonar_grid();
+    app::nav::HistogramGrid& floor = g_navigator.floor_grid();
+    sonar.recenter(5.05, 5.05);
+    floor.recenter(5.05, 5.05);
+    for (int iy = sonar.origin_iy(); iy < sonar.origin_iy() + 128; ++iy) {
+        sonar.set(70, iy, 14);
+    }
+    for (int iy = 45; iy <= 55; ++iy) {
+        floor.set(70, iy, 5);
+    }
+    return step_at(0.0);
+}
+}  // namespace
+
+TEST(NavSafetyLayer, DrivesARelaxedPlanNoFasterThanItsCap) {
+    const app::nav::NavOutput out = step_towards_a_wall_seen_bare_far_ahead(0.6);
+    CHECK_TRUE(out.relaxed_plan);
+    DOUBLES_EQUAL(0.6, out.v_mps, 1e-9);
+}
+
+TEST(NavSafetyLayer, DrivesARelaxedPlanAtTheOpenFloorsSpeedWithoutTheCap) {
+    const app::nav::NavOutput out = step_towards_a_wall_seen_bare_far_ahead(0.0);
+    CHECK_TRUE(out.relaxed_plan);
+    CHECK_TRUE_TEXT(out.v_mps > 0.9, std::to_string(out.v_mps).c_str());
 }
 
 TEST(NavSafetyLayer, RemembersNothingWhileTurningOnTheSpot) {
