@@ -346,7 +346,7 @@ $(BENCH): $(BENCH_OBJ)
 # The whole firmware's figures (issue 7): the firmware on the simulation HAL
 # in-process, linked as b21r-sim is but with the benchmark registry for a
 # main, and the built binaries run as a user runs them.
-BENCH_MISSION_OBJ := $(call fw_obj,$(BENCH_MISSION_SRC) tests/bench/bench_main.cpp $(FW_GUARD_SRC) $(PORTABLE_SRC) $(HAL_RECORDER_SRC) \
+BENCH_MISSION_OBJ := $(call fw_obj,$(BENCH_MISSION_SRC) tests/bench/bench_main.cpp tests/support/run_command.cpp $(FW_GUARD_SRC) $(PORTABLE_SRC) $(HAL_RECORDER_SRC) \
                      $(HAL_SIM_SRC) $(HAL_LINUX_HOST_SRC) $(SIM_SRC))
 $(BUILD)/obj/fw/tests/bench/mission/%.o: FW_CXXFLAGS += -Ihal/sim
 

@@ -16,33 +16,39 @@
 #include <vector>
 
 #include "bench/bench.hpp"
+#include "support/run_command.hpp"
 
 namespace {
 
-std::string bin(const char* name) {
-    const char* dir = std::getenv("B21R_BIN");
-    return std::string(dir != nullptr && dir[0] != '\0' ? dir : "build/bin") + "/" + name;
-}
-
-// Runs a shell command; its stdout, and the wall time it took.
-bool run(const std::string& command, std::string* out, double* wall_s) {
+// Runs a built binary as a user does, without a shell between (popen's
+// /bin/sh -c cost the lab's 15 ms mission 3-9 ms of its wall time): what it
+// printed, and the wall time from its spawn to its exit.
+bool run(const std::vector<std::string>& argv, std::string* out, double* wall_s) {
     const auto start = std::chrono::steady_clock::now();
-    std::FILE* pipe = popen((command + " 2>/dev/null").c_str(), "r");
-    if (pipe == nullptr) return false;
-    out->clear();
-    char buffer[4096];
-    size_t n = 0;
-    while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) out->append(buffer, n);
-    const int status = pclose(pipe);
+    const support::CommandResult r = support::run_command(argv, 600000);
     *wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (status != 0) {
-        std::fprintf(stderr, "bench: '%s' failed (status %d)\n", command.c_str(), status);
+    *out = r.out;
+    if (!r.exited || r.exit_code != 0) {
+        std::fprintf(stderr, "bench: '%s' failed (exit %d, signal %d%s)\n", argv[0].c_str(), r.exit_code,
+                     r.signal_number, r.timed_out ? ", timed out" : "");
         return false;
     }
     return true;
 }
 
-// A number from b21r-sim's JSON line ("key": value); NaN when absent.
+// The words of a command line (the benchmark's own, without quoting).
+std::vector<std::string> words(const std::string& line) {
+    std::vector<std::string> out;
+    size_t at = 0;
+    while (at < line.size()) {
+        const size_t end = line.find(' ', at);
+        const size_t stop = end == std::string::npos ? line.size() : end;
+        if (stop > at) out.push_back(line.substr(at, stop - at));
+        at = stop + 1;
+    }
+    return out;
+}
+
 double json_number(const std::string& text, const std::string& key) {
     const size_t at = text.rfind("\"" + key + "\": ");
     return at == std::string::npos ? std::nan("") : std::atof(text.c_str() + at + key.size() + 4);
@@ -66,7 +72,9 @@ struct SimRun {
 SimRun sim(const std::string& arguments) {
     SimRun r;
     std::string out;
-    r.ok = run(bin("b21r-sim") + " " + arguments, &out, &r.wall_s);
+    std::vector<std::string> argv = words(arguments);
+    argv.insert(argv.begin(), support::bin_path("b21r-sim"));
+    r.ok = run(argv, &out, &r.wall_s);
     r.virtual_s = json_number(out, "time_s");
     r.allocations = json_number(out, "heap_allocations_after_init");
     r.result = json_word(out, "result");
@@ -148,7 +156,7 @@ double section_bytes(const std::string& table, const std::string& name) {
 void bench_static_memory() {
     std::string table;
     double wall_s = 0.0;
-    if (!run("size -A " + bin("b21r-fw"), &table, &wall_s)) return;
+    if (!run({"/usr/bin/size", "-A", support::bin_path("b21r-fw")}, &table, &wall_s)) return;
     table = "\n" + table;
     const double data_bss = section_bytes(table, ".data") + section_bytes(table, ".bss");
     const double pools = section_bytes(table, ".fw_static");
