@@ -437,6 +437,52 @@ TEST(NavPlanner, KeepsASonarCellSeenBareWhenTheSmearRuleIsOff) {
     CHECK_FALSE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, false, &floor));
 }
 
+namespace {
+// The sonar grid at 40 in a box round the robot (every cone of the tests
+// below inside it), and a copy in `before`.
+void fill_round_the_robot(HistogramGrid* before) {
+    g_sonar.clear();
+    g_sonar.recenter(5.05, 5.05);
+    for (int iy = -15; iy < 115; ++iy) {
+        for (int ix = -15; ix < 115; ++ix) {
+            g_sonar.set(ix, iy, 40);
+        }
+    }
+    *before = g_sonar;
+}
+
+// Checks every cell of the box after one reading against the reference: a
+// centre nearer than the range less a cell and inside the half-angle is one
+// lower than `before`, the echo's own cell one increment higher. Returns how
+// many centres lie within a micrometre of the arc or an edge.
+int check_against_the_reference_cone(const HistogramGrid& before, const app::nav::SonarSample& sample,
+                                     const app::nav::SonarGridConfig& config) {
+    const double reach_m = sample.range_m - kCellSize_m;
+    const double c = std::cos(sample.axis_rad), s = std::sin(sample.axis_rad);
+    const double cos_half = std::cos(config.cone_half_angle_rad);
+    const int hit_ix = app::nav::cell_index(sample.sensor_x_m + sample.range_m * c);
+    const int hit_iy = app::nav::cell_index(sample.sensor_y_m + sample.range_m * s);
+    int boundary_cases = 0;
+    for (int iy = 0; iy < 100; ++iy) {
+        for (int ix = 0; ix < 100; ++ix) {
+            const double ox = app::nav::cell_centre_m(ix) - sample.sensor_x_m;
+            const double oy = app::nav::cell_centre_m(iy) - sample.sensor_y_m;
+            const double d2 = ox * ox + oy * oy, along = ox * c + oy * s;
+            const bool in_cone = reach_m > 0.0 && !(d2 > reach_m * reach_m || along <= 0.0 ||
+                                                    along * along < cos_half * cos_half * d2);
+            const double d = std::sqrt(d2);
+            if (d > 0.0 && (std::fabs(d - reach_m) < 1e-6 || std::fabs(along / d - cos_half) < 1e-9)) {
+                ++boundary_cases;
+            }
+            int value = before.at(ix, iy) - (in_cone ? 1 : 0);
+            if (ix == hit_ix && iy == hit_iy) value += g_sonar.config().increment;  // the echo's own cell
+            LONGS_EQUAL(value, g_sonar.at(ix, iy));
+        }
+    }
+    return boundary_cases;
+}
+}  // namespace
+
 TEST(NavSonarCone, ClearsExactlyTheCellsATestOfItsWholeBoundingBoxFindsOnRandomReadings) {
     // The reference tests every cell of a box round the cone with the same
     // test: centre nearer than the range less a cell, inside the half-angle.
@@ -445,35 +491,13 @@ TEST(NavSonarCone, ClearsExactlyTheCellsATestOfItsWholeBoundingBoxFindsOnRandomR
     auto uniform = [&rng]() { return rng.uniform(); };
     config.clear_amount = 1;
     for (int k = 0; k < 400; ++k) {
-        g_sonar.clear();
-        g_sonar.recenter(5.05, 5.05);
-        for (int iy = -15; iy < 115; ++iy) {
-            for (int ix = -15; ix < 115; ++ix) {
-                g_sonar.set(ix, iy, 40);
-            }
-        }
-        expected = g_sonar;
+        fill_round_the_robot(&expected);
         // Axes at any angle, the four axis-aligned ones among them.
         const double axis = k < 4 ? k * kPi / 2.0 : 2.0 * kPi * uniform();
         const app::nav::SonarSample sample{0.25 + 3.7 * uniform(), 4.0 + 2.0 * uniform(), 4.0 + 2.0 * uniform(), axis,
                                            true};
         (void)app::nav::add_sonar_readings(g_sonar, config, &sample, 1);
-        const double reach_m = sample.range_m - kCellSize_m;
-        const double c = std::cos(axis), s = std::sin(axis), cos_half = std::cos(config.cone_half_angle_rad);
-        const int hit_ix = app::nav::cell_index(sample.sensor_x_m + sample.range_m * c);
-        const int hit_iy = app::nav::cell_index(sample.sensor_y_m + sample.range_m * s);
-        for (int iy = 0; iy < 100; ++iy) {
-            for (int ix = 0; ix < 100; ++ix) {
-                const double ox = app::nav::cell_centre_m(ix) - sample.sensor_x_m;
-                const double oy = app::nav::cell_centre_m(iy) - sample.sensor_y_m;
-                const double d2 = ox * ox + oy * oy, along = ox * c + oy * s;
-                const bool in_cone = reach_m > 0.0 && !(d2 > reach_m * reach_m || along <= 0.0 ||
-                                                        along * along < cos_half * cos_half * d2);
-                int value = expected.at(ix, iy) - (in_cone ? 1 : 0);
-                if (ix == hit_ix && iy == hit_iy) value += g_sonar.config().increment;  // the echo's own cell
-                LONGS_EQUAL(value, g_sonar.at(ix, iy));
-            }
-        }
+        (void)check_against_the_reference_cone(expected, sample, config);
     }
 }
 
@@ -491,14 +515,7 @@ TEST(NavSonarCone, ClearsExactlyTheCellsATestOfItsWholeBoundingBoxFindsWhereCell
     config.clear_amount = 1;
     int boundary_cases = 0;
     for (int k = 0; k < 300; ++k) {
-        g_sonar.clear();
-        g_sonar.recenter(5.05, 5.05);
-        for (int iy = -15; iy < 115; ++iy) {
-            for (int ix = -15; ix < 115; ++ix) {
-                g_sonar.set(ix, iy, 40);
-            }
-        }
-        expected = g_sonar;
+        fill_round_the_robot(&expected);
         int step = rng.below(48);  // multiples of 7.5 deg
         if (step == 1 || step == 23 || step == 25 || step == 47) {
             step = 0;  // an edge along the rows
@@ -509,27 +526,7 @@ TEST(NavSonarCone, ClearsExactlyTheCellsATestOfItsWholeBoundingBoxFindsWhereCell
         const double range = 0.1 * (3 + rng.below(36));
         const app::nav::SonarSample sample{range, x, y, axis, true};
         (void)app::nav::add_sonar_readings(g_sonar, config, &sample, 1);
-        const double reach_m = sample.range_m - kCellSize_m;
-        const double c = std::cos(axis), s = std::sin(axis), cos_half = std::cos(config.cone_half_angle_rad);
-        const int hit_ix = app::nav::cell_index(sample.sensor_x_m + sample.range_m * c);
-        const int hit_iy = app::nav::cell_index(sample.sensor_y_m + sample.range_m * s);
-        for (int iy = 0; iy < 100; ++iy) {
-            for (int ix = 0; ix < 100; ++ix) {
-                const double ox = app::nav::cell_centre_m(ix) - sample.sensor_x_m;
-                const double oy = app::nav::cell_centre_m(iy) - sample.sensor_y_m;
-                const double d2 = ox * ox + oy * oy, along = ox * c + oy * s;
-                const bool in_cone = reach_m > 0.0 && !(d2 > reach_m * reach_m || along <= 0.0 ||
-                                                        along * along < cos_half * cos_half * d2);
-                // A centre within a micrometre of the arc or an edge.
-                const double d = std::sqrt(d2);
-                if (d > 0.0 && (std::fabs(d - reach_m) < 1e-6 || std::fabs(along / d - cos_half) < 1e-9)) {
-                    ++boundary_cases;
-                }
-                int value = expected.at(ix, iy) - (in_cone ? 1 : 0);
-                if (ix == hit_ix && iy == hit_iy) value += g_sonar.config().increment;  // the echo's own cell
-                LONGS_EQUAL(value, g_sonar.at(ix, iy));
-            }
-        }
+        boundary_cases += check_against_the_reference_cone(expected, sample, config);
     }
     CHECK_TRUE(boundary_cases >= 100);
 }
