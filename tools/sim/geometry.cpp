@@ -279,8 +279,8 @@ inline bool cannot_be_nearer(const Primitive& p, double x, double y, double boun
 
 }  // namespace
 
-Clearance Geometry::nearest(double x_m, double y_m, double cap_m) const {
-    Clearance result{cap_m, 0.0, 0.0, 0.0, false};
+template <typename Consider, typename Bound>
+void Geometry::search_rings(double x_m, double y_m, double cap_m, Consider consider, Bound bound) const {
     int ci, cj, unused_i, unused_j;
     cell_range(x_m, y_m, x_m, y_m, &ci, &cj, &unused_i, &unused_j);
     // If the point lies outside the grid, the ring bound must allow for it.
@@ -289,26 +289,14 @@ Clearance Geometry::nearest(double x_m, double y_m, double cap_m) const {
     const double outside_x = std::max(0.0, std::max(gx0 - x_m, x_m - gx1));
     const double outside_y = std::max(0.0, std::max(gy0 - y_m, y_m - gy1));
     const double outside = hypot2(outside_x, outside_y);
-    double best = 1e300;
     for (size_t k = m_first_mover; k < m_primitives.size(); ++k) {
-        const Primitive& p = m_primitives[k];
-        if (cannot_be_nearer(p, x_m, y_m, std::min(best, cap_m))) {
-            continue;
-        }
-        double qx = 0.0, qy = 0.0;
-        const double d = primitive_distance(p, x_m, y_m, &qx, &qy);
-        if (d < best) {
-            best = d;
-            result.point_x_m = qx;
-            result.point_y_m = qy;
-            result.height_m = p.height_m;
-        }
+        consider(k);
     }
     const int max_ring = std::max(m_nx, m_ny);
     for (int k = 0; k <= max_ring; ++k) {
         // Everything outside rings 0..k-1 is at least (k-1) cells away.
         const double unsearched_m = static_cast<double>(k - 1) * m_cell_m - outside;
-        if (k > 0 && (best <= unsearched_m || unsearched_m > cap_m)) {
+        if (k > 0 && (bound() <= unsearched_m || unsearched_m > cap_m)) {
             break;
         }
         for (int j = cj - k; j <= cj + k; ++j) {
@@ -322,22 +310,31 @@ Clearance Geometry::nearest(double x_m, double y_m, double cap_m) const {
                 }
                 const size_t cell = static_cast<size_t>(j * m_nx + i);
                 for (uint32_t n = m_cell_start[cell]; n < m_cell_start[cell + 1]; ++n) {
-                    const Primitive& p = m_primitives[m_items[n]];
-                    if (cannot_be_nearer(p, x_m, y_m, std::min(best, cap_m))) {
-                        continue;
-                    }
-                    double qx = 0.0, qy = 0.0;
-                    const double d = primitive_distance(p, x_m, y_m, &qx, &qy);
-                    if (d < best) {
-                        best = d;
-                        result.point_x_m = qx;
-                        result.point_y_m = qy;
-                        result.height_m = p.height_m;
-                    }
+                    consider(m_items[n]);
                 }
             }
         }
     }
+}
+
+Clearance Geometry::nearest(double x_m, double y_m, double cap_m) const {
+    Clearance result{cap_m, 0.0, 0.0, 0.0, false};
+    double best = 1e300;
+    auto consider = [&](size_t index) {
+        const Primitive& p = m_primitives[index];
+        if (cannot_be_nearer(p, x_m, y_m, std::min(best, cap_m))) {
+            return;
+        }
+        double qx = 0.0, qy = 0.0;
+        const double d = primitive_distance(p, x_m, y_m, &qx, &qy);
+        if (d < best) {
+            best = d;
+            result.point_x_m = qx;
+            result.point_y_m = qy;
+            result.height_m = p.height_m;
+        }
+    };
+    search_rings(x_m, y_m, cap_m, consider, [&best]() { return best; });
     if (best <= cap_m) {
         result.distance_m = best;
         result.found = true;
@@ -538,13 +535,6 @@ Geometry::NearestTwo Geometry::nearest_two(double x_m, double y_m, double cap_m)
     // tests is tested here too, in the same order, so the first of the least
     // distance is the same one.
     NearestTwo result{Clearance{cap_m, 0.0, 0.0, 0.0, false}, 0, cap_m};
-    int ci, cj, unused_i, unused_j;
-    cell_range(x_m, y_m, x_m, y_m, &ci, &cj, &unused_i, &unused_j);
-    const double gx0 = m_origin_x, gy0 = m_origin_y;
-    const double gx1 = gx0 + m_nx * m_cell_m, gy1 = gy0 + m_ny * m_cell_m;
-    const double outside_x = std::max(0.0, std::max(gx0 - x_m, x_m - gx1));
-    const double outside_y = std::max(0.0, std::max(gy0 - y_m, y_m - gy1));
-    const double outside = hypot2(outside_x, outside_y);
     double best = 1e300, second = 1e300;
     size_t best_index = 0;
     bool any = false;
@@ -569,31 +559,7 @@ Geometry::NearestTwo Geometry::nearest_two(double x_m, double y_m, double cap_m)
             second = d;
         }
     };
-    for (size_t k = m_first_mover; k < m_primitives.size(); ++k) {
-        consider(k);
-    }
-    const int max_ring = std::max(m_nx, m_ny);
-    for (int k = 0; k <= max_ring; ++k) {
-        const double unsearched_m = static_cast<double>(k - 1) * m_cell_m - outside;
-        if (k > 0 && (second <= unsearched_m || unsearched_m > cap_m)) {
-            break;
-        }
-        for (int j = cj - k; j <= cj + k; ++j) {
-            if (j < 0 || j >= m_ny) {
-                continue;
-            }
-            const bool edge_row = j == cj - k || j == cj + k;
-            for (int i = ci - k; i <= ci + k; i += (edge_row || k == 0) ? 1 : 2 * k) {
-                if (i < 0 || i >= m_nx) {
-                    continue;
-                }
-                const size_t cell = static_cast<size_t>(j * m_nx + i);
-                for (uint32_t n = m_cell_start[cell]; n < m_cell_start[cell + 1]; ++n) {
-                    consider(m_items[n]);
-                }
-            }
-        }
-    }
+    search_rings(x_m, y_m, cap_m, consider, [&second]() { return second; });
     if (any && best <= cap_m) {
         result.nearest.distance_m = best;
         result.nearest.found = true;

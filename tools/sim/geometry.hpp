@@ -150,6 +150,13 @@ class Geometry {
     void add_candidate(uint32_t index, double x_m, double y_m, double reach_m);
     void cell_range(double x0, double y0, double x1, double y1, int* i0, int* j0, int* i1, int* j1) const;
     double primitive_distance(const Primitive& p, double x, double y, double* qx, double* qy) const;
+    //! The search of nearest() and nearest_two(): `consider(index)` for each
+    //! mover, then for each primitive listed in the grid's rings of cells
+    //! round (x, y), outward, until everything unsearched lies beyond
+    //! `bound()` (the distance past which no primitive can change the answer)
+    //! or beyond cap_m.
+    template <typename Consider, typename Bound>
+    void search_rings(double x_m, double y_m, double cap_m, Consider consider, Bound bound) const;
 
     std::vector<Primitive> m_primitives;
     size_t m_first_mover = 0;
