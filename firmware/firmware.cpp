@@ -162,6 +162,9 @@ bool Firmware::start(const FirmwareSetup& setup, const Parameters& parameters) {
         nav_config.planner.relaxed_unseen_below = static_cast<uint8_t>(nav.relaxed_unseen_below);
         nav_config.clear_under_body_m = nav.clear_under_body_m;
         nav_config.relaxed_plan_mps = nav.relaxed_plan_mps;
+        nav_config.movers.horizon_s = nav.mover_horizon_s;
+        nav_config.movers.min_points_exclusive = nav_config.vision.min_points_exclusive;
+        nav_config.cycle_s = static_cast<double>(kControlPeriod_ticks) * kBasePeriod_us * 1e-6;
         nav_config.planner.smear_floor_frames = static_cast<uint8_t>(nav.smear_floor_frames);
         nav_config.planner.smear_reach_cells = static_cast<int>(std::lround(nav.smear_reach_m / app::nav::kCellSize_m));
     }
@@ -204,7 +207,7 @@ bool Firmware::start(const FirmwareSetup& setup, const Parameters& parameters) {
     // Budgets: what each task may take on the robot's PC before it is worth
     // an operator's attention; the 10 ms tick leaves room for all of them.
     m_loop.add_task({"link", 1, 0, 500, task_link, this});
-    m_loop.add_task({"control", kTicksPerSecond / 10, 0, 2000, task_control, this});
+    m_loop.add_task({"control", kControlPeriod_ticks, 0, 2000, task_control, this});
     // A frame's conversion to 160x120 RGB is the camera task's work.
     m_loop.add_task({"camera", 1, 0, 1000, task_camera, this});
     m_loop.add_task({"console", 1, 0, 500, task_console, this});

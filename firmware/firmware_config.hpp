@@ -14,6 +14,8 @@ namespace fw {
 //! 10 Hz, every 10th tick, as in the thesis' 100 ms control period.
 constexpr uint32_t kBasePeriod_us = 10000;
 constexpr uint32_t kTicksPerSecond = 1000000 / kBasePeriod_us;
+//! The control task's period: every 10th tick, 10 Hz.
+constexpr uint32_t kControlPeriod_ticks = kTicksPerSecond / 10;
 
 //! Bytes read from the rFLEX link per tick (see kBasePeriod_us).
 constexpr size_t kLinkReadChunk_bytes = 256;

@@ -58,6 +58,9 @@ struct NavParameters {
     //! The best method's speed on a relaxed plan
     //! (NavigatorConfig::relaxed_plan_mps); 0 is no cap.
     double relaxed_plan_mps = 0.6;
+    //! The best method's movers (NavigatorConfig::movers.horizon_s): how far
+    //! ahead in time a blue base seen moving has its way marked; 0 is off.
+    double mover_horizon_s = 5.0;
     //! The best method's smear rule (PlannerConfig::smear_floor_frames,
     //! smear_reach_cells): a sonar cell seen bare this many frames within
     //! smear_reach_m of a blue cell is not an obstacle; 0 frames is off (the

@@ -84,6 +84,11 @@ void apply_best_method(NavigatorConfig* config) {
     // 86 and 87 at simulation seeds 2 and 3) with no collision, but in the
     // 1.2 m corridor the plan's map flickers and the heading's standard
     // deviation is 3.7 deg, over issue 6's 3 (2.95 without).
+    // Obstacles that move: the way a blue base seen moving takes over the
+    // next 5 s is an obstacle (mover_tracker.hpp; nav.mover_horizon_s).
+    // The crossing sweep: 52 of 64 reached and 12 collisions, against 37
+    // and 27 without.
+    config->movers.horizon_s = 5.0;
     apply_safety(config);
 }
 

@@ -75,6 +75,8 @@ void Navigator::configure(const NavigatorConfig& config) {
     sonar_vfh_.configure(config.sonar_vfh);
     vision_vfh_.configure(config.vision_vfh);
     planner_.configure(config.planner);
+    mover_tracker_.configure(config.movers);
+    predicted_vision_.configure(config.vision_grid);
     reset();
 }
 
@@ -91,6 +93,8 @@ void Navigator::reset() {
     last_relaxed_ = false;
     last_v_mps_ = 0.0;
     fused_previous_rad_ = -1.0;
+    mover_tracker_.reset();
+    predicted_cells_ = 0;
     held_cycles_ = 0;
     held_count_ = 0;
     held_next_ = 0;
@@ -133,7 +137,8 @@ double free_along_m(double ox, double oy, double c, double s, double reach_m) {
 // The safety layer's one question, for the safety and the squeeze radius
 // in one pass over the active window: how far can the robot drive straight
 // on before its body meets a cell either sensor is sure of?
-void Navigator::clearance_ahead(const Pose2& pose, double* free_m, double* squeeze_free_m, double* nearest_m) const {
+void Navigator::clearance_ahead(const Pose2& pose, const HistogramGrid& vision, double* free_m, double* squeeze_free_m,
+                                double* nearest_m) const {
     const double c = std::cos(pose.theta_rad), s = std::sin(pose.theta_rad);
     const int rx = cell_index(pose.x_m), ry = cell_index(pose.y_m);
     *free_m = kFreeCap_m;
@@ -146,15 +151,15 @@ void Navigator::clearance_ahead(const Pose2& pose, double* free_m, double* squee
         *squeeze_free_m = std::fmin(*squeeze_free_m, free_along_m(ox, oy, c, s, config_.squeeze_radius_m));
     };
     const uint8_t sonar_sure = config_.planner.sonar_occupied, camera_sure = config_.planner.vision_occupied;
-    const bool same_window = sonar_grid_.origin_ix() == vision_grid_.origin_ix() &&
-                             sonar_grid_.origin_iy() == vision_grid_.origin_iy();
+    const bool same_window = sonar_grid_.origin_ix() == vision.origin_ix() &&
+                             sonar_grid_.origin_iy() == vision.origin_iy();
     if (!same_window || sonar_sure == 0 || camera_sure == 0) {
         // (A threshold of 0 makes the cells outside the window obstacles: at() says 0 there.)
         for (int dy = -kHalfWindow; dy <= kHalfWindow; ++dy) {
             for (int dx = -kHalfWindow; dx <= kHalfWindow; ++dx) {
                 const int ix = rx + dx, iy = ry + dy;
                 if ((config_.sonar_enabled && sonar_grid_.at(ix, iy) >= sonar_sure) ||
-                    (config_.vision_enabled && vision_grid_.at(ix, iy) >= camera_sure)) {
+                    (config_.vision_enabled && vision.at(ix, iy) >= camera_sure)) {
                     take(ix, iy);
                 }
             }
@@ -169,7 +174,7 @@ void Navigator::clearance_ahead(const Pose2& pose, double* free_m, double* squee
     // is below both thresholds). The cells are taken in the same order.
     const uint8_t sonar_mark = config_.sonar_enabled ? sonar_sure : uint8_t{255};  // 255: never (a certainty is < 255)
     const uint8_t camera_mark = config_.vision_enabled ? camera_sure : uint8_t{255};
-    FW_ASSERT(sonar_grid_.config().max_certainty < 255 && vision_grid_.config().max_certainty < 255);
+    FW_ASSERT(sonar_grid_.config().max_certainty < 255 && vision.config().max_certainty < 255);
     const int x_lo = std::max(rx - kHalfWindow, sonar_grid_.origin_ix());
     const int x_hi = std::min(rx + kHalfWindow, sonar_grid_.origin_ix() + kGridCells - 1);
     for (int dy = -kHalfWindow; dy <= kHalfWindow; ++dy) {
@@ -178,7 +183,7 @@ void Navigator::clearance_ahead(const Pose2& pose, double* free_m, double* squee
             continue;
         }
         const uint8_t* sonar_row = sonar_grid_.storage_row(iy);
-        const uint8_t* vision_row = vision_grid_.storage_row(iy);
+        const uint8_t* vision_row = vision.storage_row(iy);
         uint8_t marks[kGridCells];
         uint8_t any = 0;
         for (int k = 0; k < kGridCells; ++k) {
@@ -267,6 +272,11 @@ NavOutput Navigator::step(const NavInput& input) {
         // Where the camera was when it took the frame: its footprint, bare
         // floor and doubt go where its blue points went.
         const Pose2& camera = input.has_frame_pose ? input.frame_pose : pose;
+        if (config_.movers.horizon_s > 0.0) {
+            // Which of the frame's blue bases move (the tracker keeps its own last frame).
+            mover_tracker_.observe(input.blue_points, input.blue_count, config_.cycle_s, camera.x_m, camera.y_m,
+                                   camera.theta_rad, config_.camera_footprint);
+        }
         out.vision_cells_incremented = vision_updater_.add_frame(vision_grid_, config_.vision, camera.x_m, camera.y_m,
                                                                  input.blue_points, input.blue_count);
         if (config_.camera_clears_floor) {
@@ -283,6 +293,20 @@ NavOutput Navigator::step(const NavInput& input) {
 
     if (config_.clear_under_body_m > 0.0) {
         clear_under_body(pose);
+    }
+    if (config_.movers.horizon_s > 0.0 && !input.new_frame) {
+        mover_tracker_.coast(config_.cycle_s);
+    }
+    // What the plan and the safety layer take for the camera's grid: with a
+    // mover moving, its way marked too (mover_tracker.hpp).
+    predicted_cells_ = 0;
+    const HistogramGrid* plan_vision = &vision_grid_;
+    if (config_.movers.horizon_s > 0.0 && mover_tracker_.moving_count() > 0) {
+        predicted_vision_ = vision_grid_;
+        predicted_cells_ = mover_tracker_.stamp(&predicted_vision_, vision_grid_.config().max_certainty, pose.x_m,
+                                                pose.y_m, config_.robot_radius_m + kCellSize_m);
+        plan_vision = &predicted_vision_;
+        cycles_since_plan_ = config_.plan_period_cycles;  // a mover's way changes by the cycle: plan now
     }
 
     out.theta_target_rad = target_direction_rad(pose, input.goal);
@@ -306,7 +330,7 @@ NavOutput Navigator::step(const NavInput& input) {
             // The region round the robot and the goal, then the whole window,
             // then the relaxed plan of last resort (planner.hpp).
             const Planner::Outcome plan = planner_.plan_with_fallbacks(
-                sonar_grid_, config_.sonar_enabled, vision_grid_, config_.vision_enabled, pose.x_m, pose.y_m,
+                sonar_grid_, config_.sonar_enabled, *plan_vision, config_.vision_enabled, pose.x_m, pose.y_m,
                 input.goal.x_m, input.goal.y_m, config_.camera_clears_floor ? &floor_grid_ : nullptr, !last_planned_);
             last_planned_ = plan.planned;
             last_relaxed_ = plan.relaxed;
@@ -407,7 +431,7 @@ NavOutput Navigator::step(const NavInput& input) {
     }
     if (config_.safety_layer) {
         double squeeze_free_m = 0.0;
-        clearance_ahead(pose, &out.free_ahead_m, &squeeze_free_m, &out.nearest_obstacle_m);
+        clearance_ahead(pose, *plan_vision, &out.free_ahead_m, &squeeze_free_m, &out.nearest_obstacle_m);
         if (config_.slow_by_clearance) {
             const double span_m = config_.clearance_far_m - config_.clearance_near_m;
             const double fraction =

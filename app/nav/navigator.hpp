@@ -25,6 +25,7 @@
 
 #include "nav/histogram_grid.hpp"
 #include "nav/law.hpp"
+#include "nav/mover_tracker.hpp"
 #include "nav/planner.hpp"
 #include "nav/vfh.hpp"
 
@@ -153,6 +154,12 @@ struct NavigatorConfig {
     double relaxed_plan_mps = 0.0;
     double clearance_near_m = 0.40;
     double clearance_far_m = 1.10;
+    //! Obstacles that move (mover_tracker.hpp; horizon_s 0 is off): the way
+    //! a blue base seen moving will take over the next horizon_s is an
+    //! obstacle for the plan and the safety layer.
+    MoverTrackerConfig movers;
+    //! The control cycle: how much time each step() is (the task table's 10 Hz).
+    double cycle_s = 0.1;
 
     NavigatorConfig() { vision_vfh.threshold = 40000.0; }
 };
@@ -242,6 +249,9 @@ public:
     const Vfh& sonar_vfh() const { return sonar_vfh_; }
     const Vfh& vision_vfh() const { return vision_vfh_; }
     const Planner& planner() const { return planner_; }
+    const MoverTracker& mover_tracker() const { return mover_tracker_; }
+    //! The cells the last step() marked as a mover's way (0: none moving).
+    int predicted_cells() const { return predicted_cells_; }
     HistogramGrid& floor_grid() { return floor_grid_; }
     //! held_cycles: how many cells are remembered as holding the robot.
     int held_cell_count() const { return held_count_; }
@@ -250,7 +260,8 @@ private:
     //! The free distance straight ahead (see safety_layer) for the safety
     //! and the squeeze radius, and the nearest mapped obstacle's distance in
     //! the active window (all capped at 2 m), in one pass.
-    void clearance_ahead(const Pose2& pose, double* free_m, double* squeeze_free_m, double* nearest_m) const;
+    void clearance_ahead(const Pose2& pose, const HistogramGrid& vision, double* free_m, double* squeeze_free_m,
+                         double* nearest_m) const;
 
     NavigatorConfig config_;
     HistogramGrid sonar_grid_;
@@ -260,6 +271,11 @@ private:
     Vfh sonar_vfh_;
     Vfh vision_vfh_;
     Planner planner_;
+    MoverTracker mover_tracker_;
+    //! The vision grid with the movers' ways marked (movers.horizon_s > 0 and
+    //! a mover moving): what the plan and the safety layer read then.
+    HistogramGrid predicted_vision_;
+    int predicted_cells_ = 0;
     int no_path_cycles_ = 0;
     int cycles_since_plan_ = 0;
     bool have_planned_ = false;  // since reset(): the first cycle plans at once

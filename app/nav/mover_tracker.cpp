@@ -1,0 +1,350 @@
+// Obstacles that move: see mover_tracker.hpp.
+#include "nav/mover_tracker.hpp"
+
+#include <cmath>
+#include <cstring>
+
+#include "hal/assert.hpp"
+
+namespace app {
+namespace nav {
+namespace {
+
+constexpr int kHalfSquare = kMoverSquareCells / 2;
+// A blob this near where a track was predicted is that track: a mover at
+// 1.2 m/s goes 4 cm a frame at 30 fps, 12 cm a control cycle; the seen
+// part's centroid moves by up to a base's radius as it turns in the view.
+constexpr double kMatchRadius_m = 0.5;
+// A track's evidence of moving: the fresh cells of its blobs, the older
+// updates' weighing less by kEvidenceDecay each; a mover's leading edge
+// enters a new row of cells every few updates (a 0.5 m base at 0.3 m/s:
+// five cells every third of a second), a static base's edge a stray cell
+// now and then (the pose's error).
+constexpr double kEvidenceDecay = 0.9;
+constexpr double kMovingEvidence = 2.0;
+// Forgotten after two seconds unseen: a mover beside the robot stays on
+// the map that long, out of the camera's view.
+constexpr double kLostAfter_s = 2.0;
+// A blob's velocity is measured over its cells and this many round them
+// (a mover at 1.2 m/s goes 12 cm a control cycle), from at least this many
+// points in each frame (a few cells' worth: fewer say little).
+constexpr int kVelocityMarginCells = 2;
+constexpr double kMinVelocityPoints = 30.0;
+// Each measurement moves a track's velocity this share of the way: a frame
+// pair's centroids jitter by a few cm, i.e. tenths of a m/s at 10 Hz.
+constexpr double kVelocityGain = 0.3;
+// The predicted way is marked at points this far apart (half a cell: no
+// cell of the swept band is missed), and at most this many of them.
+constexpr double kStampStep_m = 0.05;
+constexpr int kMaxStampSteps = 64;
+// A moving track's way is marked at least as long as at this speed: the
+// measured speed is low by up to half where the view cuts the base (the
+// part seen moves less than the base), its direction is not.
+constexpr double kLeastWaySpeed_mps = 0.5;
+
+int square_index(int lx, int ly) { return ly * kMoverSquareCells + lx; }
+
+}  // namespace
+
+void MoverTracker::reset() {
+    have_previous_ = false;
+    for (MoverTrack& t : tracks_) {
+        t = MoverTrack{};
+    }
+}
+
+uint16_t MoverTracker::previous_points(int ix, int iy) const {
+    const int lx = ix - previous_ox_, ly = iy - previous_oy_;
+    return (lx >= 0 && lx < kMoverSquareCells && ly >= 0 && ly < kMoverSquareCells)
+               ? previous_points_[square_index(lx, ly)]
+               : static_cast<uint16_t>(0);
+}
+
+int MoverTracker::find_blobs(const FloorPoint* blue, int count, double dt_s, double robot_x_m, double robot_y_m,
+                             double heading_rad, const CameraFootprint& footprint) {
+    const int ox = cell_index(robot_x_m) - kHalfSquare;
+    const int oy = cell_index(robot_y_m) - kHalfSquare;
+    // The view in the world, this frame's and the last's: inside is to the
+    // left of every edge (the corners go counterclockwise,
+    // VisionGridUpdater::clear_floor); a cell is well inside with its
+    // centre a whole cell from every edge.
+    double wx[4], wy[4], edge_m[4], pwx[4], pwy[4], pedge_m[4];
+    auto place_view = [&footprint](double x_m, double y_m, double h_rad, double* qx, double* qy, double* qedge) {
+        const double c = std::cos(h_rad), s = std::sin(h_rad);
+        for (int k = 0; k < 4; ++k) {
+            qx[k] = x_m + c * footprint.corners[k].x_m - s * footprint.corners[k].y_m;
+            qy[k] = y_m + s * footprint.corners[k].x_m + c * footprint.corners[k].y_m;
+        }
+        for (int k = 0; k < 4; ++k) {
+            const int n = (k + 1) & 3;
+            qedge[k] = std::hypot(qx[n] - qx[k], qy[n] - qy[k]);
+        }
+    };
+    place_view(robot_x_m, robot_y_m, heading_rad, wx, wy, edge_m);
+    place_view(previous_x_m_, previous_y_m_, previous_heading_rad_, pwx, pwy, pedge_m);  // unused before a first frame
+    auto well_inside = [](const double* qx, const double* qy, const double* qedge, int ix, int iy) {
+        const double px = cell_centre_m(ix), py = cell_centre_m(iy);
+        for (int k = 0; k < 4; ++k) {
+            const int n = (k + 1) & 3;
+            if ((qx[n] - qx[k]) * (py - qy[k]) - (qy[n] - qy[k]) * (px - qx[k]) < kCellSize_m * qedge[k]) {
+                return false;
+            }
+        }
+        return true;
+    };
+    std::memset(points_, 0, sizeof points_);
+    std::memset(label_, 0, sizeof label_);
+    for (int k = 0; k < count; ++k) {
+        const int lx = cell_index(blue[k].x_m) - ox, ly = cell_index(blue[k].y_m) - oy;
+        if (lx >= 0 && lx < kMoverSquareCells && ly >= 0 && ly < kMoverSquareCells) {
+            uint16_t& n = points_[square_index(lx, ly)];
+            n = n < 0xFFFFu ? static_cast<uint16_t>(n + 1) : n;
+        }
+    }
+    // 8-connected blobs of blue cells, labelled 1..kMaxBlobs; cells beyond
+    // the last blob a frame can hold stay unlabelled (ignored).
+    int blobs = 0;
+    int min_x[kMaxBlobs], max_x[kMaxBlobs], min_y[kMaxBlobs], max_y[kMaxBlobs];
+    const int threshold = config_.min_points_exclusive;
+    for (int start = 0; start < kMoverSquareCells * kMoverSquareCells && blobs < kMaxBlobs; ++start) {
+        if (points_[start] <= threshold || label_[start] != 0) {
+            continue;
+        }
+        const int b = blobs++;
+        blobs_[b] = Blob{0.0, 0.0, 0.0, 0, false, 0.0, 0.0};
+        min_x[b] = max_x[b] = start % kMoverSquareCells;
+        min_y[b] = max_y[b] = start / kMoverSquareCells;
+        int head = 0, tail = 0;
+        queue_[tail++] = static_cast<int16_t>(start);
+        label_[start] = static_cast<int16_t>(b + 1);
+        while (head < tail) {  // each cell enters the queue once: bounded by the square
+            const int cell = queue_[head++];
+            const int lx = cell % kMoverSquareCells, ly = cell / kMoverSquareCells;
+            min_x[b] = lx < min_x[b] ? lx : min_x[b];
+            max_x[b] = lx > max_x[b] ? lx : max_x[b];
+            min_y[b] = ly < min_y[b] ? ly : min_y[b];
+            max_y[b] = ly > max_y[b] ? ly : max_y[b];
+            const int cx = lx + ox, cy = ly + oy;
+            if (have_previous_ && previous_points(cx, cy) == 0 && well_inside(pwx, pwy, pedge_m, cx, cy)) {
+                ++blobs_[b].fresh_cells;
+            }
+            for (int dy = -1; dy <= 1; ++dy) {
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int nx = lx + dx, ny = ly + dy;
+                    if (nx < 0 || nx >= kMoverSquareCells || ny < 0 || ny >= kMoverSquareCells) {
+                        continue;
+                    }
+                    const int next = square_index(nx, ny);
+                    if (points_[next] > threshold && label_[next] == 0) {
+                        label_[next] = static_cast<int16_t>(b + 1);
+                        queue_[tail++] = static_cast<int16_t>(next);
+                    }
+                }
+            }
+        }
+    }
+    // The centroids, of the points (a cell's points are where the base is).
+    for (int b = 0; b < blobs; ++b) {
+        sum_x_[b] = sum_y_[b] = 0.0;
+        blob_points_[b] = 0;
+    }
+    for (int k = 0; k < count; ++k) {
+        const int lx = cell_index(blue[k].x_m) - ox, ly = cell_index(blue[k].y_m) - oy;
+        if (lx < 0 || lx >= kMoverSquareCells || ly < 0 || ly >= kMoverSquareCells) {
+            continue;
+        }
+        const int b = label_[square_index(lx, ly)] - 1;
+        if (b >= 0) {
+            sum_x_[b] += blue[k].x_m;
+            sum_y_[b] += blue[k].y_m;
+            ++blob_points_[b];
+        }
+    }
+    // Each blob's velocity, from this frame and the last, over the cells
+    // round it that both views hold well inside: a part of the base out of
+    // either view is left out of both centroids, so the view's own motion
+    // does not move them (a base seen in part would seem to move with the
+    // view's edge); what moves them is the base.
+    for (int b = 0; b < blobs && have_previous_ && dt_s > 0.0; ++b) {
+        double now_x = 0.0, now_y = 0.0, then_x = 0.0, then_y = 0.0;
+        double now_n = 0.0, then_n = 0.0;
+        for (int ly = min_y[b] - kVelocityMarginCells; ly <= max_y[b] + kVelocityMarginCells; ++ly) {
+            for (int lx = min_x[b] - kVelocityMarginCells; lx <= max_x[b] + kVelocityMarginCells; ++lx) {
+                if (lx < 0 || lx >= kMoverSquareCells || ly < 0 || ly >= kMoverSquareCells) {
+                    continue;
+                }
+                const int cx = lx + ox, cy = ly + oy;
+                const double now = points_[square_index(lx, ly)], then = previous_points(cx, cy);
+                if ((now == 0.0 && then == 0.0) || !well_inside(wx, wy, edge_m, cx, cy) ||
+                    !well_inside(pwx, pwy, pedge_m, cx, cy)) {
+                    continue;
+                }
+                now_x += now * cell_centre_m(cx);
+                now_y += now * cell_centre_m(cy);
+                now_n += now;
+                then_x += then * cell_centre_m(cx);
+                then_y += then * cell_centre_m(cy);
+                then_n += then;
+            }
+        }
+        if (now_n >= kMinVelocityPoints && then_n >= kMinVelocityPoints) {
+            blobs_[b].has_velocity = true;
+            blobs_[b].vx_mps = (now_x / now_n - then_x / then_n) / dt_s;
+            blobs_[b].vy_mps = (now_y / now_n - then_y / then_n) / dt_s;
+        }
+    }
+    // This frame's counts, for the next frame's fresh cells and velocity.
+    std::memcpy(previous_points_, points_, sizeof previous_points_);
+    previous_ox_ = ox;
+    previous_oy_ = oy;
+    for (int b = 0; b < blobs; ++b) {
+        FW_ASSERT(blob_points_[b] > 0);  // a labelled cell has more than `threshold` >= 0 points
+        blobs_[b].x_m = sum_x_[b] / blob_points_[b];
+        blobs_[b].y_m = sum_y_[b] / blob_points_[b];
+        const int across = (max_x[b] - min_x[b] > max_y[b] - min_y[b] ? max_x[b] - min_x[b] : max_y[b] - min_y[b]) + 1;
+        blobs_[b].size_m = across * kCellSize_m;
+    }
+    return blobs;
+}
+
+void MoverTracker::coast(double dt_s) {
+    for (MoverTrack& t : tracks_) {
+        if (!t.active) {
+            continue;
+        }
+        t.unseen_s += dt_s;
+        if (t.unseen_s > kLostAfter_s) {
+            t = MoverTrack{};
+        }
+    }
+}
+
+void MoverTracker::observe(const FloorPoint* blue, int count, double dt_s, double robot_x_m, double robot_y_m,
+                           double heading_rad, const CameraFootprint& footprint) {
+    coast(dt_s);
+    if (config_.horizon_s <= 0.0) {
+        return;
+    }
+    const int blobs = find_blobs(blue, count, dt_s, robot_x_m, robot_y_m, heading_rad, footprint);
+    have_previous_ = true;
+    previous_x_m_ = robot_x_m;
+    previous_y_m_ = robot_y_m;
+    previous_heading_rad_ = heading_rad;
+    bool matched[kMaxMoverTracks] = {};
+    for (int b = 0; b < blobs; ++b) {
+        const Blob& blob = blobs_[b];
+        if (blob.size_m > config_.max_size_m) {
+            continue;
+        }
+        int best = -1;
+        double best2 = kMatchRadius_m * kMatchRadius_m;
+        for (int k = 0; k < kMaxMoverTracks; ++k) {
+            const MoverTrack& t = tracks_[k];
+            if (!t.active || matched[k]) {
+                continue;
+            }
+            const double px = t.x_m + t.vx_mps * t.unseen_s, py = t.y_m + t.vy_mps * t.unseen_s;
+            const double d2 = (blob.x_m - px) * (blob.x_m - px) + (blob.y_m - py) * (blob.y_m - py);
+            if (d2 < best2) {
+                best2 = d2;
+                best = k;
+            }
+        }
+        if (best < 0) {
+            // A new track, in a free slot or the longest unseen one's.
+            int slot = 0;
+            for (int k = 0; k < kMaxMoverTracks; ++k) {
+                if (!tracks_[k].active) {
+                    slot = k;
+                    break;
+                }
+                if (tracks_[k].unseen_s > tracks_[slot].unseen_s) {
+                    slot = k;
+                }
+            }
+            MoverTrack& t = tracks_[slot];
+            t = MoverTrack{};
+            t.x_m = blob.x_m;
+            t.y_m = blob.y_m;
+            t.radius_m = 0.5 * blob.size_m;
+            t.vx_mps = blob.has_velocity ? blob.vx_mps : 0.0;
+            t.vy_mps = blob.has_velocity ? blob.vy_mps : 0.0;
+            t.active = true;
+            matched[slot] = true;
+            continue;
+        }
+        MoverTrack& t = tracks_[best];
+        matched[best] = true;
+        // The measurement over what both views hold; without one (a base
+        // at the view's edge the whole time), the centroid's own step.
+        double vx = blob.vx_mps, vy = blob.vy_mps;
+        if (!blob.has_velocity && t.unseen_s > 0.0) {
+            vx = (blob.x_m - t.x_m) / t.unseen_s;
+            vy = (blob.y_m - t.y_m) / t.unseen_s;
+        }
+        if (blob.has_velocity || t.unseen_s > 0.0) {
+            t.vx_mps += kVelocityGain * (vx - t.vx_mps);
+            t.vy_mps += kVelocityGain * (vy - t.vy_mps);
+        }
+        t.evidence = kEvidenceDecay * t.evidence + blob.fresh_cells;
+        t.x_m = blob.x_m;
+        t.y_m = blob.y_m;
+        t.radius_m = 0.5 * blob.size_m;
+        t.unseen_s = 0.0;
+    }
+}
+
+bool MoverTracker::moving(const MoverTrack& t) const {
+    const double speed2 = t.vx_mps * t.vx_mps + t.vy_mps * t.vy_mps;
+    return t.active && t.evidence >= kMovingEvidence && speed2 >= config_.min_speed_mps * config_.min_speed_mps;
+}
+
+int MoverTracker::moving_count() const {
+    int n = 0;
+    for (const MoverTrack& t : tracks_) {
+        n += moving(t) ? 1 : 0;
+    }
+    return n;
+}
+
+int MoverTracker::stamp(HistogramGrid* grid, uint8_t certainty, double robot_x_m, double robot_y_m,
+                        double keep_clear_m) const {
+    int marked = 0;
+    const double keep2 = keep_clear_m * keep_clear_m;
+    for (const MoverTrack& t : tracks_) {
+        if (!moving(t)) {
+            continue;
+        }
+        const double speed = std::sqrt(t.vx_mps * t.vx_mps + t.vy_mps * t.vy_mps);
+        const double length_m = std::fmax(speed, kLeastWaySpeed_mps) * config_.horizon_s;
+        int steps = static_cast<int>(length_m / kStampStep_m) + 1;
+        steps = steps > kMaxStampSteps ? kMaxStampSteps : steps;
+        const double ux = t.vx_mps / speed, uy = t.vy_mps / speed;
+        // The disc covers the cells its centre's reach touches: the seen
+        // part's half extent and half a cell.
+        const double reach_m = t.radius_m + 0.5 * kCellSize_m;
+        const int reach_cells = static_cast<int>(reach_m / kCellSize_m) + 1;
+        const double x0 = t.x_m + t.vx_mps * t.unseen_s, y0 = t.y_m + t.vy_mps * t.unseen_s;
+        for (int step = 0; step < steps; ++step) {
+            const double along = step * kStampStep_m < length_m ? step * kStampStep_m : length_m;
+            const double px = x0 + ux * along, py = y0 + uy * along;
+            const int cx = cell_index(px), cy = cell_index(py);
+            for (int iy = cy - reach_cells; iy <= cy + reach_cells; ++iy) {
+                for (int ix = cx - reach_cells; ix <= cx + reach_cells; ++ix) {
+                    const double ex = cell_centre_m(ix) - px, ey = cell_centre_m(iy) - py;
+                    const double rx = cell_centre_m(ix) - robot_x_m, ry = cell_centre_m(iy) - robot_y_m;
+                    if (ex * ex + ey * ey > reach_m * reach_m || rx * rx + ry * ry < keep2 ||
+                        !grid->contains(ix, iy) || grid->at(ix, iy) >= certainty) {
+                        continue;
+                    }
+                    grid->set(ix, iy, certainty);
+                    ++marked;
+                }
+            }
+        }
+    }
+    return marked;
+}
+
+}  // namespace nav
+}  // namespace app
