@@ -349,24 +349,32 @@ void Planner::run_search(int goal_local, int stop_local) {
     // the search may stop at the robot's cell). Each heap slot keeps its
     // cell's priority beside it (heap_key_), so a comparison is one load.
     const int stop_x = stop_local % kGridCells, stop_y = stop_local / kGridCells;
-    auto priority = [&](int x, int y, uint32_t cost) {
+    auto priority = [&](int x, int y, uint32_t cost_so_far) {
         const int dx = std::abs(x - stop_x), dy = std::abs(y - stop_y);
         const int lo = dx < dy ? dx : dy, hi = dx < dy ? dy : dx;
-        return cost + static_cast<uint32_t>(kStraightStep) * static_cast<uint32_t>(hi) +
+        return cost_so_far + static_cast<uint32_t>(kStraightStep) * static_cast<uint32_t>(hi) +
                static_cast<uint32_t>(kDiagonalStep - kStraightStep) * static_cast<uint32_t>(lo);
     };
-    auto place = [&](int position, int item, uint32_t key) {
-        heap_[position] = static_cast<int16_t>(item);
-        heap_key_[position] = key;
-        heap_position_[item] = static_cast<int16_t>(position);
+    // Indices are unsigned (size_t) in the loop: a window cell's x and y
+    // are then a mask and a shift, and a heap slot needs no sign extension.
+    int16_t* const heap = heap_;
+    uint32_t* const heap_key = heap_key_;
+    int16_t* const heap_position = heap_position_;
+    uint32_t* const cost = cost_to_goal_;
+    const uint8_t* const cell_cost = cell_cost_;
+    size_t size = 0;  // heap_size_ while the search runs
+    auto place = [&](size_t position, int16_t item, uint32_t key) {
+        heap[position] = item;
+        heap_key[position] = key;
+        heap_position[item] = static_cast<int16_t>(position);
     };
-    auto sift_up = [&](int position, int item, uint32_t key) {
+    auto sift_up = [&](size_t position, int16_t item, uint32_t key) {
         while (position > 0) {
-            const int parent = (position - 1) / 2;
-            if (!(key < heap_key_[parent])) {
+            const size_t parent = (position - 1) / 2;
+            if (!(key < heap_key[parent])) {
                 break;
             }
-            place(position, heap_[parent], heap_key_[parent]);
+            place(position, heap[parent], heap_key[parent]);
             position = parent;
         }
         place(position, item, key);
@@ -383,102 +391,121 @@ void Planner::run_search(int goal_local, int stop_local) {
     // cost is under 2^24), so a left child that is the last needs no check
     // of its right: kUnreached is never smaller; which child is smaller is
     // a coin toss to the branch predictor, so it is chosen without a branch.
+    // (`size` is already one less: the old last slot is out of the heap.)
     auto pop_root = [&]() {
-        const int item = heap_[heap_size_];  // the old last slot, out of the heap
-        const uint32_t key = heap_key_[heap_size_];
-        heap_key_[heap_size_] = kUnreached;
-        int position = 0;
-        for (;;) {
-            int child = 2 * position + 1;
-            if (child >= heap_size_) {
-                break;
-            }
-            child += static_cast<int>(heap_key_[child + 1] < heap_key_[child]);
-            place(position, heap_[child], heap_key_[child]);
+        const int16_t item = heap[size];
+        const uint32_t key = heap_key[size];
+        heap_key[size] = kUnreached;
+        size_t position = 0;
+        for (size_t child = 1; child < size; child = 2 * position + 1) {
+            child += static_cast<size_t>(heap_key[child + 1] < heap_key[child]);
+            place(position, heap[child], heap_key[child]);
             position = child;
         }
         while (position > 0) {
-            const int parent = (position - 1) / 2;
-            if (heap_key_[parent] < key) {
+            const size_t parent = (position - 1) / 2;
+            if (heap_key[parent] < key) {
                 break;
             }
-            place(position, heap_[parent], heap_key_[parent]);
+            place(position, heap[parent], heap_key[parent]);
             position = parent;
         }
         place(position, item, key);
     };
-    // A step onto `next` (dx, dy from the current cell) at `step_cost`,
-    // passability already checked.
-    uint32_t current_cost = 0;
-    int cx = 0, cy = 0;
-    auto relax = [&](int next, int dx, int dy, uint32_t step_cost) {
-        const uint32_t candidate = current_cost + step_cost + cell_cost_[next];
-        if (candidate >= cost_to_goal_[next]) {
+    // A step onto `next` at the cost `candidate` (the current cell's, the
+    // step's and next's own), passability already checked.
+    // (Inlined at each of its nine calls: GCC's heuristics otherwise make it
+    // a call, with every captured pointer loaded through the closure.)
+    auto relax = [&](size_t next, uint32_t candidate) __attribute__((always_inline)) {
+        if (candidate >= cost[next]) {
             return;
         }
-        cost_to_goal_[next] = candidate;
-        int position = heap_position_[next];
+        cost[next] = candidate;
+        const int16_t position = heap_position[next];
+        size_t at = static_cast<size_t>(position);
         if (position < 0) {
-            position = heap_size_++;
-            heap_key_[heap_size_] = kUnreached;  // the slot after the last (pop_root)
+            at = size++;
+            heap_key[size] = kUnreached;  // the slot after the last (pop_root)
         }
-        sift_up(position, next, priority(cx + dx, cy + dy, candidate));
+        sift_up(at, static_cast<int16_t>(next), priority(static_cast<int>(next % kGridCells),
+                                                         static_cast<int>(next / kGridCells), candidate));
     };
 
-    cost_to_goal_[goal_local] = 0;
-    place(0, goal_local, priority(goal_local % kGridCells, goal_local / kGridCells, 0));
-    heap_size_ = 1;
-    heap_key_[1] = kUnreached;
-    while (heap_size_ > 0) {
-        const int current = heap_[0];
-        heap_position_[current] = -1;
-        --heap_size_;
-        if (heap_size_ > 0) {
+    cost[goal_local] = 0;
+    place(0, static_cast<int16_t>(goal_local), priority(goal_local % kGridCells, goal_local / kGridCells, 0));
+    size = 1;
+    heap_key[1] = kUnreached;
+    // The region's inside (every neighbour in it) as unsigned ranges: x - (x0 + 1) < x1 - x0 - 1.
+    const size_t inner_x0 = static_cast<size_t>(region_x0_ + 1), inner_y0 = static_cast<size_t>(region_y0_ + 1);
+    // (A region two cells wide or less has no inside.)
+    const size_t inner_width = static_cast<size_t>(clamp_int(region_x1_ - region_x0_ - 1, 0, kGridCells));
+    const size_t inner_height = static_cast<size_t>(clamp_int(region_y1_ - region_y0_ - 1, 0, kGridCells));
+    const size_t stop = static_cast<size_t>(stop_local);
+    int settled = 0;
+    while (size > 0) {
+        const size_t current = static_cast<size_t>(heap[0]);
+        heap_position[current] = -1;
+        --size;
+        if (size > 0) {
             pop_root();
         }
-        ++settled_cells_;
-        if (current == stop_local) {
+        ++settled;
+        if (current == stop) {
             // Every cell of the robot's way down to the goal has a lower cost
             // and is settled; what is left costs more and is never descended into.
             break;
         }
-        cx = current % kGridCells;
-        cy = current / kGridCells;
-        current_cost = cost_to_goal_[current];
-        if (cx > region_x0_ && cx < region_x1_ && cy > region_y0_ && cy < region_y1_) {
+        const size_t cx = current % kGridCells, cy = current / kGridCells;
+        const uint32_t current_cost = cost[current];
+        if (cx - inner_x0 < inner_width && cy - inner_y0 < inner_height) {
             // Inside the region's border, as most cells are: all eight
             // neighbours are in the region, each read once, and relaxed in
             // kSteps' order (the heap's order of equal keys depends on it).
-            const uint8_t* c = cell_cost_ + current;
-            const bool east = c[1] != kImpassable, west = c[-1] != kImpassable;
-            const bool north = c[kGridCells] != kImpassable, south = c[-kGridCells] != kImpassable;
-            if (east) relax(current + 1, 1, 0, kStraightStep);
-            if (west) relax(current - 1, -1, 0, kStraightStep);
-            if (north) relax(current + kGridCells, 0, 1, kStraightStep);
-            if (south) relax(current - kGridCells, 0, -1, kStraightStep);
+            const uint8_t* c = cell_cost + current;
+            const uint32_t east = c[1], west = c[-1], north = c[kGridCells], south = c[-kGridCells];
+            const uint32_t straight = current_cost + kStraightStep, diagonal = current_cost + kDiagonalStep;
+            if (east != kImpassable) relax(current + 1, straight + east);
+            if (west != kImpassable) relax(current - 1, straight + west);
+            if (north != kImpassable) relax(current + kGridCells, straight + north);
+            if (south != kImpassable) relax(current - kGridCells, straight + south);
             // A diagonal step must not cut the corner of an impassable cell.
-            if (east && north && c[kGridCells + 1] != kImpassable) relax(current + kGridCells + 1, 1, 1, kDiagonalStep);
-            if (east && south && c[1 - kGridCells] != kImpassable) relax(current + 1 - kGridCells, 1, -1, kDiagonalStep);
-            if (west && north && c[kGridCells - 1] != kImpassable) relax(current + kGridCells - 1, -1, 1, kDiagonalStep);
-            if (west && south && c[-1 - kGridCells] != kImpassable) relax(current - 1 - kGridCells, -1, -1, kDiagonalStep);
+            if (east != kImpassable && north != kImpassable) {
+                const uint32_t ne = c[kGridCells + 1];
+                if (ne != kImpassable) relax(current + kGridCells + 1, diagonal + ne);
+            }
+            if (east != kImpassable && south != kImpassable) {
+                const uint32_t se = c[1 - kGridCells];
+                if (se != kImpassable) relax(current + 1 - kGridCells, diagonal + se);
+            }
+            if (west != kImpassable && north != kImpassable) {
+                const uint32_t nw = c[kGridCells - 1];
+                if (nw != kImpassable) relax(current + kGridCells - 1, diagonal + nw);
+            }
+            if (west != kImpassable && south != kImpassable) {
+                const uint32_t sw = c[-1 - kGridCells];
+                if (sw != kImpassable) relax(current - 1 - kGridCells, diagonal + sw);
+            }
             continue;
         }
+        const int icx = static_cast<int>(cx), icy = static_cast<int>(cy);
         for (const Step& st : kSteps) {
-            const int nx = cx + st.dx, ny = cy + st.dy;
+            const int nx = icx + st.dx, ny = icy + st.dy;
             if (nx < region_x0_ || nx > region_x1_ || ny < region_y0_ || ny > region_y1_) {
                 continue;
             }
             const int next = ny * kGridCells + nx;
-            if (cell_cost_[next] == kImpassable) {
+            if (cell_cost[next] == kImpassable) {
                 continue;
             }
             if (st.dx != 0 && st.dy != 0 &&
-                (cell_cost_[cy * kGridCells + nx] == kImpassable || cell_cost_[ny * kGridCells + cx] == kImpassable)) {
+                (cell_cost[icy * kGridCells + nx] == kImpassable || cell_cost[ny * kGridCells + icx] == kImpassable)) {
                 continue;
             }
-            relax(next, st.dx, st.dy, st.cost);
+            relax(static_cast<size_t>(next), current_cost + st.cost + cell_cost[next]);
         }
     }
+    heap_size_ = static_cast<int>(size);
+    settled_cells_ = settled;
     // Out of the heap again: what is left in it (heap_position_ is all -1
     // between searches; connected() does not touch it).
     for (int position = 0; position < heap_size_; ++position) {

@@ -1229,6 +1229,54 @@ TEST(NavPlanner, ItsSearchLeavesEveryCellTheCostTheFirstWrittenSearchGaveOnRando
     CHECK_TRUE(searched - found >= 3);
 }
 
+TEST(NavPlanner, ItsSearchInRegionsOneToFourCellsAcrossLeavesEveryCellTheReferencesCost) {
+    // With no margin the region is the box round the robot and the goal:
+    // one to four cells across, so that a cell is inside the region's
+    // border (all eight neighbours in it) only where the box is three cells
+    // or more across, and at the border the search must not step out of it.
+    // A wall across some of the boxes makes a way round (or none) inside them.
+    static ReferenceSearch reference;
+    PlannerConfig config;
+    config.region_margin_m = 0.0;
+    int searched = 0, cells_reached = 0;
+    for (int wall = 0; wall < 2; ++wall) {
+        for (int across_x = 0; across_x <= 3; ++across_x) {
+            for (int across_y = 0; across_y <= 3; ++across_y) {
+                g_sonar.clear();
+                g_vision.clear();
+                g_planner.configure(config);
+                centre_on(5.05, 5.05);
+                const int ox = g_sonar.origin_ix(), oy = g_sonar.origin_iy();
+                const int rx = 50 - ox, ry = 50 - oy;  // the robot's window cell
+                const int gx = rx + across_x, gy = ry + across_y + (wall == 1 ? 8 : 0);
+                if (wall == 1) {
+                    // 5 cells over the robot's row: its stamp leaves the rows
+                    // next to the robot's and the goal's passable.
+                    g_sonar.set(ox + rx + 1, oy + ry + 4, 15);
+                }
+                const double goal_x = kCellSize_m * (ox + gx + 0.5), goal_y = kCellSize_m * (oy + gy + 0.5);
+                g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, goal_x, goal_y);
+                if (g_planner.cell_cost(ox + rx, oy + ry) == 255) {
+                    continue;  // the search started elsewhere
+                }
+                reference.run(g_planner, std::min(rx, gx), std::min(ry, gy), std::max(rx, gx), std::max(ry, gy),
+                              gy * 128 + gx, ry * 128 + rx);
+                ++searched;
+                for (int ly = 0; ly < 128; ++ly) {
+                    for (int lx = 0; lx < 128; ++lx) {
+                        if (reference.cost[ly * 128 + lx] != g_planner.cost_to_goal(ox + lx, oy + ly)) {
+                            FAIL("a cell's cost to the goal differs from the reference search's");
+                        }
+                        cells_reached += reference.cost[ly * 128 + lx] != kUnreached ? 1 : 0;
+                    }
+                }
+            }
+        }
+    }
+    CHECK_TRUE(searched >= 24);
+    CHECK_TRUE(cells_reached >= 100);
+}
+
 TEST(NavPlanner, ItsCostMapInARegionEqualsOneFromScratchWhereverTheWindowLiesOnSparseAndDenseGrids) {
     // Windows at any offset in the grids' storage (the scan reads each
     // storage row whole and turns it), regions of any size and place, grids
