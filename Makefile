@@ -187,6 +187,13 @@ SIMULATOR_OBJ := $(call fw_obj,$(SIM_MAIN_SRC) $(FW_GUARD_SRC) $(PORTABLE_SRC) $
 
 $(BUILD)/obj/fw/firmware/main_sim.o $(BUILD)/obj/fw/firmware/main_sim_outputs.o: FW_CXXFLAGS += -Ihal/sim
 
+# The navigation, the drivers and the simulated robot at -O3 (in every binary
+# that links them): their loops (the plan's search and cost map, the sonar's
+# cones, the rays) take 5 % fewer instructions than at -O2 (the walled lab's
+# run, callgrind: 332.0 M to 315.0 M), with the same results (no
+# -ffast-math: the same IEEE operations, the traces byte-identical).
+$(call fw_obj,$(APP_SRC) $(DRIVERS_SRC) $(SIM_SRC)): FW_CXXFLAGS += -O3
+
 # Linked statically: a run of b21r-sim is often a few hundredths of a
 # second (nav_bench's hundreds of them, b21r-bench-mission's speed rows), and
 # the dynamic loader's relocations of libstdc++ were a third of the 10 ms its
