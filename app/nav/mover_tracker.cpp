@@ -46,6 +46,13 @@ int square_index(int lx, int ly) { return ly * kMoverSquareCells + lx; }
 
 }  // namespace
 
+void MoverTracker::configure(const MoverTrackerConfig& config) {
+    // A moving track's direction is its velocity over its speed: the speed
+    // must be bounded away from 0.
+    FW_ASSERT(config.horizon_s >= 0.0 && config.min_speed_mps > 0.0 && config.max_size_m > 0.0);
+    config_ = config;
+}
+
 void MoverTracker::reset() {
     have_previous_ = false;
     for (MoverTrack& t : tracks_) {
@@ -251,16 +258,20 @@ void MoverTracker::observe(const FloorPoint* blue, int count, double dt_s, doubl
             }
         }
         if (best < 0) {
-            // A new track, in a free slot or the longest unseen one's.
-            int slot = 0;
+            // A new track, in a free slot or the longest unseen one's (never
+            // one this frame has seen: with every slot seen, the blob waits).
+            int slot = -1;
             for (int k = 0; k < kMaxMoverTracks; ++k) {
                 if (!tracks_[k].active) {
                     slot = k;
                     break;
                 }
-                if (tracks_[k].unseen_s > tracks_[slot].unseen_s) {
+                if (!matched[k] && (slot < 0 || tracks_[k].unseen_s > tracks_[slot].unseen_s)) {
                     slot = k;
                 }
+            }
+            if (slot < 0) {
+                continue;
             }
             MoverTrack& t = tracks_[slot];
             t = MoverTrack{};

@@ -90,7 +90,7 @@ struct MoverTrack {
 
 class MoverTracker {
 public:
-    void configure(const MoverTrackerConfig& config) { config_ = config; }
+    void configure(const MoverTrackerConfig& config);
     const MoverTrackerConfig& config() const { return config_; }
     void reset();
 

@@ -199,6 +199,30 @@ TEST(MoverTracker, IgnoresABlobLargerThanAMover) {
     LONGS_EQUAL(0, g_tracker.moving_count());
 }
 
+TEST(MoverTracker, NeverGivesATrackSeenThisFrameToANewBlob) {
+    // Sixteen bases tracked, then a seventeenth appears beside them: every
+    // slot holds a base seen this frame, so it waits for a free one.
+    auto frame = [](int bases) {
+        int n = 0;
+        for (int k = 0; k < bases; ++k) {
+            const double x = 1.0 + 0.4 * (k % 5), y = -1.0 + 0.5 * (k / 5);
+            for (double dx = -0.08; dx <= 0.08; dx += 0.01) {
+                for (double dy = -0.08; dy <= 0.08; dy += 0.01) {
+                    g_points[n++] = FloorPoint{x + dx, y + dy};
+                }
+            }
+        }
+        return n;
+    };
+    g_tracker.observe(g_points, frame(16), kFrame_s, 0.0, 0.0, 0.0, thesis_footprint());
+    g_tracker.observe(g_points, frame(17), kFrame_s, 0.0, 0.0, 0.0, thesis_footprint());
+    for (int k = 0; k < app::nav::kMaxMoverTracks; ++k) {
+        const app::nav::MoverTrack& t = g_tracker.track(k);
+        CHECK_TRUE(t.active);
+        CHECK_FALSE(std::hypot(t.x_m - (1.0 + 0.4 * 1), t.y_m - (-1.0 + 0.5 * 3)) < 0.05);  // the seventeenth's place
+    }
+}
+
 // The navigator reads the marked way: the robot at (5.05, 5.05) facing its
 // goal 3 m east, a base crossing 1.5 m ahead from the right.
 namespace {
