@@ -68,7 +68,7 @@ uint16_t MoverTracker::previous_points(int ix, int iy) const {
 }
 
 int MoverTracker::find_blobs(const FloorPoint* blue, int count, double dt_s, double robot_x_m, double robot_y_m,
-                             double heading_rad, const CameraFootprint& footprint) {
+                             double heading_rad, const CameraFootprint& footprint, const HistogramGrid* mapped) {
     const int ox = cell_index(robot_x_m) - kHalfSquare;
     const int oy = cell_index(robot_y_m) - kHalfSquare;
     // The view in the world, this frame's and the last's: inside is to the
@@ -101,20 +101,44 @@ int MoverTracker::find_blobs(const FloorPoint* blue, int count, double dt_s, dou
     };
     std::memset(points_, 0, sizeof points_);
     std::memset(label_, 0, sizeof label_);
+    std::memset(low_x_, 255, sizeof low_x_);
+    std::memset(low_y_, 255, sizeof low_y_);
+    std::memset(high_x_, 0, sizeof high_x_);
+    std::memset(high_y_, 0, sizeof high_y_);
     for (int k = 0; k < count; ++k) {
-        const int lx = cell_index(blue[k].x_m) - ox, ly = cell_index(blue[k].y_m) - oy;
+        const int ix = cell_index(blue[k].x_m), iy = cell_index(blue[k].y_m);
+        const int lx = ix - ox, ly = iy - oy;
         if (lx >= 0 && lx < kMoverSquareCells && ly >= 0 && ly < kMoverSquareCells) {
-            uint16_t& n = points_[square_index(lx, ly)];
-            n = n < 0xFFFFu ? static_cast<uint16_t>(n + 1) : n;
+            const int cell = square_index(lx, ly);
+            points_[cell] = points_[cell] < 0xFFFFu ? static_cast<uint16_t>(points_[cell] + 1) : points_[cell];
+            // Where in its cell the point lies, in 1/250 of a cell, as the
+            // vision grid measures a cell's spread (VisionGridUpdater::add_frame).
+            const auto at = [](double coordinate_m, int index) {
+                const double in_cell = coordinate_m / kCellSize_m - index;
+                return static_cast<uint8_t>(in_cell <= 0.0 ? 0.0 : in_cell >= 1.0 ? 249.0 : in_cell * 250.0);
+            };
+            const uint8_t at_x = at(blue[k].x_m, ix), at_y = at(blue[k].y_m, iy);
+            low_x_[cell] = at_x < low_x_[cell] ? at_x : low_x_[cell];
+            high_x_[cell] = at_x > high_x_[cell] ? at_x : high_x_[cell];
+            low_y_[cell] = at_y < low_y_[cell] ? at_y : low_y_[cell];
+            high_y_[cell] = at_y > high_y_[cell] ? at_y : high_y_[cell];
         }
     }
+    // A cell is blue by the vision grid's rules: more points than its
+    // threshold, spread across it at least min_spread_m in x and y (a
+    // base's edge on a cell border puts a sliver into the next cell, which
+    // grows and shrinks as the view moves: not a base's leading edge).
+    const int min_spread = static_cast<int>(config_.min_spread_m / kCellSize_m * 250.0);
+    auto is_blue = [&](int cell) {
+        return points_[cell] > config_.min_points_exclusive && high_x_[cell] - low_x_[cell] >= min_spread &&
+               high_y_[cell] - low_y_[cell] >= min_spread;
+    };
     // 8-connected blobs of blue cells, labelled 1..kMaxBlobs; cells beyond
     // the last blob a frame can hold stay unlabelled (ignored).
     int blobs = 0;
     int min_x[kMaxBlobs], max_x[kMaxBlobs], min_y[kMaxBlobs], max_y[kMaxBlobs];
-    const int threshold = config_.min_points_exclusive;
     for (int start = 0; start < kMoverSquareCells * kMoverSquareCells && blobs < kMaxBlobs; ++start) {
-        if (points_[start] <= threshold || label_[start] != 0) {
+        if (!is_blue(start) || label_[start] != 0) {
             continue;
         }
         const int b = blobs++;
@@ -132,7 +156,8 @@ int MoverTracker::find_blobs(const FloorPoint* blue, int count, double dt_s, dou
             min_y[b] = ly < min_y[b] ? ly : min_y[b];
             max_y[b] = ly > max_y[b] ? ly : max_y[b];
             const int cx = lx + ox, cy = ly + oy;
-            if (have_previous_ && previous_points(cx, cy) == 0 && well_inside(pwx, pwy, pedge_m, cx, cy)) {
+            if (have_previous_ && previous_points(cx, cy) == 0 && well_inside(pwx, pwy, pedge_m, cx, cy) &&
+                (mapped == nullptr || mapped->at(cx, cy) == 0)) {
                 ++blobs_[b].fresh_cells;
             }
             for (int dy = -1; dy <= 1; ++dy) {
@@ -142,7 +167,7 @@ int MoverTracker::find_blobs(const FloorPoint* blue, int count, double dt_s, dou
                         continue;
                     }
                     const int next = square_index(nx, ny);
-                    if (points_[next] > threshold && label_[next] == 0) {
+                    if (is_blue(next) && label_[next] == 0) {
                         label_[next] = static_cast<int16_t>(b + 1);
                         queue_[tail++] = static_cast<int16_t>(next);
                     }
@@ -205,7 +230,7 @@ int MoverTracker::find_blobs(const FloorPoint* blue, int count, double dt_s, dou
     previous_ox_ = ox;
     previous_oy_ = oy;
     for (int b = 0; b < blobs; ++b) {
-        FW_ASSERT(blob_points_[b] > 0);  // a labelled cell has more than `threshold` >= 0 points
+        FW_ASSERT(blob_points_[b] > 0);  // a labelled cell has more than min_points_exclusive >= 0 points
         blobs_[b].x_m = sum_x_[b] / blob_points_[b];
         blobs_[b].y_m = sum_y_[b] / blob_points_[b];
         const int across = (max_x[b] - min_x[b] > max_y[b] - min_y[b] ? max_x[b] - min_x[b] : max_y[b] - min_y[b]) + 1;
@@ -227,12 +252,12 @@ void MoverTracker::coast(double dt_s) {
 }
 
 void MoverTracker::observe(const FloorPoint* blue, int count, double dt_s, double robot_x_m, double robot_y_m,
-                           double heading_rad, const CameraFootprint& footprint) {
+                           double heading_rad, const CameraFootprint& footprint, const HistogramGrid* mapped) {
     coast(dt_s);
     if (config_.horizon_s <= 0.0) {
         return;
     }
-    const int blobs = find_blobs(blue, count, dt_s, robot_x_m, robot_y_m, heading_rad, footprint);
+    const int blobs = find_blobs(blue, count, dt_s, robot_x_m, robot_y_m, heading_rad, footprint, mapped);
     have_previous_ = true;
     previous_x_m_ = robot_x_m;
     previous_y_m_ = robot_y_m;

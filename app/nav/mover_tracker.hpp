@@ -74,6 +74,9 @@ struct MoverTrackerConfig {
     //! A blue cell needs more points than this (the vision grid's own rule,
     //! VisionGridConfig::min_points_exclusive).
     int min_points_exclusive = 5;
+    //! ... spread across it at least this far in x and y (the vision
+    //! grid's rule, VisionGridConfig::min_spread_m; 0: any spread).
+    double min_spread_m = 0.0;
 };
 
 constexpr int kMoverSquareCells = 64;  //!< the square round the robot the tracker looks in: 6.4 m
@@ -101,8 +104,10 @@ public:
     //! at the camera's pose: a blob that reaches the view's edge is seen only
     //! in part and its centroid moves with the view, so it neither measures
     //! a velocity nor counts as evidence.
+    //! `mapped` (may be null): the vision grid before the frame went in; a
+    //! cell it holds at all (certainty above 0) is not fresh.
     void observe(const FloorPoint* blue, int count, double dt_s, double robot_x_m, double robot_y_m,
-                 double heading_rad, const CameraFootprint& footprint);
+                 double heading_rad, const CameraFootprint& footprint, const HistogramGrid* mapped = nullptr);
     //! Carries the tracks along dt_s without a frame (cycles without one).
     void coast(double dt_s);
 
@@ -124,7 +129,7 @@ private:
         double vx_mps, vy_mps;
     };
     int find_blobs(const FloorPoint* blue, int count, double dt_s, double robot_x_m, double robot_y_m,
-                   double heading_rad, const CameraFootprint& footprint);
+                   double heading_rad, const CameraFootprint& footprint, const HistogramGrid* mapped);
     bool moving(const MoverTrack& track) const;
     uint16_t previous_points(int ix, int iy) const;  // the last frame's count of a world cell
 
@@ -138,6 +143,11 @@ private:
     int16_t label_[kMoverSquareCells * kMoverSquareCells] = {};
     int16_t queue_[kMoverSquareCells * kMoverSquareCells] = {};
     uint16_t previous_points_[kMoverSquareCells * kMoverSquareCells] = {};
+    // This frame's points' extent in each cell, 1/250 of a cell (the spread rule).
+    uint8_t low_x_[kMoverSquareCells * kMoverSquareCells] = {};
+    uint8_t high_x_[kMoverSquareCells * kMoverSquareCells] = {};
+    uint8_t low_y_[kMoverSquareCells * kMoverSquareCells] = {};
+    uint8_t high_y_[kMoverSquareCells * kMoverSquareCells] = {};
     int previous_ox_ = 0, previous_oy_ = 0;
     double sum_x_[kMaxBlobs] = {};
     double sum_y_[kMaxBlobs] = {};

@@ -275,7 +275,7 @@ NavOutput Navigator::step(const NavInput& input) {
         if (config_.movers.horizon_s > 0.0) {
             // Which of the frame's blue bases move (the tracker keeps its own last frame).
             mover_tracker_.observe(input.blue_points, input.blue_count, config_.cycle_s, camera.x_m, camera.y_m,
-                                   camera.theta_rad, config_.camera_footprint);
+                                   camera.theta_rad, config_.camera_footprint, &vision_grid_);
         }
         out.vision_cells_incremented = vision_updater_.add_frame(vision_grid_, config_.vision, camera.x_m, camera.y_m,
                                                                  input.blue_points, input.blue_count);

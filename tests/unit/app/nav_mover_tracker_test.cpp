@@ -152,6 +152,44 @@ TEST(MoverTracker, MeasuresNoSpeedOfAStaticBaseTheViewsEdgeSweepsAcross) {
     CHECK_TRUE_TEXT(fastest_mps < 0.08, std::to_string(fastest_mps).c_str());
 }
 
+// A static box whose face lies on a cell border (x = 2.0 m): its points
+// fill the cells behind the border, and a sliver of 5 mm shows in the next
+// cell once the robot is near enough for its pixels to land there.
+int box_with_sliver(bool sliver) {
+    int n = 0;
+    for (double x = 2.005; x < 2.3; x += 0.01) {
+        for (double y = -0.195; y < 0.2; y += 0.01) {
+            g_points[n++] = FloorPoint{x, y};
+        }
+    }
+    for (double y = -0.195; y < 0.2 && sliver; y += 0.01) {
+        g_points[n++] = FloorPoint{1.998, y};
+    }
+    return n;
+}
+
+double evidence_of_the_box(double min_spread_m) {
+    MoverTrackerConfig config = tracker_on();
+    config.min_spread_m = min_spread_m;
+    g_tracker.configure(config);
+    g_tracker.reset();
+    g_tracker.observe(g_points, box_with_sliver(false), kFrame_s, 0.0, 0.0, 0.0, thesis_footprint());
+    g_tracker.observe(g_points, box_with_sliver(true), kFrame_s, 0.0, 0.0, 0.0, thesis_footprint());
+    double most = 0.0;
+    for (int k = 0; k < app::nav::kMaxMoverTracks; ++k) {
+        most = std::fmax(most, g_tracker.track(k).evidence);
+    }
+    return most;
+}
+
+TEST(MoverTracker, TakesASliverAtACellBorderForNoLeadingEdge) {
+    DOUBLES_EQUAL(0.0, evidence_of_the_box(0.02), 1e-12);
+}
+
+TEST(MoverTracker, TakesTheSameSliverForALeadingEdgeWithoutTheSpreadRule) {
+    CHECK_TRUE(evidence_of_the_box(0.0) > 0.0);
+}
+
 TEST(MoverTracker, MarksTheWayAheadOfAMovingBaseAndNotBehindIt) {
     watch_a_crossing(0.4, 8);
     g_grid.recenter(0.0, 0.0);
