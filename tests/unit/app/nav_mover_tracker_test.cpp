@@ -113,6 +113,22 @@ TEST(MoverTracker, MeasuresTheDirectionOfACrossingBase) {
     CHECK_TRUE(t->vy_mps > 0.2 && t->vy_mps < 0.6);
 }
 
+TEST(MoverTracker, TakesNoCellTheVisionGridHoldsForALeadingEdge) {
+    // The grid already holds every cell of the crossing's way (a wall of
+    // bases the camera saw before): nothing lands on floor.
+    g_grid.recenter(0.0, 0.0);
+    for (int iy = -10; iy <= 10; ++iy) {
+        for (int ix = 15; ix <= 25; ++ix) {
+            g_grid.set(ix, iy, 1);
+        }
+    }
+    for (int k = 0; k < 8; ++k) {
+        const int n = frame_points(2.0, -0.4 + 0.04 * k, 0.25);
+        g_tracker.observe(g_points, n, kFrame_s, 0.0, 0.0, 0.0, thesis_footprint(), &g_grid);
+    }
+    LONGS_EQUAL(0, g_tracker.moving_count());
+}
+
 TEST(MoverTracker, TakesABaseThatStaysPutAsTheRobotDrivesAtItForStatic) {
     for (int k = 0; k < 15; ++k) {
         const double robot_x = 0.05 * k;  // 0.5 m/s towards it
