@@ -21,6 +21,21 @@ constexpr double kSpeckleScale = 1.0 / 127.0;     // table entries are -127..127
 constexpr double kSpeckleShift = 1048576.0;       // 2^20 cells: see floor_speckle()
 constexpr uint64_t kNoiseStream = 1;              // derive_seed streams: the sensor noise,
 constexpr uint64_t kSpeckleStream = 2;            // and the floor's speckle
+// The span renderer (render()): per row, the columns where a region's
+// per-pixel test has a certain outcome, with margins against rounding.
+// kRoundingMargin: each span's threshold is moved by this fraction of the
+// magnitudes involved (coordinates, sizes, the row's extent); the per-pixel
+// test and the span's algebra are chains of a few (< 20) double operations
+// on those numbers, so they differ by < 20 x 2^-53 of them, 2e-15: a margin
+// of 1e-9 is 5e5 times that, and costs a nanometre at a 1 m scale.
+constexpr double kRoundingMargin = 1e-9;
+constexpr double kSpanPadColumns = 1.0;  // and a column more at each end of every span (the margin already holds)
+constexpr double kFarJc = 1e6;           // spans are clipped to +-1e6 columns before rounding to int
+constexpr double kFirstJc = 1.0 - kCols / 2.0;  // column 0's jc = col + 1 - 80 (eq. 3.20's j - 80)
+// A row's classes per column: a Material (0..5) for a certain outcome, or
+constexpr uint8_t kExactPixel = 0xFE;  // the per-pixel test decides (near an edge),
+constexpr uint8_t kUnresolved = 0xFF;  // no region seen yet (floor when none is)
+static_assert(kMaterialCount < kExactPixel, "the row classes must not collide with materials");
 
 // The scene's colours under nominal light. Ratios against the thesis'
 // classes (tests/unit/sim/camera_render_test.cpp checks them, and that they
@@ -73,6 +88,37 @@ uint8_t to_level(double v) {
         return 255;
     }
     return static_cast<uint8_t>(v + 0.5);
+}
+
+// The jc range (the column's offset, jc = col + 1 - 80) where |p + q jc| <= h;
+// false when it is empty. q == 0: every column or none.
+bool abs_linear_range(double p, double q, double h, double* lo_jc, double* hi_jc) {
+    if (!(h >= 0.0)) {
+        return false;
+    }
+    if (q == 0.0) {
+        *lo_jc = -kFarJc;
+        *hi_jc = kFarJc;
+        return std::fabs(p) <= h;
+    }
+    const double a = (-h - p) / q;
+    const double b = (h - p) / q;
+    *lo_jc = std::min(a, b);
+    *hi_jc = std::max(a, b);
+    return true;
+}
+
+// The jc range where a point moving by (step_x, step_y) per column is within
+// `reach` of a centre: t0 the column of closest approach, d the distance
+// there, step_m the step's length.
+bool circle_range(double t0, double d, double step_m, double reach, double* lo_jc, double* hi_jc) {
+    if (!(reach >= 0.0) || d > reach) {
+        return false;
+    }
+    const double half = std::sqrt(std::max(0.0, reach * reach - d * d)) / step_m;
+    *lo_jc = t0 - half;
+    *hi_jc = t0 + half;
+    return true;
 }
 
 }  // namespace
@@ -254,6 +300,7 @@ bool CameraRenderer::init(const World& world, const CameraRenderConfig& config, 
     }
     m_frame_shapes.assign(m_shapes.size(), 0u);
     m_band_shapes.assign(m_shapes.size(), 0u);
+    m_row_shapes.assign(m_shapes.size(), 0u);
 
     // The floor's speckle: fixed to the floor, so it moves with the view.
     Rng speckle_rng(derive_seed(config.seed, kSpeckleStream));
@@ -262,6 +309,7 @@ bool CameraRenderer::init(const World& world, const CameraRenderConfig& config, 
         v = static_cast<int8_t>(static_cast<int>(speckle_rng.below(255u)) - 127);
     }
     m_light_factor.assign(static_cast<size_t>(kRows * kCols), 1.0f);
+    m_floor_levels.assign(m_speckle.size(), app::vision::Rgb{});
     reseed(config.seed);
     set_illumination(config.light);
     return true;
@@ -309,6 +357,30 @@ void CameraRenderer::update_light_tables() {
                 static_cast<float>(m_light.gain * (1.0 + m_light.gradient * s));
         }
     }
+    // Uniform light and no noise: a region's pixel is a function of its
+    // material (and the floor's of its speckle cell) alone; the tables hold
+    // the bytes finish_pixel() would make, by the same arithmetic.
+    const float factor = m_light_factor[0];
+    m_flat_light = !(m_light.noise_sigma_levels > 0.0) &&
+                   std::all_of(m_light_factor.begin(), m_light_factor.end(), [factor](float f) { return f == factor; });
+    if (!m_flat_light) {
+        return;
+    }
+    for (int m = 0; m < kMaterialCount; ++m) {
+        const double rgb[3] = {m_colours[m].r, m_colours[m].g, m_colours[m].b};
+        m_material_levels[m] = finish_pixel(rgb, factor);
+    }
+    const SceneColour& floor = m_colours[static_cast<int>(Material::floor)];
+    for (size_t index = 0; index < m_floor_levels.size(); ++index) {
+        double rgb[3] = {floor.r, floor.g, floor.b};
+        if (m_texture_levels > 0.0) {
+            const double v = speckle_of_cell(index);
+            rgb[0] += v;
+            rgb[1] += v;
+            rgb[2] += v;
+        }
+        m_floor_levels[index] = finish_pixel(rgb, factor);
+    }
 }
 
 double CameraRenderer::signed_extent(const Shape& s, double x, double y) {
@@ -347,14 +419,19 @@ Material CameraRenderer::material_at(double x_m, double y_m) const {
     return Material::floor;
 }
 
-double CameraRenderer::floor_speckle(double x, double y) const {
+size_t CameraRenderer::speckle_index(double x, double y) {
     // Truncation is floor() for positive numbers: shift by 2^20 cells
     // (21 km, beyond any room; a multiple of the table's period) first.
     const long long cx = static_cast<long long>(x * (1.0 / kSpeckleCell_m) + kSpeckleShift);
     const long long cy = static_cast<long long>(y * (1.0 / kSpeckleCell_m) + kSpeckleShift);
-    const size_t index = static_cast<size_t>((cy & (kSpeckleSize - 1)) * kSpeckleSize + (cx & (kSpeckleSize - 1)));
+    return static_cast<size_t>((cy & (kSpeckleSize - 1)) * kSpeckleSize + (cx & (kSpeckleSize - 1)));
+}
+
+double CameraRenderer::speckle_of_cell(size_t index) const {
     return m_texture_levels * kSpeckleScale * m_speckle[index];
 }
+
+double CameraRenderer::floor_speckle(double x, double y) const { return speckle_of_cell(speckle_index(x, y)); }
 
 SceneColour CameraRenderer::scene_colour_at(double x_m, double y_m) const {
     const Material m = material_at(x_m, y_m);
@@ -386,18 +463,102 @@ bool CameraRenderer::world_to_pixel(double wx_m, double wy_m, double x_m, double
     return m_camera.floor_to_pixel(app::vision::FloorPoint{dx * c + dy * s, -dx * s + dy * c}, i, j);
 }
 
-void CameraRenderer::render(double x_m, double y_m, double heading_rad, const app::vision::RgbView& out) {
-    FW_ASSERT(out.width == kCols && out.height == kRows);
-    const double cos_h = std::cos(heading_rad);
-    const double sin_h = std::sin(heading_rad);
-    const int s = m_samples;
-    const double inv_samples = 1.0 / (s * s);
-    const bool noisy = m_light.noise_sigma_levels > 0.0;
-    const double sigma = m_light.noise_sigma_levels;
-    const double offset = m_light.offset_levels;
+double CameraRenderer::RowLine::magnitude_m() const {
+    return std::fabs(base_x) + std::fabs(base_y) + kCols * (std::fabs(step_x) + std::fabs(step_y));
+}
 
+CameraRenderer::ColumnSpan CameraRenderer::span_of_jc(double first_jc, double last_jc) {
+    // Both are whole numbers within +-(kFarJc + 1): exact as ints.
+    const int lo = std::max(0, static_cast<int>(first_jc - kFirstJc));
+    const int hi = std::min(kCols, static_cast<int>(last_jc - kFirstJc) + 1);
+    return hi > lo ? ColumnSpan{lo, hi} : ColumnSpan{0, 0};
+}
+
+CameraRenderer::ColumnSpan CameraRenderer::inner_span(double lo_jc, double hi_jc) {
+    return span_of_jc(std::ceil(std::max(-kFarJc, std::min(kFarJc, lo_jc))) + kSpanPadColumns,
+                      std::floor(std::max(-kFarJc, std::min(kFarJc, hi_jc))) - kSpanPadColumns);
+}
+
+CameraRenderer::ColumnSpan CameraRenderer::outer_span(double lo_jc, double hi_jc) {
+    return span_of_jc(std::floor(std::max(-kFarJc, std::min(kFarJc, lo_jc))) - kSpanPadColumns,
+                      std::ceil(std::max(-kFarJc, std::min(kFarJc, hi_jc))) + kSpanPadColumns);
+}
+
+void CameraRenderer::wall_spans(const RowLine& line, double radius, ColumnSpan* room, ColumnSpan* not_wall) const {
+    // The per-pixel test's w = max(xmin - cx, cx - xmax, ymin - cy, cy - ymax)
+    // is <= -t where |cx - mid_x| <= half_x - t and likewise in y.
+    const double mid_x = 0.5 * (m_bounds.xmin_m + m_bounds.xmax_m);
+    const double mid_y = 0.5 * (m_bounds.ymin_m + m_bounds.ymax_m);
+    const double half_x = 0.5 * (m_bounds.xmax_m - m_bounds.xmin_m);
+    const double half_y = 0.5 * (m_bounds.ymax_m - m_bounds.ymin_m);
+    const double margin = kRoundingMargin * (line.magnitude_m() + std::fabs(m_bounds.xmin_m) +
+                                             std::fabs(m_bounds.xmax_m) + std::fabs(m_bounds.ymin_m) +
+                                             std::fabs(m_bounds.ymax_m) + radius);
+    const double px = line.base_x - mid_x;
+    const double py = line.base_y - mid_y;
+    double lo_x = 0.0;
+    double hi_x = 0.0;
+    double lo_y = 0.0;
+    double hi_y = 0.0;
+    *room = ColumnSpan{0, 0};
+    *not_wall = ColumnSpan{0, 0};
+    // Certainly in the room: w <= -(radius + margin), so the per-pixel test
+    // finds no edge and no wall, and no sample leaves the room.
+    if (abs_linear_range(px, line.step_x, half_x - radius - margin, &lo_x, &hi_x) &&
+        abs_linear_range(py, line.step_y, half_y - radius - margin, &lo_y, &hi_y)) {
+        *room = inner_span(std::max(lo_x, lo_y), std::min(hi_x, hi_y));
+    }
+    // Outside this span, w >= radius + margin: certainly wall.
+    if (abs_linear_range(px, line.step_x, half_x + radius + margin, &lo_x, &hi_x) &&
+        abs_linear_range(py, line.step_y, half_y + radius + margin, &lo_y, &hi_y)) {
+        *not_wall = outer_span(std::max(lo_x, lo_y), std::min(hi_x, hi_y));
+    }
+}
+
+void CameraRenderer::shape_spans(const Shape& s, const RowLine& line, double radius, ColumnSpan* inside,
+                                 ColumnSpan* near) {
+    const double dx0 = line.base_x - s.cx;
+    const double dy0 = line.base_y - s.cy;
+    const double margin = kRoundingMargin * (line.magnitude_m() + std::fabs(s.cx) + std::fabs(s.cy) + s.half_u +
+                                             s.half_v + s.radius + radius);
+    *inside = ColumnSpan{0, 0};
+    *near = ColumnSpan{0, 0};
+    double lo = 0.0;
+    double hi = 0.0;
+    if (s.circle) {
+        // The distance from the centre along the row: closest d at column t0.
+        const double step2 = line.step_x * line.step_x + line.step_y * line.step_y;
+        FW_ASSERT(step2 > 0.0);
+        const double step_m = std::sqrt(step2);
+        const double t0 = -(dx0 * line.step_x + dy0 * line.step_y) / step2;
+        const double d = std::fabs(dx0 * line.step_y - dy0 * line.step_x) / step_m;
+        if (circle_range(t0, d, step_m, s.radius + radius + margin, &lo, &hi)) {
+            *near = outer_span(lo, hi);
+        }
+        if (circle_range(t0, d, step_m, s.radius - radius - margin, &lo, &hi)) {
+            *inside = inner_span(lo, hi);
+        }
+        return;
+    }
+    // The rectangle's coordinates a (along u) and b (across) are linear in jc.
+    const double a0 = dx0 * s.ux + dy0 * s.uy;
+    const double qa = line.step_x * s.ux + line.step_y * s.uy;
+    const double b0 = dy0 * s.ux - dx0 * s.uy;
+    const double qb = line.step_y * s.ux - line.step_x * s.uy;
+    double lo_b = 0.0;
+    double hi_b = 0.0;
+    if (abs_linear_range(a0, qa, s.half_u + radius + margin, &lo, &hi) &&
+        abs_linear_range(b0, qb, s.half_v + radius + margin, &lo_b, &hi_b)) {
+        *near = outer_span(std::max(lo, lo_b), std::min(hi, hi_b));
+    }
+    if (abs_linear_range(a0, qa, s.half_u - radius - margin, &lo, &hi) &&
+        abs_linear_range(b0, qb, s.half_v - radius - margin, &lo_b, &hi_b)) {
+        *inside = inner_span(std::max(lo, lo_b), std::min(hi, hi_b));
+    }
+}
+
+size_t CameraRenderer::cull_frame(double x_m, double y_m, double cos_h, double sin_h, double (*band_box)[4]) {
     // The bands' world bounding boxes, and the view's.
-    double band_box[kBands][4];
     double view_box[4] = {1e300, 1e300, -1e300, -1e300};
     for (int band = 0; band < kBands; ++band) {
         double* box = band_box[band];
@@ -426,22 +587,132 @@ void CameraRenderer::render(double x_m, double y_m, double heading_rad, const ap
             m_frame_shapes[frame_count++] = static_cast<uint32_t>(k);
         }
     }
+    return frame_count;
+}
+
+size_t CameraRenderer::cull_band(const double* box, size_t frame_count) {
+    size_t count = 0;
+    for (size_t k = 0; k < frame_count; ++k) {
+        const Shape& sh = m_shapes[m_frame_shapes[k]];
+        if (sh.xmax >= box[0] && sh.xmin <= box[2] && sh.ymax >= box[1] && sh.ymin <= box[3]) {
+            m_band_shapes[count++] = m_frame_shapes[k];
+        }
+    }
+    return count;
+}
+
+Material CameraRenderer::centre_material(double cx, double cy, double radius, const uint32_t* shapes, size_t count,
+                                         bool walls, bool* edge) const {
+    Material material = Material::floor;
+    *edge = false;
+    if (walls) {
+        const double w = std::max(std::max(m_bounds.xmin_m - cx, cx - m_bounds.xmax_m),
+                                  std::max(m_bounds.ymin_m - cy, cy - m_bounds.ymax_m));
+        if (std::fabs(w) < radius) {
+            *edge = true;
+            return material;
+        }
+        if (w > 0.0) {
+            return Material::wall;
+        }
+    }
+    for (size_t k = 0; k < count; ++k) {
+        const Shape& sh = m_shapes[shapes[k]];
+        const double e = signed_extent(sh, cx, cy);
+        if (e <= -radius) {
+            return sh.material;  // wholly inside: what lies below is hidden
+        }
+        if (e < radius) {
+            *edge = true;
+            return material;
+        }
+    }
+    return material;
+}
+
+void CameraRenderer::centre_colour(Material material, double cx, double cy, double* rgb) const {
+    const SceneColour& c = m_colours[static_cast<int>(material)];
+    rgb[0] = c.r;
+    rgb[1] = c.g;
+    rgb[2] = c.b;
+    if (material == Material::floor && m_texture_levels > 0.0) {
+        const double v = floor_speckle(cx, cy);
+        rgb[0] += v;
+        rgb[1] += v;
+        rgb[2] += v;
+    }
+}
+
+void CameraRenderer::edge_colour(const PixelContext& pixel, int row, int col, double cx, double cy,
+                                 double* rgb) const {
+    const int s = m_samples;
+    const double inv_samples = 1.0 / (s * s);
+    int counts[kMaterialCount] = {};
+    for (int a = 0; a < s; ++a) {
+        const size_t sr = static_cast<size_t>(row * s + a);
+        const double sb_x = pixel.x_m + m_sub_forward_m[sr] * pixel.cos_h;
+        const double sb_y = pixel.y_m + m_sub_forward_m[sr] * pixel.sin_h;
+        const double ss_x = -m_sub_lateral_m[sr] * pixel.sin_h;
+        const double ss_y = m_sub_lateral_m[sr] * pixel.cos_h;
+        const double* columns = &m_sub_column[static_cast<size_t>(col * s)];
+        for (int b = 0; b < s; ++b) {
+            const double px = sb_x + columns[b] * ss_x;
+            const double py = sb_y + columns[b] * ss_y;
+            ++counts[static_cast<int>(classify(px, py, pixel.shapes, pixel.count, pixel.walls))];
+        }
+    }
+    double red = 0.0;
+    double green = 0.0;
+    double blue = 0.0;
+    for (int m = 0; m < kMaterialCount; ++m) {
+        if (counts[m] > 0) {
+            const double weight = counts[m] * inv_samples;
+            red += weight * m_colours[m].r;
+            green += weight * m_colours[m].g;
+            blue += weight * m_colours[m].b;
+        }
+    }
+    const int floor_samples = counts[static_cast<int>(Material::floor)];
+    if (floor_samples > 0 && m_texture_levels > 0.0) {
+        const double v = floor_speckle(cx, cy) * floor_samples * inv_samples;
+        red += v;
+        green += v;
+        blue += v;
+    }
+    rgb[0] = red;
+    rgb[1] = green;
+    rgb[2] = blue;
+}
+
+app::vision::Rgb CameraRenderer::finish_pixel(const double* rgb, float factor_f) {
+    const double factor = static_cast<double>(factor_f);
+    double red = rgb[0] * factor + m_light.offset_levels;
+    double green = rgb[1] * factor + m_light.offset_levels;
+    double blue = rgb[2] * factor + m_light.offset_levels;
+    if (m_light.noise_sigma_levels > 0.0) {
+        const double sigma = m_light.noise_sigma_levels;
+        red += sigma * approx_normal(&m_noise);
+        green += sigma * approx_normal(&m_noise);
+        blue += sigma * approx_normal(&m_noise);
+    }
+    return app::vision::Rgb{to_level(red), to_level(green), to_level(blue)};
+}
+
+void CameraRenderer::render_reference(double x_m, double y_m, double heading_rad, const app::vision::RgbView& out) {
+    FW_ASSERT(out.width == kCols && out.height == kRows);
+    const double cos_h = std::cos(heading_rad);
+    const double sin_h = std::sin(heading_rad);
+    double band_box[kBands][4];
+    const size_t frame_count = cull_frame(x_m, y_m, cos_h, sin_h, band_box);
 
     uint32_t edge_pixels = 0;
     for (int band = 0; band < kBands; ++band) {
         const double* box = band_box[band];
-        size_t count = 0;
-        for (size_t k = 0; k < frame_count; ++k) {
-            const Shape& sh = m_shapes[m_frame_shapes[k]];
-            if (sh.xmax >= box[0] && sh.xmin <= box[2] && sh.ymax >= box[1] && sh.ymin <= box[3]) {
-                m_band_shapes[count++] = m_frame_shapes[k];
-            }
-        }
-        const uint32_t* shapes = m_band_shapes.data();
+        const size_t count = cull_band(box, frame_count);
         // Walls matter only where the band's footprint may leave the room.
         const bool walls = box[0] < m_bounds.xmin_m || box[2] > m_bounds.xmax_m || box[1] < m_bounds.ymin_m ||
                            box[3] > m_bounds.ymax_m;
-
+        const PixelContext pixel{x_m, y_m, cos_h, sin_h, m_band_shapes.data(), count, walls};
         for (int row = band * kBandRows; row < (band + 1) * kBandRows; ++row) {
             const size_t r = static_cast<size_t>(row);
             const double radius = m_row_radius_m[r];
@@ -456,92 +727,121 @@ void CameraRenderer::render(double x_m, double y_m, double heading_rad, const ap
                 const double jc = col + 1.0 - kCols / 2.0;
                 const double cx = base_x + jc * step_x;
                 const double cy = base_y + jc * step_y;
-                Material material = Material::floor;
                 bool edge = false;
-                if (walls) {
-                    const double w = std::max(std::max(m_bounds.xmin_m - cx, cx - m_bounds.xmax_m),
-                                              std::max(m_bounds.ymin_m - cy, cy - m_bounds.ymax_m));
-                    if (std::fabs(w) < radius) {
-                        edge = true;
-                    } else if (w > 0.0) {
-                        material = Material::wall;
-                    }
-                }
-                if (!edge && material == Material::floor) {
-                    for (size_t k = 0; k < count; ++k) {
-                        const Shape& sh = m_shapes[shapes[k]];
-                        const double e = signed_extent(sh, cx, cy);
-                        if (e <= -radius) {
-                            material = sh.material;  // wholly inside: what lies below is hidden
-                            break;
-                        }
-                        if (e < radius) {
-                            edge = true;
-                            break;
-                        }
-                    }
-                }
-                double red;
-                double green;
-                double blue;
+                const Material material = centre_material(cx, cy, radius, pixel.shapes, count, walls, &edge);
+                double rgb[3];
                 if (!edge) {
-                    const SceneColour& c = m_colours[static_cast<int>(material)];
-                    red = c.r;
-                    green = c.g;
-                    blue = c.b;
-                    if (material == Material::floor && m_texture_levels > 0.0) {
-                        const double v = floor_speckle(cx, cy);
-                        red += v;
-                        green += v;
-                        blue += v;
-                    }
+                    centre_colour(material, cx, cy, rgb);
                 } else {
                     ++edge_pixels;
-                    int counts[kMaterialCount] = {};
-                    for (int a = 0; a < s; ++a) {
-                        const size_t sr = static_cast<size_t>(row * s + a);
-                        const double sb_x = x_m + m_sub_forward_m[sr] * cos_h;
-                        const double sb_y = y_m + m_sub_forward_m[sr] * sin_h;
-                        const double ss_x = -m_sub_lateral_m[sr] * sin_h;
-                        const double ss_y = m_sub_lateral_m[sr] * cos_h;
-                        const double* columns = &m_sub_column[static_cast<size_t>(col * s)];
-                        for (int b = 0; b < s; ++b) {
-                            const double px = sb_x + columns[b] * ss_x;
-                            const double py = sb_y + columns[b] * ss_y;
-                            ++counts[static_cast<int>(classify(px, py, shapes, count, walls))];
-                        }
-                    }
-                    red = green = blue = 0.0;
-                    for (int m = 0; m < kMaterialCount; ++m) {
-                        if (counts[m] > 0) {
-                            const double weight = counts[m] * inv_samples;
-                            red += weight * m_colours[m].r;
-                            green += weight * m_colours[m].g;
-                            blue += weight * m_colours[m].b;
-                        }
-                    }
-                    const int floor_samples = counts[static_cast<int>(Material::floor)];
-                    if (floor_samples > 0 && m_texture_levels > 0.0) {
-                        const double v = floor_speckle(cx, cy) * floor_samples * inv_samples;
-                        red += v;
-                        green += v;
-                        blue += v;
-                    }
+                    edge_colour(pixel, row, col, cx, cy, rgb);
                 }
-                const double factor = static_cast<double>(factor_row[col]);
-                red = red * factor + offset;
-                green = green * factor + offset;
-                blue = blue * factor + offset;
-                if (noisy) {
-                    red += sigma * approx_normal(&m_noise);
-                    green += sigma * approx_normal(&m_noise);
-                    blue += sigma * approx_normal(&m_noise);
-                }
-                dst[col] = app::vision::Rgb{to_level(red), to_level(green), to_level(blue)};
+                dst[col] = finish_pixel(rgb, factor_row[col]);
             }
         }
     }
     m_edge_pixels = edge_pixels;
 }
 
+void CameraRenderer::classify_row(const RowLine& line, double radius, bool walls, size_t band_count,
+                                  uint8_t* classes, PixelContext* pixel) {
+    for (int col = 0; col < kCols; ++col) {
+        classes[col] = kUnresolved;
+    }
+    pixel->walls = walls;
+    if (walls) {
+        ColumnSpan room{};
+        ColumnSpan not_wall{};
+        wall_spans(line, radius, &room, &not_wall);
+        for (int col = 0; col < kCols; ++col) {
+            if (!not_wall.contains(col)) {
+                classes[col] = static_cast<uint8_t>(Material::wall);
+            } else if (!room.contains(col)) {
+                classes[col] = kExactPixel;
+            }
+        }
+        // Every centre well inside the room: no sample of the row leaves it.
+        pixel->walls = !(room.lo == 0 && room.hi == kCols);
+    }
+    size_t count = 0;
+    for (size_t k = 0; k < band_count; ++k) {
+        const uint32_t index = m_band_shapes[k];
+        const Shape& sh = m_shapes[index];
+        ColumnSpan inside{};
+        ColumnSpan near{};
+        shape_spans(sh, line, radius, &inside, &near);
+        if (near.hi <= near.lo) {
+            continue;  // every centre of the row far outside it: no pixel's test or sample can meet it
+        }
+        m_row_shapes[count++] = index;
+        for (int col = near.lo; col < near.hi; ++col) {
+            if (classes[col] == kUnresolved) {
+                classes[col] = inside.contains(col) ? static_cast<uint8_t>(sh.material) : kExactPixel;
+            }
+        }
+    }
+    pixel->shapes = m_row_shapes.data();
+    pixel->count = count;
+}
+
+void CameraRenderer::render(double x_m, double y_m, double heading_rad, const app::vision::RgbView& out) {
+    FW_ASSERT(out.width == kCols && out.height == kRows);
+    const double cos_h = std::cos(heading_rad);
+    const double sin_h = std::sin(heading_rad);
+    double band_box[kBands][4];
+    const size_t frame_count = cull_frame(x_m, y_m, cos_h, sin_h, band_box);
+
+    uint32_t edge_pixels = 0;
+    for (int band = 0; band < kBands; ++band) {
+        const double* box = band_box[band];
+        const size_t count = cull_band(box, frame_count);
+        const bool walls = box[0] < m_bounds.xmin_m || box[2] > m_bounds.xmax_m || box[1] < m_bounds.ymin_m ||
+                           box[3] > m_bounds.ymax_m;
+        for (int row = band * kBandRows; row < (band + 1) * kBandRows; ++row) {
+            const size_t r = static_cast<size_t>(row);
+            const double radius = m_row_radius_m[r];
+            // The same expressions as render_reference(): the same centres to the last bit.
+            const RowLine line{x_m + m_row_forward_m[r] * cos_h, y_m + m_row_forward_m[r] * sin_h,
+                               -m_row_lateral_m[r] * sin_h, m_row_lateral_m[r] * cos_h};
+            PixelContext pixel{x_m, y_m, cos_h, sin_h, nullptr, 0, walls};
+            uint8_t classes[kCols];
+            classify_row(line, radius, walls, count, classes, &pixel);
+            app::vision::Rgb* dst = out.row_pointer(row);
+            const float* factor_row = &m_light_factor[static_cast<size_t>(row * kCols)];
+            for (int col = 0; col < kCols; ++col) {
+                const double jc = col + 1.0 - kCols / 2.0;
+                uint8_t c = classes[col];
+                if (c == kUnresolved) {
+                    c = static_cast<uint8_t>(Material::floor);
+                }
+                if (c != kExactPixel && m_flat_light) {
+                    // One region, uniform light, no noise: the level tables hold the bytes.
+                    if (c == static_cast<uint8_t>(Material::floor)) {
+                        dst[col] = m_floor_levels[speckle_index(line.base_x + jc * line.step_x,
+                                                                line.base_y + jc * line.step_y)];
+                    } else {
+                        dst[col] = m_material_levels[c];
+                    }
+                    continue;
+                }
+                const double cx = line.base_x + jc * line.step_x;
+                const double cy = line.base_y + jc * line.step_y;
+                bool edge = false;
+                Material material = static_cast<Material>(c);
+                if (c == kExactPixel) {
+                    material = centre_material(cx, cy, radius, pixel.shapes, pixel.count, pixel.walls, &edge);
+                }
+                double rgb[3];
+                if (!edge) {
+                    centre_colour(material, cx, cy, rgb);
+                } else {
+                    ++edge_pixels;
+                    edge_colour(pixel, row, col, cx, cy, rgb);
+                }
+                dst[col] = finish_pixel(rgb, factor_row[col]);
+            }
+        }
+    }
+    m_edge_pixels = edge_pixels;
+}
 }  // namespace sim

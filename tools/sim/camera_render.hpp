@@ -46,9 +46,21 @@
 //! Speed and memory: init() precomputes, from the camera model, every
 //! sub-pixel sample's floor offset in the robot frame (the model is linear in
 //! the column, eq. 3.20, so per sub-row a forward distance and a lateral step
-//! per column, exact) and the obstacles' and tapes' shapes; render() only
-//! transforms them by the pose and tests the few shapes near each band of
-//! rows. init() allocates (std::vector); render() never does.
+//! per column, exact) and the obstacles' and tapes' shapes. render() draws by
+//! spans: a row's pixel centres lie on a straight line in the world, along
+//! which each shape's signed_extent (and the walls' test) is convex and
+//! piecewise linear (a circle's: a hyperbola's branch) in the column, so per
+//! shape the columns whose pixel is wholly inside it and those wholly outside
+//! follow in closed form. Those spans are computed with a margin against
+//! rounding (a 1e-9 fraction of the coordinates, and a column more) and
+//! taken in the shapes' order of precedence; only the columns left between
+//! them, near a boundary, get the per-pixel test, and only the shapes that
+//! reach the row are tested there and in its samples. Every byte and every
+//! supersampled pixel is the same as the per-pixel method's
+//! (render_reference(), which the tests compare with). Under uniform light
+//! without noise (the simulator's default) a pixel wholly in one region comes
+//! from a table of output bytes per material and per speckle cell, filled by
+//! the same arithmetic. init() allocates (std::vector); render() never does.
 #pragma once
 
 #include <cstddef>
@@ -115,6 +127,10 @@ public:
     //! enclosure (which carries the camera) heading heading_rad (CCW from
     //! +x). `out` must be 160x120 (any stride). Advances the noise stream.
     void render(double x_m, double y_m, double heading_rad, const app::vision::RgbView& out);
+    //! The same frame, byte for byte, by the per-pixel method render() used
+    //! before its spans (every pixel's centre tested against every shape of
+    //! its band): the reference the tests hold render() to. Slower.
+    void render_reference(double x_m, double y_m, double heading_rad, const app::vision::RgbView& out);
 
     //! Puts mover k (the world's order) with its centre at (x, y); its
     //! shape, yaw and colour are the world's. A glass mover is not drawn.
@@ -163,8 +179,54 @@ private:
     //! distance.
     static double signed_extent(const Shape& s, double x, double y);
     Material classify(double x, double y, const uint32_t* shapes, size_t count, bool walls) const;
+    static size_t speckle_index(double x, double y);
+    double speckle_of_cell(size_t index) const;
     double floor_speckle(double x, double y) const;
     void update_light_tables();
+
+    //! Columns lo .. hi - 1 of a row (empty: lo == hi).
+    struct ColumnSpan {
+        int lo;
+        int hi;
+        bool contains(int col) const { return col >= lo && col < hi; }
+    };
+    //! A row's pixel centres: (base_x + jc step_x, base_y + jc step_y), jc = col + 1 - 80.
+    struct RowLine {
+        double base_x, base_y;
+        double step_x, step_y;
+        double magnitude_m() const;  //!< a bound on the coordinates along the row
+    };
+    //! What a pixel's tests need: the pose, and the shapes to test in order.
+    struct PixelContext {
+        double x_m, y_m, cos_h, sin_h;
+        const uint32_t* shapes;
+        size_t count;
+        bool walls;
+    };
+    static ColumnSpan span_of_jc(double first_jc, double last_jc);
+    static ColumnSpan inner_span(double lo_jc, double hi_jc);
+    static ColumnSpan outer_span(double lo_jc, double hi_jc);
+    //! room: columns whose pixel lies wholly in the room; outside not_wall,
+    //! wholly beyond the walls (the margins in the .cpp).
+    void wall_spans(const RowLine& line, double radius, ColumnSpan* room, ColumnSpan* not_wall) const;
+    //! inside: columns whose pixel lies wholly inside s; outside near, wholly
+    //! outside it, every sample included.
+    static void shape_spans(const Shape& s, const RowLine& line, double radius, ColumnSpan* inside,
+                            ColumnSpan* near);
+    size_t cull_frame(double x_m, double y_m, double cos_h, double sin_h, double (*band_box)[4]);
+    size_t cull_band(const double* box, size_t frame_count);
+    //! The per-pixel test at a pixel centre: the material of a pixel wholly
+    //! in one region, or *edge when the pixel may cross an edge.
+    Material centre_material(double cx, double cy, double radius, const uint32_t* shapes, size_t count, bool walls,
+                             bool* edge) const;
+    void centre_colour(Material material, double cx, double cy, double* rgb) const;
+    void edge_colour(const PixelContext& pixel, int row, int col, double cx, double cy, double* rgb) const;
+    //! Light, noise (advancing the stream when on) and clamping.
+    app::vision::Rgb finish_pixel(const double* rgb, float factor_f);
+    //! Per column of a row: a certain material, or kExactPixel; and the
+    //! row's shapes (those not wholly outside every pixel of the row).
+    void classify_row(const RowLine& line, double radius, bool walls, size_t band_count, uint8_t* classes,
+                      PixelContext* pixel);
 
     app::vision::ThesisCamera m_camera;
     int m_samples = 4;
@@ -196,6 +258,12 @@ private:
     static constexpr uint32_t kNotDrawn = 0xFFFFFFFFu;
     std::vector<uint32_t> m_frame_shapes;    //!< scratch: the shapes near the view this frame
     std::vector<uint32_t> m_band_shapes;     //!< scratch: those near the current band of rows
+    std::vector<uint32_t> m_row_shapes;      //!< scratch: those near the current row
+    //! Uniform light, no noise (m_flat_light): the output bytes of a pixel
+    //! wholly in one region, per material and per floor speckle cell.
+    bool m_flat_light = false;
+    app::vision::Rgb m_material_levels[kMaterialCount] = {};
+    std::vector<app::vision::Rgb> m_floor_levels;
     std::vector<int8_t> m_speckle;           //!< the floor's speckle table
 };
 

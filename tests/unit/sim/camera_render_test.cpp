@@ -483,3 +483,189 @@ TEST(CameraRender, RandomIlluminationStaysInTheIssuesRanges) {
         CHECK(l.gradient >= 0.0 && l.gradient <= 0.3);
     }
 }
+
+// ---- render() against render_reference() ---------------------------------
+// render() classifies each row by spans (the columns certainly inside or
+// outside each region) and tests only the columns near a boundary pixel by
+// pixel; render_reference() tests every pixel. They must agree to the byte,
+// and on which pixels were supersampled, for every world, pose and light.
+
+namespace {
+
+// A random room: its corner anywhere within +-50 m (the margins scale with
+// the coordinates), boxes and circles of both bases and glass, tapes of both
+// colours, and movers (box and circle, one of them glass). Some boxes and
+// tapes lie along the axes, so that at headings of a multiple of 90 deg their
+// edges run exactly along the pixel rows or columns.
+sim::World random_world(sim::Rng* rng) {
+    sim::World w;
+    const double x0 = -50.0 + 100.0 * rng->uniform();
+    const double y0 = -50.0 + 100.0 * rng->uniform();
+    const double width = 3.0 + 9.0 * rng->uniform();
+    const double depth = 3.0 + 9.0 * rng->uniform();
+    w.bounds = sim::Bounds{x0, y0, x0 + width, y0 + depth};
+    auto in_room_x = [&] { return x0 - 0.5 + (width + 1.0) * rng->uniform(); };
+    auto in_room_y = [&] { return y0 - 0.5 + (depth + 1.0) * rng->uniform(); };
+    auto yaw = [&] {
+        return rng->chance(0.3) ? 0.5 * sim::kPi * static_cast<double>(rng->below(4)) : sim::kTwoPi * rng->uniform();
+    };
+    auto attributes = [&] {
+        sim::Attributes a;
+        a.base = rng->chance(0.5) ? sim::BaseColour::blue : sim::BaseColour::plain;
+        a.surface = rng->chance(0.15) ? sim::Surface::glass : sim::Surface::matte;
+        return a;
+    };
+    const int boxes = static_cast<int>(rng->below(12));
+    for (int k = 0; k < boxes; ++k) {
+        sim::Box b;
+        b.cx_m = in_room_x();
+        b.cy_m = in_room_y();
+        b.sx_m = 0.05 + 1.5 * rng->uniform();
+        b.sy_m = 0.05 + 1.5 * rng->uniform();
+        b.yaw_rad = yaw();
+        b.attributes = attributes();
+        w.boxes.push_back(b);
+    }
+    const int circles = static_cast<int>(rng->below(8));
+    for (int k = 0; k < circles; ++k) {
+        sim::Circle c;
+        c.cx_m = in_room_x();
+        c.cy_m = in_room_y();
+        c.radius_m = 0.02 + 0.6 * rng->uniform();
+        c.attributes = attributes();
+        w.circles.push_back(c);
+    }
+    const int tapes = static_cast<int>(rng->below(6));
+    for (int k = 0; k < tapes; ++k) {
+        sim::Tape t;
+        t.colour = rng->chance(0.5) ? sim::TapeColour::red : sim::TapeColour::green;
+        t.x1_m = in_room_x();
+        t.y1_m = in_room_y();
+        const double along = yaw();
+        const double length = 0.3 + 4.0 * rng->uniform();
+        t.x2_m = t.x1_m + length * std::cos(along);
+        t.y2_m = t.y1_m + length * std::sin(along);
+        t.width_m = 0.02 + 0.1 * rng->uniform();
+        w.tapes.push_back(t);
+    }
+    const int movers = static_cast<int>(rng->below(3));
+    for (int k = 0; k < movers; ++k) {
+        sim::Mover m;
+        m.shape = rng->chance(0.5) ? sim::MoverShape::box : sim::MoverShape::circle;
+        m.radius_m = 0.1 + 0.4 * rng->uniform();
+        m.sx_m = 0.1 + 0.8 * rng->uniform();
+        m.sy_m = 0.1 + 0.8 * rng->uniform();
+        m.yaw_rad = yaw();
+        m.path = {sim::Waypoint{in_room_x(), in_room_y()}, sim::Waypoint{in_room_x(), in_room_y()}};
+        m.speed_mps = 1.0;
+        m.attributes = attributes();
+        w.movers.push_back(m);
+    }
+    return w;
+}
+
+// The lights the comparison runs under: nominal (render()'s tables of
+// levels), a uniform light other than nominal (the same tables, another
+// factor), and random ones with gradient and noise (the arithmetic per
+// pixel); with the speckle on or off and any number of samples.
+sim::CameraRenderConfig comparison_config(int variant, sim::Rng* rng) {
+    sim::CameraRenderConfig config;
+    config.seed = 1000 + rng->below(1000);
+    config.samples_per_axis = 1 + static_cast<int>(rng->below(8));
+    config.floor_texture_levels = rng->chance(0.8) ? 20.0 * rng->uniform() : 0.0;
+    switch (variant % 3) {
+        case 0: config.light = sim::nominal_illumination(); break;
+        case 1:
+            config.light.gain = 0.6 + 0.7 * rng->uniform();
+            config.light.offset_levels = -20.0 + 40.0 * rng->uniform();
+            break;
+        default: config.light = sim::random_illumination(rng); break;
+    }
+    return config;
+}
+
+// A pose in or near the room (up to 1 m beyond its walls), the heading a
+// multiple of 45 deg a third of the time.
+void random_pose(const sim::World& w, sim::Rng* rng, double* x, double* y, double* h) {
+    *x = w.bounds.xmin_m - 1.0 + (w.bounds.xmax_m - w.bounds.xmin_m + 2.0) * rng->uniform();
+    *y = w.bounds.ymin_m - 1.0 + (w.bounds.ymax_m - w.bounds.ymin_m + 2.0) * rng->uniform();
+    *h = rng->chance(0.33) ? 0.25 * sim::kPi * static_cast<double>(rng->below(8)) - sim::kPi
+                           : sim::kTwoPi * rng->uniform() - sim::kPi;
+}
+
+// Renders `poses` random poses with both methods from two renderers of the
+// same config (so that their noise streams run alike); the movers go to
+// random places along the way. Returns the number of edge pixels seen.
+uint64_t expect_identical_frames(const sim::World& world, const sim::CameraRenderConfig& config, int poses,
+                                 sim::Rng* rng) {
+    char error[128] = {};
+    sim::CameraRenderer fast;  // local: their tables are freed before the leak check
+    sim::CameraRenderer reference;
+    CHECK_TRUE(fast.init(world, config, error, sizeof error));
+    CHECK_TRUE(reference.init(world, config, error, sizeof error));
+    static Frame a;
+    static Frame b;
+    uint64_t edges = 0;
+    for (int p = 0; p < poses; ++p) {
+        for (size_t k = 0; k < fast.mover_count(); ++k) {
+            const double mx = world.bounds.xmin_m + (world.bounds.xmax_m - world.bounds.xmin_m) * rng->uniform();
+            const double my = world.bounds.ymin_m + (world.bounds.ymax_m - world.bounds.ymin_m) * rng->uniform();
+            fast.set_mover_position(k, mx, my);
+            reference.set_mover_position(k, mx, my);
+        }
+        double x = 0.0;
+        double y = 0.0;
+        double h = 0.0;
+        random_pose(world, rng, &x, &y, &h);
+        std::memset(a.image.pixels, 0, sizeof a.image.pixels);
+        std::memset(b.image.pixels, 0xFF, sizeof b.image.pixels);
+        fast.render(x, y, h, a.image.view());
+        reference.render_reference(x, y, h, b.image.view());
+        MEMCMP_EQUAL(b.image.pixels, a.image.pixels, sizeof a.image.pixels);
+        CHECK_EQUAL(reference.last_edge_pixels(), fast.last_edge_pixels());
+        edges += fast.last_edge_pixels();
+    }
+    return edges;
+}
+
+}  // namespace
+
+TEST(CameraRender, RendersTheLabFileByteForByteAsThePerPixelReference) {
+    sim::World lab_file;
+    sim::WorldError world_error;
+    CHECK_TRUE(sim::load_world_file("tools/worlds/lab.world", &lab_file, &world_error));
+    sim::Rng rng(11);
+    uint64_t edges = 0;
+    for (int variant = 0; variant < 6; ++variant) {
+        edges += expect_identical_frames(lab_file, comparison_config(variant, &rng), 30, &rng);
+    }
+    // And the test file's lab, with its plain box over a tape-free floor.
+    for (int variant = 0; variant < 3; ++variant) {
+        edges += expect_identical_frames(world, comparison_config(variant, &rng), 30, &rng);
+    }
+    CHECK(edges > 10000);  // the frames did cross edges: the spans' boundaries were exercised
+}
+
+TEST(CameraRender, RendersMovingObstaclesByteForByteAsThePerPixelReference) {
+    for (const char* path : {"tools/worlds/scenarios/mover_crossing.world",
+                             "tools/worlds/scenarios/mover_doorway.world",
+                             "tools/worlds/scenarios/mixed_obstacles.world"}) {
+        sim::World file_world;
+        sim::WorldError world_error;
+        CHECK_TRUE(sim::load_world_file(path, &file_world, &world_error));
+        sim::Rng rng(12);
+        for (int variant = 0; variant < 3; ++variant) {
+            expect_identical_frames(file_world, comparison_config(variant, &rng), 15, &rng);
+        }
+    }
+}
+
+TEST(CameraRender, RendersRandomRoomsByteForByteAsThePerPixelReference) {
+    sim::Rng rng(13);
+    uint64_t edges = 0;
+    for (int room = 0; room < 24; ++room) {
+        const sim::World w = random_world(&rng);
+        edges += expect_identical_frames(w, comparison_config(room, &rng), 12, &rng);
+    }
+    CHECK(edges > 10000);
+}
