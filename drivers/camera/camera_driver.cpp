@@ -33,13 +33,18 @@ Rgb yuv_to_rgb(int32_t y, int32_t u, int32_t v) {
 }
 
 // One source pixel of a row, per format.
+// kSameLayout: the source row is already an array of Rgb (image.hpp packs
+// Rgb as the three bytes R, G, B), so a row converts by copying its bytes.
 struct RgbReader {
+    static constexpr bool kSameLayout = true;
     static Rgb at(const uint8_t* row, uint32_t x) { return Rgb{row[3 * x], row[3 * x + 1], row[3 * x + 2]}; }
 };
 struct BgrReader {
+    static constexpr bool kSameLayout = false;
     static Rgb at(const uint8_t* row, uint32_t x) { return Rgb{row[3 * x + 2], row[3 * x + 1], row[3 * x]}; }
 };
 struct YuyvReader {
+    static constexpr bool kSameLayout = false;
     // Y0 U Y1 V: the pair's U and V serve both pixels.
     static Rgb at(const uint8_t* row, uint32_t x) {
         const uint32_t pair = (x & ~1u) * 2u;
@@ -92,13 +97,19 @@ void convert_boxes(const hal::CameraFormat& format, const uint8_t* data, const R
 
 // The same sizes (the thesis' 160x120, which the simulator delivers): every
 // box is one pixel, so the frame is converted pixel by pixel in one pass,
-// with none of the boxes' spans and divisions (4x faster per frame).
+// with none of the boxes' spans and divisions (4x faster per frame); rgb24
+// rows are copied whole.
 template <typename Reader>
 void convert_same_size(const hal::CameraFormat& format, const uint8_t* data, const RgbView& out) {
     const uint32_t width = static_cast<uint32_t>(out.width);
     for (uint32_t row = 0; row < static_cast<uint32_t>(out.height); ++row) {
         const uint8_t* src = data + static_cast<size_t>(row) * format.bytes_per_line;
         Rgb* out_row = out.row_pointer(static_cast<int>(row));
+        if constexpr (Reader::kSameLayout) {
+            // rgb24 (the simulator's format): the same bytes in the same order.
+            std::memcpy(out_row, src, static_cast<size_t>(width) * sizeof(Rgb));
+            continue;
+        }
         for (uint32_t col = 0; col < width; ++col) {
             out_row[col] = Reader::at(src, col);
         }
