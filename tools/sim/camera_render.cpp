@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 namespace sim {
 namespace {
@@ -33,8 +34,8 @@ constexpr double kSpanPadColumns = 1.0;  // and a column more at each end of eve
 constexpr double kFarJc = 1e6;           // spans are clipped to +-1e6 columns before rounding to int
 constexpr double kFirstJc = 1.0 - kCols / 2.0;  // column 0's jc = col + 1 - 80 (eq. 3.20's j - 80)
 // A row's classes per column: a Material (0..5) for a certain outcome, or
-constexpr uint8_t kExactPixel = 0xFE;  // the per-pixel test decides (near an edge),
-constexpr uint8_t kUnresolved = 0xFF;  // no region seen yet (floor when none is)
+constexpr uint8_t kExactPixel = 0xFE;  // the per-pixel test decides (near an edge)
+constexpr uint8_t kUnresolved = static_cast<uint8_t>(Material::floor);  // no region seen (yet): the floor
 static_assert(kMaterialCount < kExactPixel, "the row classes must not collide with materials");
 
 // The scene's colours under nominal light. Ratios against the thesis'
@@ -301,6 +302,8 @@ bool CameraRenderer::init(const World& world, const CameraRenderConfig& config, 
     m_frame_shapes.assign(m_shapes.size(), 0u);
     m_band_shapes.assign(m_shapes.size(), 0u);
     m_row_shapes.assign(m_shapes.size(), 0u);
+    m_row_near.assign(m_shapes.size(), ColumnSpan{0, 0});
+    m_pixel_shapes.assign(m_shapes.size(), 0u);
 
     // The floor's speckle: fixed to the floor, so it moves with the view.
     Rng speckle_rng(derive_seed(config.seed, kSpeckleStream));
@@ -744,24 +747,31 @@ void CameraRenderer::render_reference(double x_m, double y_m, double heading_rad
 }
 
 void CameraRenderer::classify_row(const RowLine& line, double radius, bool walls, size_t band_count,
-                                  uint8_t* classes, PixelContext* pixel) {
-    for (int col = 0; col < kCols; ++col) {
-        classes[col] = kUnresolved;
-    }
-    pixel->walls = walls;
-    if (walls) {
-        ColumnSpan room{};
+                                  uint8_t* classes, RowShapes* row) {
+    // A column no region claims shows the floor: kUnresolved is the floor's
+    // class, and no region resolves a column to the floor.
+    row->walls = walls;
+    row->room = ColumnSpan{0, kCols};
+    if (!walls) {
+        std::memset(classes, kUnresolved, kCols);
+    } else {
+        // Wall outside not_wall, the per-pixel test between it and the room
+        // span, which lies within it (a nearer threshold, narrowed).
         ColumnSpan not_wall{};
-        wall_spans(line, radius, &room, &not_wall);
-        for (int col = 0; col < kCols; ++col) {
-            if (!not_wall.contains(col)) {
-                classes[col] = static_cast<uint8_t>(Material::wall);
-            } else if (!room.contains(col)) {
-                classes[col] = kExactPixel;
-            }
+        wall_spans(line, radius, &row->room, &not_wall);
+        ColumnSpan& room = row->room;
+        if (room.hi <= room.lo) {
+            room = ColumnSpan{not_wall.lo, not_wall.lo};
         }
-        // Every centre well inside the room: no sample of the row leaves it.
-        pixel->walls = !(room.lo == 0 && room.hi == kCols);
+        FW_ASSERT(not_wall.lo <= room.lo && room.hi <= not_wall.hi);
+        const auto fill = [classes](int lo, int hi, uint8_t value) {
+            std::memset(classes + lo, value, static_cast<size_t>(hi - lo));
+        };
+        fill(0, not_wall.lo, static_cast<uint8_t>(Material::wall));
+        fill(not_wall.lo, room.lo, kExactPixel);
+        fill(room.lo, room.hi, kUnresolved);
+        fill(room.hi, not_wall.hi, kExactPixel);
+        fill(not_wall.hi, kCols, static_cast<uint8_t>(Material::wall));
     }
     size_t count = 0;
     for (size_t k = 0; k < band_count; ++k) {
@@ -773,15 +783,31 @@ void CameraRenderer::classify_row(const RowLine& line, double radius, bool walls
         if (near.hi <= near.lo) {
             continue;  // every centre of the row far outside it: no pixel's test or sample can meet it
         }
-        m_row_shapes[count++] = index;
+        m_row_shapes[count] = index;
+        m_row_near[count] = near;
+        ++count;
         for (int col = near.lo; col < near.hi; ++col) {
             if (classes[col] == kUnresolved) {
                 classes[col] = inside.contains(col) ? static_cast<uint8_t>(sh.material) : kExactPixel;
             }
         }
     }
-    pixel->shapes = m_row_shapes.data();
+    row->count = count;
+}
+
+void CameraRenderer::column_context(const RowShapes& row, int col, PixelContext* pixel) {
+    // Outside a shape's near span the pixel and its samples lie wholly
+    // outside the shape; inside the room span, wholly in the room: the
+    // per-pixel test and the samples need neither, and their order is kept.
+    size_t count = 0;
+    for (size_t k = 0; k < row.count; ++k) {
+        if (m_row_near[k].contains(col)) {
+            m_pixel_shapes[count++] = m_row_shapes[k];
+        }
+    }
+    pixel->shapes = m_pixel_shapes.data();
     pixel->count = count;
+    pixel->walls = row.walls && !row.room.contains(col);
 }
 
 void CameraRenderer::render(double x_m, double y_m, double heading_rad, const app::vision::RgbView& out) {
@@ -803,32 +829,43 @@ void CameraRenderer::render(double x_m, double y_m, double heading_rad, const ap
             // The same expressions as render_reference(): the same centres to the last bit.
             const RowLine line{x_m + m_row_forward_m[r] * cos_h, y_m + m_row_forward_m[r] * sin_h,
                                -m_row_lateral_m[r] * sin_h, m_row_lateral_m[r] * cos_h};
-            PixelContext pixel{x_m, y_m, cos_h, sin_h, nullptr, 0, walls};
             uint8_t classes[kCols];
-            classify_row(line, radius, walls, count, classes, &pixel);
+            RowShapes row_shapes{};
+            classify_row(line, radius, walls, count, classes, &row_shapes);
             app::vision::Rgb* dst = out.row_pointer(row);
             const float* factor_row = &m_light_factor[static_cast<size_t>(row * kCols)];
-            for (int col = 0; col < kCols; ++col) {
-                const double jc = col + 1.0 - kCols / 2.0;
-                uint8_t c = classes[col];
-                if (c == kUnresolved) {
-                    c = static_cast<uint8_t>(Material::floor);
-                }
+            int col = 0;
+            while (col < kCols) {
+                const uint8_t c = classes[col];
                 if (c != kExactPixel && m_flat_light) {
-                    // One region, uniform light, no noise: the level tables hold the bytes.
+                    // A run of one region under uniform light without noise:
+                    // the level tables hold its bytes. jc counts in whole
+                    // numbers, exactly the reference's col + 1 - 80.
                     if (c == static_cast<uint8_t>(Material::floor)) {
-                        dst[col] = m_floor_levels[speckle_index(line.base_x + jc * line.step_x,
-                                                                line.base_y + jc * line.step_y)];
+                        double jc = col + kFirstJc;
+                        do {
+                            dst[col] = m_floor_levels[speckle_index(line.base_x + jc * line.step_x,
+                                                                    line.base_y + jc * line.step_y)];
+                            ++col;
+                            jc += 1.0;
+                        } while (col < kCols && classes[col] == c);
                     } else {
-                        dst[col] = m_material_levels[c];
+                        const app::vision::Rgb level = m_material_levels[c];
+                        do {
+                            dst[col] = level;
+                            ++col;
+                        } while (col < kCols && classes[col] == c);
                     }
                     continue;
                 }
+                const double jc = col + 1.0 - kCols / 2.0;
                 const double cx = line.base_x + jc * line.step_x;
                 const double cy = line.base_y + jc * line.step_y;
                 bool edge = false;
                 Material material = static_cast<Material>(c);
+                PixelContext pixel{x_m, y_m, cos_h, sin_h, nullptr, 0, false};
                 if (c == kExactPixel) {
+                    column_context(row_shapes, col, &pixel);
                     material = centre_material(cx, cy, radius, pixel.shapes, pixel.count, pixel.walls, &edge);
                 }
                 double rgb[3];
@@ -839,9 +876,11 @@ void CameraRenderer::render(double x_m, double y_m, double heading_rad, const ap
                     edge_colour(pixel, row, col, cx, cy, rgb);
                 }
                 dst[col] = finish_pixel(rgb, factor_row[col]);
+                ++col;
             }
         }
     }
     m_edge_pixels = edge_pixels;
 }
+
 }  // namespace sim

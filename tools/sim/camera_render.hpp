@@ -223,10 +223,18 @@ private:
     void edge_colour(const PixelContext& pixel, int row, int col, double cx, double cy, double* rgb) const;
     //! Light, noise (advancing the stream when on) and clamping.
     app::vision::Rgb finish_pixel(const double* rgb, float factor_f);
-    //! Per column of a row: a certain material, or kExactPixel; and the
-    //! row's shapes (those not wholly outside every pixel of the row).
+    //! A row's shapes (m_row_shapes, m_row_near: those not wholly outside
+    //! every pixel of the row, in order), and where walls need no test.
+    struct RowShapes {
+        size_t count;
+        bool walls;
+        ColumnSpan room;
+    };
+    //! Per column of a row: a certain material, or kExactPixel.
     void classify_row(const RowLine& line, double radius, bool walls, size_t band_count, uint8_t* classes,
-                      PixelContext* pixel);
+                      RowShapes* row);
+    //! The shapes a pixel near an edge (and its samples) must be tested against.
+    void column_context(const RowShapes& row, int col, PixelContext* pixel);
 
     app::vision::ThesisCamera m_camera;
     int m_samples = 4;
@@ -259,6 +267,8 @@ private:
     std::vector<uint32_t> m_frame_shapes;    //!< scratch: the shapes near the view this frame
     std::vector<uint32_t> m_band_shapes;     //!< scratch: those near the current band of rows
     std::vector<uint32_t> m_row_shapes;      //!< scratch: those near the current row
+    std::vector<ColumnSpan> m_row_near;      //!< scratch: their near spans
+    std::vector<uint32_t> m_pixel_shapes;    //!< scratch: those near the current pixel
     //! Uniform light, no noise (m_flat_light): the output bytes of a pixel
     //! wholly in one region, per material and per floor speckle cell.
     bool m_flat_light = false;
