@@ -112,6 +112,27 @@ bool abs_linear_range(double p, double q, double h, double* lo_jc, double* hi_jc
 // The jc range where a point moving by (step_x, step_y) per column is within
 // `reach` of a centre: t0 the column of closest approach, d the distance
 // there, step_m the step's length.
+// The end of the run of equal classes that starts at `col`: eight columns
+// at a time while they all match.
+int run_end(const uint8_t* classes, int col) {
+    constexpr uint64_t kEveryByte = 0x0101010101010101ull;
+    const uint8_t c = classes[col];
+    const uint64_t pattern = kEveryByte * c;
+    int end = col + 1;
+    while (end + 8 <= kCols) {
+        uint64_t word = 0;
+        std::memcpy(&word, classes + end, sizeof word);
+        if (word != pattern) {
+            break;
+        }
+        end += 8;
+    }
+    while (end < kCols && classes[end] == c) {
+        ++end;
+    }
+    return end;
+}
+
 bool circle_range(double t0, double d, double step_m, double reach, double* lo_jc, double* hi_jc) {
     if (!(reach >= 0.0) || d > reach) {
         return false;
@@ -386,7 +407,7 @@ void CameraRenderer::update_light_tables() {
     }
 }
 
-double CameraRenderer::signed_extent(const Shape& s, double x, double y) {
+inline double CameraRenderer::signed_extent(const Shape& s, double x, double y) {
     const double dx = x - s.cx;
     const double dy = y - s.cy;
     if (s.circle) {
@@ -397,7 +418,7 @@ double CameraRenderer::signed_extent(const Shape& s, double x, double y) {
     return std::max(std::fabs(a) - s.half_u, std::fabs(b) - s.half_v);
 }
 
-Material CameraRenderer::classify(double x, double y, const uint32_t* shapes, size_t count, bool walls) const {
+inline Material CameraRenderer::classify(double x, double y, const uint32_t* shapes, size_t count, bool walls) const {
     if (walls && (x < m_bounds.xmin_m || x > m_bounds.xmax_m || y < m_bounds.ymin_m || y > m_bounds.ymax_m)) {
         return Material::wall;
     }
@@ -841,20 +862,18 @@ void CameraRenderer::render(double x_m, double y_m, double heading_rad, const ap
                     // A run of one region under uniform light without noise:
                     // the level tables hold its bytes. jc counts in whole
                     // numbers, exactly the reference's col + 1 - 80.
+                    const int end = run_end(classes, col);
                     if (c == static_cast<uint8_t>(Material::floor)) {
                         double jc = col + kFirstJc;
-                        do {
+                        for (; col < end; ++col, jc += 1.0) {
                             dst[col] = m_floor_levels[speckle_index(line.base_x + jc * line.step_x,
                                                                     line.base_y + jc * line.step_y)];
-                            ++col;
-                            jc += 1.0;
-                        } while (col < kCols && classes[col] == c);
+                        }
                     } else {
                         const app::vision::Rgb level = m_material_levels[c];
-                        do {
+                        for (; col < end; ++col) {
                             dst[col] = level;
-                            ++col;
-                        } while (col < kCols && classes[col] == c);
+                        }
                     }
                     continue;
                 }
