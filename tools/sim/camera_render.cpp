@@ -75,13 +75,25 @@ void set_error(char* error, size_t capacity, const char* message) {
 // and scaled to unit variance. Each lane's variance is 65536^2 / 12, so the
 // sum's standard deviation is 65536 / sqrt(3) = 37837.23; the mean is
 // 4 x 65535 / 2 = 131070. Bounded at +-sqrt(12) = 3.46.
-double approx_normal(Rng* rng) {
+// approx_normal() as first written, lane by lane: render_reference() keeps
+// it, so that the tests hold approx_normal() below to it.
+double approx_normal_reference(Rng* rng) {
     const uint64_t bits = rng->next_u64();
     const uint64_t sum = (bits & 0xFFFFu) + ((bits >> 16) & 0xFFFFu) + ((bits >> 32) & 0xFFFFu) + (bits >> 48);
     return (static_cast<double>(sum) - 131070.0) * (1.0 / 37837.23);
 }
 
-uint8_t to_level(double v) {
+// The same value in fewer instructions: the lanes summed pairwise in 32-bit
+// halves (each pair's sum < 2^17 fits), and the sum (< 2^18) converted
+// exactly through a signed integer.
+inline double approx_normal(Rng* rng) {
+    const uint64_t bits = rng->next_u64();
+    const uint64_t pairs = (bits & 0x0000FFFF0000FFFFull) + ((bits >> 16) & 0x0000FFFF0000FFFFull);
+    const uint64_t sum = (pairs & 0xFFFFFFFFull) + (pairs >> 32);
+    return (static_cast<double>(static_cast<int64_t>(sum)) - 131070.0) * (1.0 / 37837.23);
+}
+
+inline uint8_t to_level(double v) {
     if (v <= 0.0) {
         return 0;
     }
@@ -141,6 +153,23 @@ bool circle_range(double t0, double d, double step_m, double reach, double* lo_j
     *lo_jc = t0 - half;
     *hi_jc = t0 + half;
     return true;
+}
+
+// Light, noise (drawn when sigma > 0) and clamping: level out =
+// clamp(round(factor x level + offset + noise)), per channel in order.
+// kReference: with approx_normal_reference().
+template <bool kReference = false>
+inline app::vision::Rgb finish_levels(const double* rgb, float factor_f, double offset, double sigma, Rng* noise) {
+    const double factor = static_cast<double>(factor_f);
+    double red = rgb[0] * factor + offset;
+    double green = rgb[1] * factor + offset;
+    double blue = rgb[2] * factor + offset;
+    if (sigma > 0.0) {
+        red += sigma * (kReference ? approx_normal_reference(noise) : approx_normal(noise));
+        green += sigma * (kReference ? approx_normal_reference(noise) : approx_normal(noise));
+        blue += sigma * (kReference ? approx_normal_reference(noise) : approx_normal(noise));
+    }
+    return app::vision::Rgb{to_level(red), to_level(green), to_level(blue)};
 }
 
 }  // namespace
@@ -654,7 +683,7 @@ Material CameraRenderer::centre_material(double cx, double cy, double radius, co
     return material;
 }
 
-void CameraRenderer::centre_colour(Material material, double cx, double cy, double* rgb) const {
+inline void CameraRenderer::centre_colour(Material material, double cx, double cy, double* rgb) const {
     const SceneColour& c = m_colours[static_cast<int>(material)];
     rgb[0] = c.r;
     rgb[1] = c.g;
@@ -708,18 +737,8 @@ void CameraRenderer::edge_colour(const PixelContext& pixel, int row, int col, do
     rgb[2] = blue;
 }
 
-app::vision::Rgb CameraRenderer::finish_pixel(const double* rgb, float factor_f) {
-    const double factor = static_cast<double>(factor_f);
-    double red = rgb[0] * factor + m_light.offset_levels;
-    double green = rgb[1] * factor + m_light.offset_levels;
-    double blue = rgb[2] * factor + m_light.offset_levels;
-    if (m_light.noise_sigma_levels > 0.0) {
-        const double sigma = m_light.noise_sigma_levels;
-        red += sigma * approx_normal(&m_noise);
-        green += sigma * approx_normal(&m_noise);
-        blue += sigma * approx_normal(&m_noise);
-    }
-    return app::vision::Rgb{to_level(red), to_level(green), to_level(blue)};
+inline app::vision::Rgb CameraRenderer::finish_pixel(const double* rgb, float factor_f) {
+    return finish_levels(rgb, factor_f, m_light.offset_levels, m_light.noise_sigma_levels, &m_noise);
 }
 
 void CameraRenderer::render_reference(double x_m, double y_m, double heading_rad, const app::vision::RgbView& out) {
@@ -760,7 +779,8 @@ void CameraRenderer::render_reference(double x_m, double y_m, double heading_rad
                     ++edge_pixels;
                     edge_colour(pixel, row, col, cx, cy, rgb);
                 }
-                dst[col] = finish_pixel(rgb, factor_row[col]);
+                dst[col] = finish_levels<true>(rgb, factor_row[col], m_light.offset_levels, m_light.noise_sigma_levels,
+                                               &m_noise);
             }
         }
     }
@@ -858,13 +878,26 @@ void CameraRenderer::render(double x_m, double y_m, double heading_rad, const ap
             int col = 0;
             while (col < kCols) {
                 const uint8_t c = classes[col];
-                if (c != kExactPixel && m_flat_light) {
-                    // A run of one region under uniform light without noise:
-                    // the level tables hold its bytes. jc counts in whole
-                    // numbers, exactly the reference's col + 1 - 80.
+                if (c != kExactPixel) {
+                    // A run of one region. jc counts in whole numbers: exactly
+                    // the reference's col + 1 - 80.
                     const int end = run_end(classes, col);
-                    if (c == static_cast<uint8_t>(Material::floor)) {
-                        double jc = col + kFirstJc;
+                    double jc = col + kFirstJc;
+                    if (!m_flat_light) {
+                        // Locals, not members: the byte stores could alias them.
+                        const Material material = static_cast<Material>(c);
+                        const double offset = m_light.offset_levels;
+                        const double sigma = m_light.noise_sigma_levels;
+                        Rng noise = m_noise;
+                        for (; col < end; ++col, jc += 1.0) {
+                            double rgb[3];
+                            centre_colour(material, line.base_x + jc * line.step_x, line.base_y + jc * line.step_y,
+                                          rgb);
+                            dst[col] = finish_levels(rgb, factor_row[col], offset, sigma, &noise);
+                        }
+                        m_noise = noise;
+                    } else if (c == static_cast<uint8_t>(Material::floor)) {
+                        // Uniform light without noise: the level tables hold the bytes.
                         for (; col < end; ++col, jc += 1.0) {
                             dst[col] = m_floor_levels[speckle_index(line.base_x + jc * line.step_x,
                                                                     line.base_y + jc * line.step_y)];
@@ -880,13 +913,12 @@ void CameraRenderer::render(double x_m, double y_m, double heading_rad, const ap
                 const double jc = col + 1.0 - kCols / 2.0;
                 const double cx = line.base_x + jc * line.step_x;
                 const double cy = line.base_y + jc * line.step_y;
+                // Near an edge: the per-pixel test, then the samples if it is one.
                 bool edge = false;
-                Material material = static_cast<Material>(c);
                 PixelContext pixel{x_m, y_m, cos_h, sin_h, nullptr, 0, false};
-                if (c == kExactPixel) {
-                    column_context(row_shapes, col, &pixel);
-                    material = centre_material(cx, cy, radius, pixel.shapes, pixel.count, pixel.walls, &edge);
-                }
+                column_context(row_shapes, col, &pixel);
+                const Material material =
+                    centre_material(cx, cy, radius, pixel.shapes, pixel.count, pixel.walls, &edge);
                 double rgb[3];
                 if (!edge) {
                     centre_colour(material, cx, cy, rgb);
