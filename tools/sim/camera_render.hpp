@@ -48,19 +48,21 @@
 //! the column, eq. 3.20, so per sub-row a forward distance and a lateral step
 //! per column, exact) and the obstacles' and tapes' shapes. render() draws by
 //! spans: a row's pixel centres lie on a straight line in the world, along
-//! which each shape's signed_extent (and the walls' test) is convex and
-//! piecewise linear (a circle's: a hyperbola's branch) in the column, so per
-//! shape the columns whose pixel is wholly inside it and those wholly outside
-//! follow in closed form. Those spans are computed with a margin against
-//! rounding (a 1e-9 fraction of the coordinates, and a column more) and
-//! taken in the shapes' order of precedence; only the columns left between
-//! them, near a boundary, get the per-pixel test, and only the shapes that
-//! reach the row are tested there and in its samples. Every byte and every
-//! supersampled pixel is the same as the per-pixel method's
-//! (render_reference(), which the tests compare with). Under uniform light
-//! without noise (the simulator's default) a pixel wholly in one region comes
-//! from a table of output bytes per material and per speckle cell, filled by
-//! the same arithmetic. init() allocates (std::vector); render() never does.
+//! which each shape's signed_extent (and the walls' test) is convex (a
+//! rectangle's piecewise linear, a circle's a hyperbola's branch) in the
+//! column, so per shape the columns whose pixel is wholly inside it and those
+//! wholly outside it follow in closed form. The spans are computed with a
+//! margin against rounding (a 1e-9 fraction of the coordinates, and a column
+//! more at each end) and taken in the shapes' order of precedence; only the
+//! columns left between them, near a boundary, get the per-pixel test, against
+//! the shapes whose span reaches that column (the others lie wholly outside
+//! the pixel and all its samples), and the supersampling when it finds an
+//! edge. A run of columns of one region is drawn in one loop; under uniform
+//! light without noise (the simulator's default) its bytes come from a table
+//! per material and per floor speckle cell, filled by the same arithmetic.
+//! Every byte, every noise draw (in the same order) and the edge count are
+//! those of the per-pixel method, render_reference(), which the tests compare
+//! render() with. init() allocates (std::vector); render() never does.
 #pragma once
 
 #include <cstddef>
