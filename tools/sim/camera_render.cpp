@@ -696,11 +696,8 @@ inline void CameraRenderer::centre_colour(Material material, double cx, double c
     }
 }
 
-void CameraRenderer::edge_colour(const PixelContext& pixel, int row, int col, double cx, double cy,
-                                 double* rgb) const {
+void CameraRenderer::count_samples(const PixelContext& pixel, int row, int col, int* counts) const {
     const int s = m_samples;
-    const double inv_samples = 1.0 / (s * s);
-    int counts[kMaterialCount] = {};
     for (int a = 0; a < s; ++a) {
         const size_t sr = static_cast<size_t>(row * s + a);
         const double sb_x = pixel.x_m + m_sub_forward_m[sr] * pixel.cos_h;
@@ -714,6 +711,36 @@ void CameraRenderer::edge_colour(const PixelContext& pixel, int row, int col, do
             ++counts[static_cast<int>(classify(px, py, pixel.shapes, pixel.count, pixel.walls))];
         }
     }
+}
+
+void CameraRenderer::count_samples_one_shape(const PixelContext& pixel, int row, int col, int* counts) const {
+    // classify() with one shape and no walls: a sample is the shape's or the
+    // floor. Counted without a branch per sample (half of them fall either
+    // way, which no branch predictor guesses); the same decisions.
+    FW_ASSERT(pixel.count == 1 && !pixel.walls);
+    const Shape& shape = m_shapes[pixel.shapes[0]];
+    const int s = m_samples;
+    int inside = 0;
+    for (int a = 0; a < s; ++a) {
+        const size_t sr = static_cast<size_t>(row * s + a);
+        const double sb_x = pixel.x_m + m_sub_forward_m[sr] * pixel.cos_h;
+        const double sb_y = pixel.y_m + m_sub_forward_m[sr] * pixel.sin_h;
+        const double ss_x = -m_sub_lateral_m[sr] * pixel.sin_h;
+        const double ss_y = m_sub_lateral_m[sr] * pixel.cos_h;
+        const double* columns = &m_sub_column[static_cast<size_t>(col * s)];
+        for (int b = 0; b < s; ++b) {
+            const double px = sb_x + columns[b] * ss_x;
+            const double py = sb_y + columns[b] * ss_y;
+            inside += signed_extent(shape, px, py) < 0.0 ? 1 : 0;
+        }
+    }
+    counts[static_cast<int>(shape.material)] += inside;
+    counts[static_cast<int>(Material::floor)] += s * s - inside;
+}
+
+void CameraRenderer::mix_samples(const int* counts, double cx, double cy, double* rgb) const {
+    const int s = m_samples;
+    const double inv_samples = 1.0 / (s * s);
     double red = 0.0;
     double green = 0.0;
     double blue = 0.0;
@@ -735,6 +762,13 @@ void CameraRenderer::edge_colour(const PixelContext& pixel, int row, int col, do
     rgb[0] = red;
     rgb[1] = green;
     rgb[2] = blue;
+}
+
+void CameraRenderer::edge_colour(const PixelContext& pixel, int row, int col, double cx, double cy,
+                                 double* rgb) const {
+    int counts[kMaterialCount] = {};
+    count_samples(pixel, row, col, counts);
+    mix_samples(counts, cx, cy, rgb);
 }
 
 inline app::vision::Rgb CameraRenderer::finish_pixel(const double* rgb, float factor_f) {
@@ -924,7 +958,13 @@ void CameraRenderer::render(double x_m, double y_m, double heading_rad, const ap
                     centre_colour(material, cx, cy, rgb);
                 } else {
                     ++edge_pixels;
-                    edge_colour(pixel, row, col, cx, cy, rgb);
+                    int counts[kMaterialCount] = {};
+                    if (pixel.count == 1 && !pixel.walls) {
+                        count_samples_one_shape(pixel, row, col, counts);
+                    } else {
+                        count_samples(pixel, row, col, counts);
+                    }
+                    mix_samples(counts, cx, cy, rgb);
                 }
                 dst[col] = finish_pixel(rgb, factor_row[col]);
                 ++col;

@@ -222,7 +222,11 @@ private:
     Material centre_material(double cx, double cy, double radius, const uint32_t* shapes, size_t count, bool walls,
                              bool* edge) const;
     void centre_colour(Material material, double cx, double cy, double* rgb) const;
+    //! A pixel near an edge: its samples counted per material, then mixed.
     void edge_colour(const PixelContext& pixel, int row, int col, double cx, double cy, double* rgb) const;
+    void count_samples(const PixelContext& pixel, int row, int col, int* counts) const;
+    void count_samples_one_shape(const PixelContext& pixel, int row, int col, int* counts) const;
+    void mix_samples(const int* counts, double cx, double cy, double* rgb) const;
     //! Light, noise (advancing the stream when on) and clamping.
     app::vision::Rgb finish_pixel(const double* rgb, float factor_f);
     //! A row's shapes (m_row_shapes, m_row_near: those not wholly outside
