@@ -137,21 +137,26 @@ private:
     bool have_previous_ = false;  // the last frame's camera pose, for its view
     double previous_x_m_ = 0.0, previous_y_m_ = 0.0, previous_heading_rad_ = 0.0;
     MoverTrack tracks_[kMaxMoverTracks] = {};
+    // The per-frame scratch below is written before it is read (find_blobs()
+    // clears what it counts into; the last frame's counts are read only
+    // after a first frame, have_previous_), so it carries no initialiser: in
+    // the firmware's static navigator a zeroing constructor would touch its
+    // 56 KB of pages at start for nothing.
     static constexpr int kMaxBlobs = 32;
-    Blob blobs_[kMaxBlobs] = {};
-    uint16_t points_[kMoverSquareCells * kMoverSquareCells] = {};
-    int16_t label_[kMoverSquareCells * kMoverSquareCells] = {};
-    int16_t queue_[kMoverSquareCells * kMoverSquareCells] = {};
-    uint16_t previous_points_[kMoverSquareCells * kMoverSquareCells] = {};
+    Blob blobs_[kMaxBlobs];
+    uint16_t points_[kMoverSquareCells * kMoverSquareCells];
+    int16_t label_[kMoverSquareCells * kMoverSquareCells];
+    int16_t queue_[kMoverSquareCells * kMoverSquareCells];
+    uint16_t previous_points_[kMoverSquareCells * kMoverSquareCells];
     // This frame's points' extent in each cell, 1/250 of a cell (the spread rule).
-    uint8_t low_x_[kMoverSquareCells * kMoverSquareCells] = {};
-    uint8_t high_x_[kMoverSquareCells * kMoverSquareCells] = {};
-    uint8_t low_y_[kMoverSquareCells * kMoverSquareCells] = {};
-    uint8_t high_y_[kMoverSquareCells * kMoverSquareCells] = {};
+    uint8_t low_x_[kMoverSquareCells * kMoverSquareCells];
+    uint8_t high_x_[kMoverSquareCells * kMoverSquareCells];
+    uint8_t low_y_[kMoverSquareCells * kMoverSquareCells];
+    uint8_t high_y_[kMoverSquareCells * kMoverSquareCells];
     int previous_ox_ = 0, previous_oy_ = 0;
-    double sum_x_[kMaxBlobs] = {};
-    double sum_y_[kMaxBlobs] = {};
-    int blob_points_[kMaxBlobs] = {};
+    double sum_x_[kMaxBlobs];
+    double sum_y_[kMaxBlobs];
+    int blob_points_[kMaxBlobs];
 };
 
 }  // namespace nav
