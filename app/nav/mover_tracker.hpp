@@ -12,12 +12,15 @@
 //!
 //! What it does, once a frame (observe()):
 //! - the frame's blue floor points are counted into 10 cm cells of a
-//!   6.4 m square round the robot; a cell with more points than the vision
-//!   grid's own threshold (VisionGridConfig::min_points_exclusive) is blue;
+//!   6.4 m square round the robot; a cell is blue by the vision grid's own
+//!   rules (more points than VisionGridConfig::min_points_exclusive, spread
+//!   at least min_spread_m across it: a sliver of a static base's face on
+//!   a cell border, growing as the robot nears, is not a leading edge);
 //! - 8-connected blue cells make a blob: its centroid (of the points), its
 //!   extent, and how many of its cells are *fresh*: blue now, without a
-//!   single blue point in the last frame, and well inside the last frame's
-//!   view. A static base seen again lands where it was (its edge cells
+//!   single blue point in the last frame, well inside the last frame's
+//!   view, and not held by the vision grid (observe()'s `mapped`). A static
+//!   base seen again lands where it was (its edge cells
 //!   grow and shrink as the view moves, but keep some points); a base that
 //!   moved lands on floor the camera saw bare a frame ago, at its leading
 //!   edge;
@@ -50,9 +53,10 @@
 //! the way is at most kMaxStampSteps long). The misses left are mostly the
 //! crossings at 1.2 m/s, faster than the robot.
 //!
-//! Memory: fixed (the cell counts of this frame and the last, labels and
-//! flood queue of the 64 x 64 square, 16 tracks, 32 blobs a frame);
-//! bounded: one flood over the square a frame.
+//! Memory: fixed (the cell counts of this frame and the last, the points'
+//! extent in each cell, labels and flood queue of the 64 x 64 square, 16
+//! tracks, 32 blobs a frame: 56 KB); bounded: one flood over the square a
+//! frame.
 #pragma once
 
 #include <cstdint>
@@ -101,9 +105,9 @@ public:
     //! (observe() or coast()), seen from the camera at (robot_x_m, robot_y_m,
     //! heading_rad), which centres the square the tracker looks in.
     //! `footprint` is the camera's view on the floor (robot frame), placed
-    //! at the camera's pose: a blob that reaches the view's edge is seen only
-    //! in part and its centroid moves with the view, so it neither measures
-    //! a velocity nor counts as evidence.
+    //! at this frame's camera pose and the last's: a fresh cell lies well
+    //! inside the last view, and a velocity is measured over the cells well
+    //! inside both (see the header).
     //! `mapped` (may be null): the vision grid before the frame went in; a
     //! cell it holds at all (certainty above 0) is not fresh.
     void observe(const FloorPoint* blue, int count, double dt_s, double robot_x_m, double robot_y_m,
