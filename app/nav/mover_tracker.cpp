@@ -19,7 +19,8 @@ constexpr double kMatchRadius_m = 0.5;
 // updates' weighing less by kEvidenceDecay each; a mover's leading edge
 // enters a new row of cells every few updates (a 0.5 m base at 0.3 m/s:
 // five cells every third of a second), a static base's edge a stray cell
-// now and then (the pose's error).
+// now and then (the pose's error): two cells, more than one stray one.
+// Measured on the crossing sweep (52 of 64 reached): 3 reach 51, 4 reach 49.
 constexpr double kEvidenceDecay = 0.9;
 constexpr double kMovingEvidence = 2.0;
 // Forgotten after two seconds unseen: a mover beside the robot stays on
