@@ -69,6 +69,7 @@ Firmware::Firmware()
       m_parameters{},
       m_loop(kBasePeriod_us),
       m_link(drv::rflex::LinkConfig{}),
+      m_sonar_poses(),
       m_last_camera_state(drv::camera::CameraState::off),
       m_port(hal::kNoSerialPort),
       m_console_open(false),
@@ -97,6 +98,7 @@ bool Firmware::start(const FirmwareSetup& setup, const Parameters& parameters) {
     m_setup = setup;
     m_parameters = parameters;
     m_link = drv::rflex::RflexLink(parameters.rflex);
+    m_sonar_poses.reset();
     const hal::OpenResult link_opened = hal::serial_open(setup.serial_path, hal::SerialConfig{}, &m_port);
     if (link_opened.status != hal::Status::ok) {
         std::fprintf(stderr, "b21r-fw: cannot open serial device %s: %s\n", setup.serial_path,
@@ -433,7 +435,7 @@ void Firmware::step_navigation(uint64_t now_us) {
             continue;  // seen last cycle already: each reading counts once (VFH)
         }
         const drv::rflex::SensorPose sensor =
-            drv::rflex::sonar_pose_in_heading_frame(m_link.config().model, i, odometry.bearing_counts);
+            m_sonar_poses.pose(m_link.config().model, i, odometry.bearing_counts);
         samples[sample_count++] = app::nav::SonarSample{reading.range_m, pose.x_m + c * sensor.x_m - s * sensor.y_m,
                                                         pose.y_m + s * sensor.x_m + c * sensor.y_m,
                                                         pose.theta_rad + sensor.yaw_rad, reading.valid,

@@ -181,6 +181,7 @@ private:
     Parameters m_parameters;
     Superloop m_loop;
     drv::rflex::RflexLink m_link;
+    drv::rflex::SonarPoseCache m_sonar_poses;  // of m_link's model: reset with it
     //! Default-initialized (not in the constructor's list): its members
     //! carry their own initializers, and its 57.6 KB frame is written before
     //! it is read; value-initialization zeroed it at every start, faulting 14

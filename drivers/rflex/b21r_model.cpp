@@ -86,6 +86,23 @@ SensorPose sonar_pose_in_heading_frame(const B21rModel& model, size_t index, int
     return SensorPose{radius_m * std::cos(yaw_rad), radius_m * std::sin(yaw_rad), yaw_rad};
 }
 
+void SonarPoseCache::reset() {
+    for (size_t i = 0; i < kMaxSonars; ++i) {
+        m_known[i] = false;
+    }
+}
+
+SensorPose SonarPoseCache::pose(const B21rModel& model, size_t index, int32_t bearing_counts) {
+    FW_ASSERT(index < kMaxSonars);
+    if (!m_known[index] || (!m_on_body[index] && m_bearing_counts[index] != bearing_counts)) {
+        m_pose[index] = sonar_pose_in_heading_frame(model, index, bearing_counts);
+        m_bearing_counts[index] = bearing_counts;
+        m_on_body[index] = index < body_sonar_count(model);
+        m_known[index] = true;
+    }
+    return m_pose[index];
+}
+
 double bump_panel_angle_in_heading_frame(const B21rModel& model, size_t panel, int32_t bearing_counts) {
     FW_ASSERT(panel < kBumpPanels);
     if (panel < kBodyBumpPanels) {

@@ -118,6 +118,23 @@ double enclosure_twist_rad(const B21rModel& model, int32_t bearing_counts);
 //! poses depend on it). An index out of range is a programming error.
 SensorPose sonar_pose_in_heading_frame(const B21rModel& model, size_t index, int32_t bearing_counts);
 
+//! sonar_pose_in_heading_frame() remembered: a body sonar's pose is worked
+//! out once, a base sonar's once per bearing (its sine and cosine were 2 M
+//! instructions of a walled-lab run, nearly all for poses that had not
+//! changed). The same bits as the function; one model between resets.
+class SonarPoseCache {
+public:
+    //! Forgets every pose (a new model).
+    void reset();
+    SensorPose pose(const B21rModel& model, size_t index, int32_t bearing_counts);
+
+private:
+    SensorPose m_pose[kMaxSonars] = {};
+    int32_t m_bearing_counts[kMaxSonars] = {};  // the bearing a base sonar's pose is for
+    bool m_on_body[kMaxSonars] = {};            // the pose holds at any bearing
+    bool m_known[kMaxSonars] = {};
+};
+
 //! Centre direction of bump panel 0..13 in the heading frame.
 double bump_panel_angle_in_heading_frame(const B21rModel& model, size_t panel, int32_t bearing_counts);
 

@@ -2,7 +2,9 @@
 // enclosure over the fixed base, conversions.
 #include <CppUTest/TestHarness.h>
 
+#include <climits>
 #include <cmath>
+#include <cstring>
 
 #include "rflex/b21r_model.hpp"
 
@@ -106,4 +108,30 @@ TEST(RflexModel, ConvertsBatteryAndIrReadings) {
     DOUBLES_EQUAL(0.0, drv::rflex::ir_range_m(kModel, 0), 1e-12);
     DOUBLES_EQUAL(0.0, drv::rflex::ir_range_m(kModel, 250), 1e-12);  // 0.064 m: below 0.10
     DOUBLES_EQUAL(4000.0 / (150.0 * 150.0), drv::rflex::ir_range_m(kModel, 150), 1e-12);
+}
+
+namespace {
+bool same_bits(const drv::rflex::SensorPose& a, const drv::rflex::SensorPose& b) {
+    return std::memcmp(&a.x_m, &b.x_m, sizeof a.x_m) == 0 && std::memcmp(&a.y_m, &b.y_m, sizeof a.y_m) == 0 &&
+           std::memcmp(&a.yaw_rad, &b.yaw_rad, sizeof a.yaw_rad) == 0;
+}
+}  // namespace
+
+TEST(RflexModel, TheSonarPoseCacheGivesTheFunctionsBitsForEverySonarAsTheBearingComesAndGoes) {
+    drv::rflex::SonarPoseCache cache;
+    const int32_t bearings[] = {0, kQuarterTurn_counts, kQuarterTurn_counts, -7, 0, INT32_MAX, INT32_MIN, -7};
+    for (const int32_t bearing : bearings) {
+        for (size_t i = 0; i < drv::rflex::sonar_count(kModel); ++i) {
+            CHECK(same_bits(drv::rflex::sonar_pose_in_heading_frame(kModel, i, bearing), cache.pose(kModel, i, bearing)));
+        }
+    }
+}
+
+TEST(RflexModel, TheSonarPoseCacheForgetsItsPosesOnReset) {
+    drv::rflex::SonarPoseCache cache;
+    drv::rflex::B21rModel turned = kModel;
+    turned.body_ring_start_rad += 0.5;
+    (void)cache.pose(kModel, 3, 0);
+    cache.reset();
+    CHECK(same_bits(drv::rflex::sonar_pose_in_heading_frame(turned, 3, 0), cache.pose(turned, 3, 0)));
 }
