@@ -287,6 +287,8 @@ void Planner::stamp_distances(uint8_t kind, const uint8_t* cost_by_distance2, in
     std::memset(squared, cap * cap, sizeof squared);
     uint8_t* sq = squared + kMaxStampRadius;
     uint8_t d2[kGridCells];
+    uint8_t band[kGridCells];  // the row's band costs in the region, 0 outside it
+    std::memset(band, 0, sizeof band);
     // A row with no obstacle cell (of any kind) within r rows has every
     // column distance at the cap, every squared distance beyond the band,
     // and so no cost to stamp: skipped. near[] counts the rows with one in
@@ -316,12 +318,17 @@ void Planner::stamp_distances(uint8_t kind, const uint8_t* cost_by_distance2, in
                 d2[x] = candidate < d2[x] ? candidate : d2[x];
             }
         }
-        uint8_t* cost_row = cell_cost_ + y * kGridCells;
+        // The table's lookups alone (no compare or branch between them),
+        // then the larger cost over the whole row at once, vectorized: band[]
+        // is zero outside the region, so cells outside it keep theirs.
+        // (Unrolled: the loop's own count and test were half its instructions.)
+#pragma GCC unroll 8
         for (int x = region_x0_; x <= region_x1_; ++x) {
-            const uint8_t cost = cost_by_distance2[d2[x]];
-            if (cost > cost_row[x]) {
-                cost_row[x] = cost;
-            }
+            band[x] = cost_by_distance2[d2[x]];
+        }
+        uint8_t* cost_row = cell_cost_ + y * kGridCells;
+        for (int x = 0; x < kGridCells; ++x) {
+            cost_row[x] = band[x] > cost_row[x] ? band[x] : cost_row[x];
         }
     }
 }

@@ -989,6 +989,28 @@ TEST(NavPlanner, ItsCostMapEqualsOneComputedFromScratchOnRandomGrids) {
     }
 }
 
+TEST(NavPlanner, ItsCostMapEqualsOneComputedFromScratchInEveryCellOfARegionUpToItsEdges) {
+    // Every cell, the region's first and last columns and rows among them
+    // (the band's lookups run over the region's columns only).
+    TestRng rng{0xC0FFEEull};
+    for (int trial = 0; trial < 4; ++trial) {
+        PlannerConfig config;
+        config.camera_only_extra_m = trial % 2 == 0 ? 0.0 : 0.15;
+        g_planner.configure(config);
+        random_clutter(rng, 5.05, 5.05, 150, nullptr);
+        const bool relaxed = trial >= 2;
+        (void)g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 6.05, 5.55, relaxed, nullptr);
+        // The region: 3 m round the robot's and the goal's cells (50, 50)
+        // and (60, 55); the goal's cell costs 0 whatever is near.
+        for (int iy = 50 - 30; iy <= 55 + 30; ++iy) {
+            for (int ix = 50 - 30; ix <= 60 + 30; ++ix) {
+                if (ix == 60 && iy == 55) continue;
+                LONGS_EQUAL(reference_cell_cost(config, ix, iy, relaxed), g_planner.cell_cost(ix, iy));
+            }
+        }
+    }
+}
+
 TEST(NavPlanner, ItsCostMapInARegionEqualsTheWholeWindowsThere) {
     // The region's transform scans the band's reach beyond the region, so
     // its cells cost what the whole window's do.
