@@ -355,13 +355,31 @@ void Planner::run_search(int goal_local, int stop_local) {
     // the true cost, and consistent, so a settled cell's cost is final and
     // the search may stop at the robot's cell). Each heap slot keeps its
     // cell's priority beside it (heap_key_), so a comparison is one load.
+    // The octile distances of the region's rows are worked out before the
+    // search, a row at a time (16-bit lanes, vectorized: pmaxsw, pminsw),
+    // and a push looks its cell's up: at the push, nine instructions of
+    // the cell's x, y, their distances, min and max were 9 M instructions of
+    // the walled lab's searches. (The same sums: the keys, and so the heap's
+    // order, are the same.)
     const int stop_x = stop_local % kGridCells, stop_y = stop_local / kGridCells;
-    auto priority = [&](int x, int y, uint32_t cost_so_far) {
-        const int dx = std::abs(x - stop_x), dy = std::abs(y - stop_y);
-        const int lo = dx < dy ? dx : dy, hi = dx < dy ? dy : dx;
-        return cost_so_far + static_cast<uint32_t>(kStraightStep) * static_cast<uint32_t>(hi) +
-               static_cast<uint32_t>(kDiagonalStep - kStraightStep) * static_cast<uint32_t>(lo);
-    };
+    static_assert(kDiagonalStep * kGridCells <= INT16_MAX, "an octile distance across the window fits 16 bits");
+    {
+        int16_t column_distance[kGridCells];
+        for (int x = 0; x < kGridCells; ++x) {
+            column_distance[x] = static_cast<int16_t>(std::abs(x - stop_x));
+        }
+        for (int y = region_y0_; y <= region_y1_; ++y) {
+            const int16_t dy = static_cast<int16_t>(std::abs(y - stop_y));
+            uint16_t* const row = octile_to_robot_ + y * kGridCells;
+            for (int x = 0; x < kGridCells; ++x) {
+                const int16_t dx = column_distance[x];
+                const int16_t lo = dx < dy ? dx : dy, hi = dx < dy ? dy : dx;
+                row[x] = static_cast<uint16_t>(static_cast<int16_t>(kStraightStep) * hi +
+                                               static_cast<int16_t>(kDiagonalStep - kStraightStep) * lo);
+            }
+        }
+    }
+    const uint16_t* const octile = octile_to_robot_;
     // Indices are unsigned (size_t) in the loop: a window cell's x and y
     // are then a mask and a shift, and a heap slot needs no sign extension.
     int16_t* const heap = heap_;
@@ -434,12 +452,11 @@ void Planner::run_search(int goal_local, int stop_local) {
             at = size++;
             heap_key[size] = kUnreached;  // the slot after the last (pop_root)
         }
-        sift_up(at, static_cast<int16_t>(next), priority(static_cast<int>(next % kGridCells),
-                                                         static_cast<int>(next / kGridCells), candidate));
+        sift_up(at, static_cast<int16_t>(next), candidate + octile[next]);
     };
 
     cost[goal_local] = 0;
-    place(0, static_cast<int16_t>(goal_local), priority(goal_local % kGridCells, goal_local / kGridCells, 0));
+    place(0, static_cast<int16_t>(goal_local), octile[goal_local]);
     size = 1;
     heap_key[1] = kUnreached;
     // The region's inside (every neighbour in it) as unsigned ranges: x - (x0 + 1) < x1 - x0 - 1.

@@ -213,6 +213,7 @@ private:
     uint8_t obstacle_[kPlannerCells];
     uint8_t cell_cost_[kPlannerCells];  // 255 impassable, else the band cost
     uint32_t cost_to_goal_[kPlannerCells];
+    uint16_t octile_to_robot_[kPlannerCells];  // the search's heuristic, its region's rows (run_search)
     // Window cells number 16384: a local index fits 16 bits.
     int16_t path_ix_[kMaxPathCells];        // the last plan's path, world cells, robot first
     int16_t path_iy_[kMaxPathCells];
