@@ -198,6 +198,17 @@ void clear_cone(HistogramGrid& grid, const SonarSample& sample, const ConeTrig& 
         return EdgeBound{!(std::fabs(nx) < 1e-9), nx > 0.0, std::fabs(nx) < 1e-9 ? 0.0 : -ny / nx};
     };
     const EdgeBound edges[2] = {edge_bound(n1x, n1y), edge_bound(n2x, n2y)};
+    // The slopes of the edges that bound each end, in the edges' order (the
+    // same on every row: sorted out once, not tested a row).
+    double lower_slopes[2], upper_slopes[2];
+    int lower_edges = 0, upper_edges = 0;
+    for (const EdgeBound& edge : edges) {
+        if (edge.bounds && edge.lower) {
+            lower_slopes[lower_edges++] = edge.slope;
+        } else if (edge.bounds) {
+            upper_slopes[upper_edges++] = edge.slope;
+        }
+    }
     // An edge nearly along the rows meets a row at an x that rounding moves
     // far (its error over the edge's |nx|): then every cell near the
     // interval's ends is tested, as the widened interval's walk does. Else
@@ -209,17 +220,14 @@ void clear_cone(HistogramGrid& grid, const SonarSample& sample, const ConeTrig& 
         const double half_chord2 = reach2 - oy * oy;
         const double half_chord = half_chord2 > 0.0 ? std::sqrt(half_chord2) : 0.0;
         double lo = -half_chord, hi = half_chord;
-        for (const EdgeBound& edge : edges) {
-            if (!edge.bounds) {
-                continue;
-            }
-            const double bound = edge.slope * oy;
-            // (Comparisons, not fmax/fmin: those are calls at -O2, and nothing here is NaN.)
-            if (edge.lower) {
-                lo = bound > lo ? bound : lo;
-            } else {
-                hi = bound < hi ? bound : hi;
-            }
+        // (Comparisons, not fmax/fmin: those are calls at -O2, and nothing here is NaN.)
+        for (int k = 0; k < lower_edges; ++k) {
+            const double bound = lower_slopes[k] * oy;
+            lo = bound > lo ? bound : lo;
+        }
+        for (int k = 0; k < upper_edges; ++k) {
+            const double bound = upper_slopes[k] * oy;
+            hi = bound < hi ? bound : hi;
         }
         auto inside = [&](int ix) {
             const double ox = cell_centre_m(ix) - sample.sensor_x_m;
