@@ -52,7 +52,9 @@ uint8_t sonar_id_from_index(const B21rModel& model, size_t index) {
 bool sonar_is_on_base(const B21rModel& model, size_t index) { return index >= body_sonar_count(model); }
 
 double normalize_angle_rad(double angle_rad) {
-    double a = std::fmod(angle_rad, 2.0 * kPi);
+    // fmod(x, y) is x itself (exactly, its sign of zero too) when |x| < |y|:
+    // called only for angles a turn or more away.
+    double a = std::fabs(angle_rad) < 2.0 * kPi ? angle_rad : std::fmod(angle_rad, 2.0 * kPi);
     if (a <= -kPi) {
         a += 2.0 * kPi;
     } else if (a > kPi) {

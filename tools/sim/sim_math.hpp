@@ -16,17 +16,28 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2.0 * kPi;
 constexpr double kRadiansPerDegree = kPi / 180.0;
 
+// fmod(x, y) is exact, and x itself (its sign of zero too) when |x| < |y|:
+// the wraps below call it only for an angle outside the range already, the
+// same bits either way (the calls were 1 % of a walled-lab run, nearly all
+// for angles that needed no wrap).
+
 //! Wraps an angle into [-pi, pi).
 inline double wrap_angle_rad(double a) {
-    a = std::fmod(a + kPi, kTwoPi);
-    if (a < 0.0) {
-        a += kTwoPi;
+    a += kPi;
+    if (!(a >= 0.0 && a < kTwoPi)) {
+        a = std::fmod(a, kTwoPi);
+        if (a < 0.0) {
+            a += kTwoPi;
+        }
     }
     return a - kPi;
 }
 
 //! Wraps an angle into [0, 2 pi).
 inline double wrap_positive_rad(double a) {
+    if (a >= 0.0 && a < kTwoPi) {
+        return a;
+    }
     a = std::fmod(a, kTwoPi);
     return a < 0.0 ? a + kTwoPi : a;
 }

@@ -135,3 +135,38 @@ TEST(RflexModel, TheSonarPoseCacheForgetsItsPosesOnReset) {
     cache.reset();
     CHECK(same_bits(drv::rflex::sonar_pose_in_heading_frame(turned, 3, 0), cache.pose(turned, 3, 0)));
 }
+
+TEST(RflexModel, NormalizesAnAngleWithTheBitsOfTheWrapThatCallsFmodOnEveryAngle) {
+    // normalize_angle_rad() calls fmod only a turn or more away: the
+    // reference calls it on every angle.
+    auto reference = [](double angle_rad) {
+        double a = std::fmod(angle_rad, 2.0 * drv::rflex::kPi);
+        if (a <= -drv::rflex::kPi) {
+            a += 2.0 * drv::rflex::kPi;
+        } else if (a > drv::rflex::kPi) {
+            a -= 2.0 * drv::rflex::kPi;
+        }
+        return a;
+    };
+    auto bits = [](double x) {
+        uint64_t b = 0;
+        std::memcpy(&b, &x, sizeof b);
+        return b;
+    };
+    const double turn = 2.0 * drv::rflex::kPi;
+    const double edges[] = {0.0, drv::rflex::kPi, turn, 2.0 * turn, 1e6};
+    for (const double edge : edges) {
+        for (const double sign : {1.0, -1.0}) {
+            double x = sign * edge;
+            for (int k = 0; k < 3; ++k) x = std::nextafter(x, -INFINITY);
+            for (int k = 0; k < 7; ++k, x = std::nextafter(x, INFINITY)) {
+                CHECK_EQUAL(bits(reference(x)), bits(drv::rflex::normalize_angle_rad(x)));
+            }
+        }
+    }
+    CHECK_EQUAL(bits(reference(-0.0)), bits(drv::rflex::normalize_angle_rad(-0.0)));
+    for (int i = -20000; i <= 20000; ++i) {
+        const double x = i * 0.00731;  // -146 to 146 rad
+        CHECK_EQUAL(bits(reference(x)), bits(drv::rflex::normalize_angle_rad(x)));
+    }
+}
