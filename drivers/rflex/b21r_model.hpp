@@ -119,9 +119,11 @@ double enclosure_twist_rad(const B21rModel& model, int32_t bearing_counts);
 SensorPose sonar_pose_in_heading_frame(const B21rModel& model, size_t index, int32_t bearing_counts);
 
 //! sonar_pose_in_heading_frame() remembered: a body sonar's pose is worked
-//! out once, a base sonar's once per bearing (its sine and cosine were 2 M
-//! instructions of a walled-lab run, nearly all for poses that had not
-//! changed). The same bits as the function; one model between resets.
+//! out once, a base sonar's once per bearing (the function's sines and
+//! cosines were 2.1 M instructions of a walled-lab run; the cache saves
+//! 1.5 M of them: the bearing changes from nearly every cycle to the next,
+//! so most base sonars' poses are still worked out). The same bits as the
+//! function; one model between resets.
 class SonarPoseCache {
 public:
     //! Forgets every pose (a new model).
