@@ -2,7 +2,9 @@
 // enclosure over the fixed base, conversions.
 #include <CppUTest/TestHarness.h>
 
+#include <climits>
 #include <cmath>
+#include <cstring>
 
 #include "rflex/b21r_model.hpp"
 
@@ -106,4 +108,65 @@ TEST(RflexModel, ConvertsBatteryAndIrReadings) {
     DOUBLES_EQUAL(0.0, drv::rflex::ir_range_m(kModel, 0), 1e-12);
     DOUBLES_EQUAL(0.0, drv::rflex::ir_range_m(kModel, 250), 1e-12);  // 0.064 m: below 0.10
     DOUBLES_EQUAL(4000.0 / (150.0 * 150.0), drv::rflex::ir_range_m(kModel, 150), 1e-12);
+}
+
+namespace {
+bool same_bits(const drv::rflex::SensorPose& a, const drv::rflex::SensorPose& b) {
+    return std::memcmp(&a.x_m, &b.x_m, sizeof a.x_m) == 0 && std::memcmp(&a.y_m, &b.y_m, sizeof a.y_m) == 0 &&
+           std::memcmp(&a.yaw_rad, &b.yaw_rad, sizeof a.yaw_rad) == 0;
+}
+}  // namespace
+
+TEST(RflexModel, TheSonarPoseCacheGivesTheFunctionsBitsForEverySonarAsTheBearingComesAndGoes) {
+    drv::rflex::SonarPoseCache cache;
+    const int32_t bearings[] = {0, kQuarterTurn_counts, kQuarterTurn_counts, -7, 0, INT32_MAX, INT32_MIN, -7};
+    for (const int32_t bearing : bearings) {
+        for (size_t i = 0; i < drv::rflex::sonar_count(kModel); ++i) {
+            CHECK(same_bits(drv::rflex::sonar_pose_in_heading_frame(kModel, i, bearing), cache.pose(kModel, i, bearing)));
+        }
+    }
+}
+
+TEST(RflexModel, TheSonarPoseCacheForgetsItsPosesOnReset) {
+    drv::rflex::SonarPoseCache cache;
+    drv::rflex::B21rModel turned = kModel;
+    turned.body_ring_start_rad += 0.5;
+    (void)cache.pose(kModel, 3, 0);
+    cache.reset();
+    CHECK(same_bits(drv::rflex::sonar_pose_in_heading_frame(turned, 3, 0), cache.pose(turned, 3, 0)));
+}
+
+TEST(RflexModel, NormalizesAnAngleWithTheBitsOfTheWrapThatCallsFmodOnEveryAngle) {
+    // normalize_angle_rad() calls fmod only a turn or more away: the
+    // reference calls it on every angle.
+    auto reference = [](double angle_rad) {
+        double a = std::fmod(angle_rad, 2.0 * drv::rflex::kPi);
+        if (a <= -drv::rflex::kPi) {
+            a += 2.0 * drv::rflex::kPi;
+        } else if (a > drv::rflex::kPi) {
+            a -= 2.0 * drv::rflex::kPi;
+        }
+        return a;
+    };
+    auto bits = [](double x) {
+        uint64_t b = 0;
+        std::memcpy(&b, &x, sizeof b);
+        return b;
+    };
+    const double turn = 2.0 * drv::rflex::kPi;
+    const double edges[] = {0.0, drv::rflex::kPi, turn, 2.0 * turn, 1e6};
+    for (const double edge : edges) {
+        for (const double sign : {1.0, -1.0}) {
+            double x = sign * edge;
+            for (int k = 0; k < 3; ++k) x = std::nextafter(x, -INFINITY);
+            for (int k = 0; k < 7; ++k, x = std::nextafter(x, INFINITY)) {
+                CHECK_EQUAL(bits(reference(x)), bits(drv::rflex::normalize_angle_rad(x)));
+            }
+        }
+    }
+    CHECK_EQUAL(bits(reference(-0.0)), bits(drv::rflex::normalize_angle_rad(-0.0)));
+    for (int i = -20000; i <= 20000; ++i) {
+        const double x = i * 0.00731;  // -146 to 146 rad
+        CHECK_EQUAL(bits(reference(x)), bits(drv::rflex::normalize_angle_rad(x)));
+    }
 }
