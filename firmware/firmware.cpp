@@ -165,8 +165,6 @@ bool Firmware::start(const FirmwareSetup& setup, const Parameters& parameters) {
         nav_config.clear_under_body_m = nav.clear_under_body_m;
         nav_config.relaxed_plan_mps = nav.relaxed_plan_mps;
         nav_config.movers.horizon_s = nav.mover_horizon_s;
-        nav_config.movers.min_points_exclusive = nav_config.vision.min_points_exclusive;
-        nav_config.movers.min_spread_m = nav_config.vision.min_spread_m;
         nav_config.cycle_s = static_cast<double>(kControlPeriod_ticks * kBasePeriod_us) / 1e6;
         nav_config.planner.smear_floor_frames = static_cast<uint8_t>(nav.smear_floor_frames);
         nav_config.planner.smear_reach_cells = static_cast<int>(std::lround(nav.smear_reach_m / app::nav::kCellSize_m));

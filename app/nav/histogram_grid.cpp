@@ -393,28 +393,30 @@ int VisionGridUpdater::add_frame(HistogramGrid& grid, const VisionGridConfig& co
     return incremented;
 }
 
+void PlacedFootprint::place(const CameraFootprint& footprint, double camera_x_m, double camera_y_m,
+                            double heading_rad) {
+    const double c = std::cos(heading_rad), s = std::sin(heading_rad);
+    for (int k = 0; k < 4; ++k) {
+        const FloorPoint& p = footprint.corners[k];
+        x_m[k] = camera_x_m + c * p.x_m - s * p.y_m;
+        y_m[k] = camera_y_m + s * p.x_m + c * p.y_m;
+    }
+    for (int k = 0; k < 4; ++k) {
+        const int n = (k + 1) & 3;
+        edge_m[k] = std::hypot(x_m[n] - x_m[k], y_m[n] - y_m[k]);
+    }
+}
+
 int VisionGridUpdater::clear_floor(HistogramGrid& grid, HistogramGrid& floor, const VisionGridConfig& config,
                                    const CameraFootprint& footprint, double robot_x_m, double robot_y_m,
                                    double heading_rad) {
     (void)config;  // add_frame() of the same frame has applied it: blue_
-    // The footprint in the world, then a point-in-convex-quadrilateral test
-    // per cell centre of the last frame's square: the corners go round
-    // counterclockwise (near-left, near-right, far-right, far-left seen from
-    // above with x ahead), so inside is to the left of every edge; a cell
-    // counts only with its centre half a cell inside, so the view's edges,
-    // where a blue base shows only in part, clear nothing.
-    const double c = std::cos(heading_rad), s = std::sin(heading_rad);
-    double wx[4], wy[4];
-    for (int k = 0; k < 4; ++k) {
-        const FloorPoint& p = footprint.corners[k];
-        wx[k] = robot_x_m + c * p.x_m - s * p.y_m;
-        wy[k] = robot_y_m + s * p.x_m + c * p.y_m;
-    }
-    double edge_m[4];
-    for (int k = 0; k < 4; ++k) {
-        const int n = (k + 1) & 3;
-        edge_m[k] = std::hypot(wx[n] - wx[k], wy[n] - wy[k]);
-    }
+    // The footprint in the world, then the inside test per cell centre of
+    // the last frame's square: a cell counts only with its centre half a
+    // cell inside, so the view's edges, where a blue base shows only in
+    // part, clear nothing.
+    PlacedFootprint view;
+    view.place(footprint, robot_x_m, robot_y_m, heading_rad);
     int seen = 0;
     for (int dy = 0; dy < last_size_; ++dy) {
         const int iy = last_low_iy_ + dy;
@@ -422,12 +424,7 @@ int VisionGridUpdater::clear_floor(HistogramGrid& grid, HistogramGrid& floor, co
         for (int dx = 0; dx < last_size_; ++dx) {
             const int ix = last_low_ix_ + dx;
             const double px = cell_centre_m(ix);
-            bool inside = true;
-            for (int k = 0; k < 4 && inside; ++k) {
-                const int n = (k + 1) & 3;
-                const double cross = (wx[n] - wx[k]) * (py - wy[k]) - (wy[n] - wy[k]) * (px - wx[k]);
-                inside = cross >= 0.5 * kCellSize_m * edge_m[k];
-            }
+            const bool inside = view.inside(px, py, 0.5 * kCellSize_m);
             in_view_[dy * last_size_ + dx] = inside ? 1 : 0;
             if (!inside) {
                 continue;

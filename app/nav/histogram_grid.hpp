@@ -200,6 +200,29 @@ struct CameraFootprint {
     FloorPoint corners[4];
 };
 
+//! A footprint placed in the world at a camera pose, for the question "does
+//! this point lie at least margin_m inside the view?". The corners go round
+//! counterclockwise (near-left, near-right, far-right, far-left seen from
+//! above with x ahead), so inside is to the left of every edge.
+struct PlacedFootprint {
+    double x_m[4];
+    double y_m[4];
+    double edge_m[4];  //!< the edge from corner k to corner k + 1
+
+    void place(const CameraFootprint& footprint, double camera_x_m, double camera_y_m, double heading_rad);
+    //! The first edge the point lies less than margin_m inside of says no.
+    bool inside(double px_m, double py_m, double margin_m) const {
+        for (int k = 0; k < 4; ++k) {
+            const int n = (k + 1) & 3;
+            const double cross = (x_m[n] - x_m[k]) * (py_m - y_m[k]) - (y_m[n] - y_m[k]) * (px_m - x_m[k]);
+            if (!(cross >= margin_m * edge_m[k])) {
+                return false;
+            }
+        }
+        return true;
+    }
+};
+
 class VisionGridUpdater {
 public:
     //! Counts a frame's blue floor points per cell in the square around the

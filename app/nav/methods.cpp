@@ -89,7 +89,6 @@ void apply_best_method(NavigatorConfig* config) {
     // The crossing sweep: 52 of 64 reached and 12 collisions, against 37
     // and 27 without.
     config->movers.horizon_s = 5.0;
-    config->movers.min_spread_m = config->vision.min_spread_m;
     apply_safety(config);
 }
 

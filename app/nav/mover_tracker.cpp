@@ -47,11 +47,13 @@ int square_index(int lx, int ly) { return ly * kMoverSquareCells + lx; }
 
 }  // namespace
 
-void MoverTracker::configure(const MoverTrackerConfig& config) {
+void MoverTracker::configure(const MoverTrackerConfig& config, const VisionGridConfig& blue_rule) {
     // A moving track's direction is its velocity over its speed: the speed
     // must be bounded away from 0.
     FW_ASSERT(config.horizon_s >= 0.0 && config.min_speed_mps > 0.0 && config.max_size_m > 0.0);
     config_ = config;
+    min_points_exclusive_ = blue_rule.min_points_exclusive;
+    min_spread_m_ = blue_rule.min_spread_m;
 }
 
 void MoverTracker::reset() {
@@ -72,33 +74,13 @@ int MoverTracker::find_blobs(const FloorPoint* blue, int count, double dt_s, dou
                              double heading_rad, const CameraFootprint& footprint, const HistogramGrid* mapped) {
     const int ox = cell_index(robot_x_m) - kHalfSquare;
     const int oy = cell_index(robot_y_m) - kHalfSquare;
-    // The view in the world, this frame's and the last's: inside is to the
-    // left of every edge (the corners go counterclockwise,
-    // VisionGridUpdater::clear_floor); a cell is well inside with its
-    // centre a whole cell from every edge.
-    double wx[4], wy[4], edge_m[4], pwx[4], pwy[4], pedge_m[4];
-    auto place_view = [&footprint](double x_m, double y_m, double h_rad, double* qx, double* qy, double* qedge) {
-        const double c = std::cos(h_rad), s = std::sin(h_rad);
-        for (int k = 0; k < 4; ++k) {
-            qx[k] = x_m + c * footprint.corners[k].x_m - s * footprint.corners[k].y_m;
-            qy[k] = y_m + s * footprint.corners[k].x_m + c * footprint.corners[k].y_m;
-        }
-        for (int k = 0; k < 4; ++k) {
-            const int n = (k + 1) & 3;
-            qedge[k] = std::hypot(qx[n] - qx[k], qy[n] - qy[k]);
-        }
-    };
-    place_view(robot_x_m, robot_y_m, heading_rad, wx, wy, edge_m);
-    place_view(previous_x_m_, previous_y_m_, previous_heading_rad_, pwx, pwy, pedge_m);  // unused before a first frame
-    auto well_inside = [](const double* qx, const double* qy, const double* qedge, int ix, int iy) {
-        const double px = cell_centre_m(ix), py = cell_centre_m(iy);
-        for (int k = 0; k < 4; ++k) {
-            const int n = (k + 1) & 3;
-            if ((qx[n] - qx[k]) * (py - qy[k]) - (qy[n] - qy[k]) * (px - qx[k]) < kCellSize_m * qedge[k]) {
-                return false;
-            }
-        }
-        return true;
+    // The view in the world, this frame's and the last's; a cell is well
+    // inside one with its centre a whole cell from every edge.
+    PlacedFootprint view, last_view;
+    view.place(footprint, robot_x_m, robot_y_m, heading_rad);
+    last_view.place(footprint, previous_x_m_, previous_y_m_, previous_heading_rad_);  // unused before a first frame
+    auto well_inside = [](const PlacedFootprint& v, int ix, int iy) {
+        return v.inside(cell_centre_m(ix), cell_centre_m(iy), kCellSize_m);
     };
     std::memset(points_, 0, sizeof points_);
     std::memset(label_, 0, sizeof label_);
@@ -129,9 +111,9 @@ int MoverTracker::find_blobs(const FloorPoint* blue, int count, double dt_s, dou
     // threshold, spread across it at least min_spread_m in x and y (a
     // base's edge on a cell border puts a sliver into the next cell, which
     // grows and shrinks as the view moves: not a base's leading edge).
-    const int min_spread = static_cast<int>(config_.min_spread_m / kCellSize_m * 250.0);
+    const int min_spread = static_cast<int>(min_spread_m_ / kCellSize_m * 250.0);
     auto is_blue = [&](int cell) {
-        return points_[cell] > config_.min_points_exclusive && high_x_[cell] - low_x_[cell] >= min_spread &&
+        return points_[cell] > min_points_exclusive_ && high_x_[cell] - low_x_[cell] >= min_spread &&
                high_y_[cell] - low_y_[cell] >= min_spread;
     };
     // 8-connected blobs of blue cells, labelled 1..kMaxBlobs; cells beyond
@@ -157,7 +139,7 @@ int MoverTracker::find_blobs(const FloorPoint* blue, int count, double dt_s, dou
             min_y[b] = ly < min_y[b] ? ly : min_y[b];
             max_y[b] = ly > max_y[b] ? ly : max_y[b];
             const int cx = lx + ox, cy = ly + oy;
-            if (have_previous_ && previous_points(cx, cy) == 0 && well_inside(pwx, pwy, pedge_m, cx, cy) &&
+            if (have_previous_ && previous_points(cx, cy) == 0 && well_inside(last_view, cx, cy) &&
                 (mapped == nullptr || mapped->at(cx, cy) == 0)) {
                 ++blobs_[b].fresh_cells;
             }
@@ -208,8 +190,8 @@ int MoverTracker::find_blobs(const FloorPoint* blue, int count, double dt_s, dou
                 }
                 const int cx = lx + ox, cy = ly + oy;
                 const double now = points_[square_index(lx, ly)], then = previous_points(cx, cy);
-                if ((now == 0.0 && then == 0.0) || !well_inside(wx, wy, edge_m, cx, cy) ||
-                    !well_inside(pwx, pwy, pedge_m, cx, cy)) {
+                if ((now == 0.0 && then == 0.0) || !well_inside(view, cx, cy) ||
+                    !well_inside(last_view, cx, cy)) {
                     continue;
                 }
                 now_x += now * cell_centre_m(cx);

@@ -14,7 +14,7 @@
 //! - the frame's blue floor points are counted into 10 cm cells of a
 //!   6.4 m square round the robot; a cell is blue by the vision grid's own
 //!   rules (more points than VisionGridConfig::min_points_exclusive, spread
-//!   at least min_spread_m across it: a sliver of a static base's face on
+//!   at least its min_spread_m across it: a sliver of a static base's face on
 //!   a cell border, growing as the robot nears, is not a leading edge);
 //! - 8-connected blue cells make a blob: its centroid (of the points), its
 //!   extent, and how many of its cells are *fresh*: blue now, without a
@@ -75,12 +75,6 @@ struct MoverTrackerConfig {
     //! Blobs larger than this across are walls or clusters of bases, not
     //! one mover: not tracked (a person or a cart is under a metre).
     double max_size_m = 1.0;
-    //! A blue cell needs more points than this (the vision grid's own rule,
-    //! VisionGridConfig::min_points_exclusive).
-    int min_points_exclusive = 5;
-    //! ... spread across it at least this far in x and y (the vision
-    //! grid's rule, VisionGridConfig::min_spread_m; 0: any spread).
-    double min_spread_m = 0.0;
 };
 
 constexpr int kMoverSquareCells = 64;  //!< the square round the robot the tracker looks in: 6.4 m
@@ -97,7 +91,9 @@ struct MoverTrack {
 
 class MoverTracker {
 public:
-    void configure(const MoverTrackerConfig& config);
+    //! `blue_rule`: the vision grid's own configuration, whose rule for a
+    //! blue cell (min_points_exclusive, min_spread_m) the tracker follows.
+    void configure(const MoverTrackerConfig& config, const VisionGridConfig& blue_rule);
     const MoverTrackerConfig& config() const { return config_; }
     void reset();
 
@@ -138,6 +134,8 @@ private:
     uint16_t previous_points(int ix, int iy) const;  // the last frame's count of a world cell
 
     MoverTrackerConfig config_;
+    int min_points_exclusive_ = 5;  // the blue rule (configure())
+    double min_spread_m_ = 0.0;
     bool have_previous_ = false;  // the last frame's camera pose, for its view
     double previous_x_m_ = 0.0, previous_y_m_ = 0.0, previous_heading_rad_ = 0.0;
     MoverTrack tracks_[kMaxMoverTracks] = {};

@@ -75,7 +75,7 @@ void Navigator::configure(const NavigatorConfig& config) {
     sonar_vfh_.configure(config.sonar_vfh);
     vision_vfh_.configure(config.vision_vfh);
     planner_.configure(config.planner);
-    mover_tracker_.configure(config.movers);
+    mover_tracker_.configure(config.movers, config.vision);
     predicted_vision_.configure(config.vision_grid);
     reset();
 }

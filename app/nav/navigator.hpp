@@ -249,7 +249,6 @@ public:
     const Vfh& sonar_vfh() const { return sonar_vfh_; }
     const Vfh& vision_vfh() const { return vision_vfh_; }
     const Planner& planner() const { return planner_; }
-    const MoverTracker& mover_tracker() const { return mover_tracker_; }
     //! The cells the last step() marked as a mover's way (0: none moving).
     int predicted_cells() const { return predicted_cells_; }
     HistogramGrid& floor_grid() { return floor_grid_; }

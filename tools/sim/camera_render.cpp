@@ -643,6 +643,11 @@ size_t CameraRenderer::cull_frame(double x_m, double y_m, double cos_h, double s
     return frame_count;
 }
 
+// Walls matter only where a band's footprint may leave the room.
+bool CameraRenderer::leaves_room(const double* box) const {
+    return box[0] < m_bounds.xmin_m || box[2] > m_bounds.xmax_m || box[1] < m_bounds.ymin_m || box[3] > m_bounds.ymax_m;
+}
+
 size_t CameraRenderer::cull_band(const double* box, size_t frame_count) {
     size_t count = 0;
     for (size_t k = 0; k < frame_count; ++k) {
@@ -786,9 +791,7 @@ void CameraRenderer::render_reference(double x_m, double y_m, double heading_rad
     for (int band = 0; band < kBands; ++band) {
         const double* box = band_box[band];
         const size_t count = cull_band(box, frame_count);
-        // Walls matter only where the band's footprint may leave the room.
-        const bool walls = box[0] < m_bounds.xmin_m || box[2] > m_bounds.xmax_m || box[1] < m_bounds.ymin_m ||
-                           box[3] > m_bounds.ymax_m;
+        const bool walls = leaves_room(box);
         const PixelContext pixel{x_m, y_m, cos_h, sin_h, m_band_shapes.data(), count, walls};
         for (int row = band * kBandRows; row < (band + 1) * kBandRows; ++row) {
             const size_t r = static_cast<size_t>(row);
@@ -896,8 +899,7 @@ void CameraRenderer::render(double x_m, double y_m, double heading_rad, const ap
     for (int band = 0; band < kBands; ++band) {
         const double* box = band_box[band];
         const size_t count = cull_band(box, frame_count);
-        const bool walls = box[0] < m_bounds.xmin_m || box[2] > m_bounds.xmax_m || box[1] < m_bounds.ymin_m ||
-                           box[3] > m_bounds.ymax_m;
+        const bool walls = leaves_room(box);
         for (int row = band * kBandRows; row < (band + 1) * kBandRows; ++row) {
             const size_t r = static_cast<size_t>(row);
             const double radius = m_row_radius_m[r];

@@ -216,6 +216,7 @@ private:
     static void shape_spans(const Shape& s, const RowLine& line, double radius, ColumnSpan* inside,
                             ColumnSpan* near);
     size_t cull_frame(double x_m, double y_m, double cos_h, double sin_h, double (*band_box)[4]);
+    bool leaves_room(const double* box) const;  // a band box (x0, y0, x1, y1) reaches past the bounds
     size_t cull_band(const double* box, size_t frame_count);
     //! The per-pixel test at a pixel centre: the material of a pixel wholly
     //! in one region, or *edge when the pixel may cross an edge.

@@ -91,7 +91,7 @@ const app::nav::MoverTrack* the_moving_track() {
 
 TEST_GROUP(MoverTracker) {
     void setup() override {
-        g_tracker.configure(tracker_on());
+        g_tracker.configure(tracker_on(), app::nav::VisionGridConfig{});
         g_tracker.reset();
         g_grid.configure(app::nav::GridConfig{1, 50});
         g_grid.clear();
@@ -185,9 +185,9 @@ int box_with_sliver(bool sliver) {
 }
 
 double evidence_of_the_box(double min_spread_m) {
-    MoverTrackerConfig config = tracker_on();
-    config.min_spread_m = min_spread_m;
-    g_tracker.configure(config);
+    app::nav::VisionGridConfig blue_rule;
+    blue_rule.min_spread_m = min_spread_m;
+    g_tracker.configure(tracker_on(), blue_rule);
     g_tracker.reset();
     g_tracker.observe(g_points, box_with_sliver(false), kFrame_s, 0.0, 0.0, 0.0, thesis_footprint());
     g_tracker.observe(g_points, box_with_sliver(true), kFrame_s, 0.0, 0.0, 0.0, thesis_footprint());
@@ -240,7 +240,7 @@ TEST(MoverTracker, ForgetsATrackUnseenForTwoSeconds) {
 TEST(MoverTracker, TracksNothingWithAZeroHorizon) {
     MoverTrackerConfig config = tracker_on();
     config.horizon_s = 0.0;
-    g_tracker.configure(config);
+    g_tracker.configure(config, app::nav::VisionGridConfig{});
     watch_a_crossing(0.4, 8);
     LONGS_EQUAL(0, g_tracker.moving_count());
 }
@@ -248,7 +248,7 @@ TEST(MoverTracker, TracksNothingWithAZeroHorizon) {
 TEST(MoverTracker, IgnoresABlobLargerThanAMover) {
     MoverTrackerConfig config = tracker_on();
     config.max_size_m = 0.4;  // the crossing base is 0.5 m across
-    g_tracker.configure(config);
+    g_tracker.configure(config, app::nav::VisionGridConfig{});
     watch_a_crossing(0.4, 8);
     LONGS_EQUAL(0, g_tracker.moving_count());
 }
