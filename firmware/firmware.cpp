@@ -344,22 +344,33 @@ app::localization::Pose2 Firmware::world_pose() const {
         m_world_at_fix, m_odometry_at_fix, app::localization::Pose2{odometry.x_m, odometry.y_m, odometry.theta_rad});
 }
 
+// The camera's frame since the last control cycle's, if there is one: read
+// (and so converted) only here, once a cycle. A frame that could not be read
+// counts as none.
+const app::vision::FrameImage* Firmware::fresh_frame() {
+    if (!m_camera.updated(m_seen_frame_generation)) {
+        return nullptr;
+    }
+    m_seen_frame_generation = m_camera.generation();
+    return m_camera.latest();
+}
+
 void Firmware::step_localization(uint64_t now_us) {
     using app::localization::LocalizationState;
     const drv::rflex::Odometry& odometry = m_link.odometry();
-    const bool new_frame = m_camera.updated(m_seen_frame_generation);
+    const app::vision::FrameImage* frame = fresh_frame();
+    const bool new_frame = frame != nullptr;
     app::localization::ColorCounts counts{0, 0};
     uint64_t frame_us = 0;
     if (new_frame) {
-        m_seen_frame_generation = m_camera.generation();
         frame_us = m_camera.frame_timestamp_us();
         if (m_localization.wants_fix_from(frame_us)) {
             // Section 4.2 on: the whole pipeline on the fresh frame.
-            m_last_fix = g_tape_finder.find(m_camera.frame().view());
+            m_last_fix = g_tape_finder.find(frame->view());
             m_localization.fix(m_last_fix.found, m_last_fix.pose, m_last_fix.reason, odometry.theta_rad);
         } else {
             // Eqs. 4.1-4.2: the colours only, while revolving.
-            const app::vision::ClassCounts classes = g_tape_finder.stage_classify(m_camera.frame().view());
+            const app::vision::ClassCounts classes = g_tape_finder.stage_classify(frame->view());
             counts = app::localization::ColorCounts{static_cast<uint32_t>(classes.red),
                                                     static_cast<uint32_t>(classes.green)};
         }
@@ -444,12 +455,12 @@ void Firmware::step_navigation(uint64_t now_us) {
     int blue_count = 0;
     bool has_frame_pose = false;
     app::nav::Pose2 frame_pose{pose.x_m, pose.y_m, pose.theta_rad};
-    const bool new_frame = m_camera.updated(m_seen_frame_generation);
+    const app::vision::FrameImage* frame = fresh_frame();
+    const bool new_frame = frame != nullptr;
     if (new_frame) {
-        m_seen_frame_generation = m_camera.generation();
         app::vision::ClassifyOutputs outputs;
         outputs.blue_mask = g_blue_mask.view();
-        (void)app::vision::classify(m_camera.frame().view(), outputs);
+        (void)app::vision::classify(frame->view(), outputs);
         const int cells = app::vision::project_to_points(
             g_blue_mask.view(), app::vision::view_of(g_tape_finder.topview_table()), g_blue_cells, kMaxBluePoints);
         // The pose the frame was taken at (best): the odometry's is older or

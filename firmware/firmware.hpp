@@ -175,6 +175,7 @@ private:
     void handle_console_line(const char* line);
     void enforce_safety();
     void step_localization(uint64_t now_us);
+    const app::vision::FrameImage* fresh_frame();
     void step_navigation(uint64_t now_us);
 
     FirmwareSetup m_setup;

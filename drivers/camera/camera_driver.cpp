@@ -188,6 +188,7 @@ void CameraDriver::begin(const CameraDriverConfig& config, uint64_t now_us) {
     next_attempt_us_ = now_us;
     restarts_in_a_row_ = 0;
     generation_ = 0;
+    image_generation_ = 0;
     frame_sequence_ = 0;
     frame_timestamp_us_ = 0;
     image_.set_size(app::vision::kFrameWidth, app::vision::kFrameHeight);
@@ -205,10 +206,44 @@ void CameraDriver::end() {
     state_ = CameraState::off;
 }
 
-uint32_t CameraDriver::copy(app::vision::FrameImage* out) const {
-    out->set_size(image_.width, image_.height);
-    std::memcpy(out->pixels, image_.pixels, sizeof image_.pixels);
+const app::vision::FrameImage* CameraDriver::latest() {
+    convert_held();
+    return generation_ != 0 && image_generation_ == generation_ ? &image_ : nullptr;
+}
+
+uint32_t CameraDriver::copy(app::vision::FrameImage* out) {
+    const app::vision::FrameImage* frame = latest();
+    if (frame == nullptr) {
+        return 0;
+    }
+    out->set_size(frame->width, frame->height);
+    std::memcpy(out->pixels, frame->pixels, sizeof frame->pixels);
     return generation_;
+}
+
+// The held frame into image_, and back to the HAL.
+void CameraDriver::convert_held() {
+    if (!holding_) {
+        return;
+    }
+    const uint8_t* pixels = hal::camera_frame_pixels(held_);
+    const ConvertStatus converted = pixels != nullptr ? convert_frame(format_, pixels, held_.bytes, image_.view())
+                                                      : ConvertStatus::short_frame;
+    give_back_held();
+    if (converted != ConvertStatus::ok) {
+        ++stats_.bad_frames;
+        set_reason("a frame's pixels could not be read, skipped", "");
+        return;
+    }
+    ++stats_.frames_read;
+    image_generation_ = generation_;
+}
+
+void CameraDriver::give_back_held() {
+    if (holding_) {
+        hal::camera_release(held_);
+        holding_ = false;
+    }
 }
 
 CameraStats CameraDriver::stats() const {
@@ -269,25 +304,39 @@ void CameraDriver::try_open(uint64_t now_us) {
 }
 
 void CameraDriver::service(uint64_t now_us) {
+    // One frame lent at a time: the one held goes back unread only for a
+    // newer one; before an error or a hang-up it is kept (converted), as the
+    // last frame through an outage.
+    if (holding_) {
+        const hal::CameraWaiting waiting = hal::camera_frame_waiting();
+        if (waiting == hal::CameraWaiting::nothing) {
+            return;
+        }
+        if (waiting == hal::CameraWaiting::frame) {
+            give_back_held();
+            ++stats_.frames_unread;
+        } else {
+            convert_held();
+        }
+    }
     hal::FrameRef frame{};
     int32_t os_error = 0;
     const hal::Status status = hal::camera_try_dequeue(&frame, &os_error);
     switch (status) {
         case hal::Status::would_block: return;
         case hal::Status::ok: {
-            const ConvertStatus converted = convert_frame(format_, frame.data, frame.bytes, image_.view());
-            const uint32_t sequence = frame.sequence;
-            const uint64_t timestamp_us = frame.timestamp_us;
-            hal::camera_release(frame);
-            if (converted != ConvertStatus::ok) {
+            if (frame.bytes < frame_bytes_needed(format_)) {
+                hal::camera_release(frame);
                 ++stats_.bad_frames;
                 set_reason("frame shorter than its format, skipped", "");
                 return;
             }
+            held_ = frame;
+            holding_ = true;
             ++generation_;
             ++stats_.frames;
-            frame_sequence_ = sequence;
-            frame_timestamp_us_ = timestamp_us;
+            frame_sequence_ = frame.sequence;
+            frame_timestamp_us_ = frame.timestamp_us;
             restarts_in_a_row_ = 0;
             reason_[0] = '\0';  // a good frame: nothing to explain
             return;
@@ -341,6 +390,8 @@ void CameraDriver::close_session() {
     if (!session_open_) {
         return;
     }
+    // The last frame taken is kept (a capture tool's, a lost device's).
+    convert_held();
     const hal::CameraCounters now = hal::camera_counters();
     hal_base_.frames += now.frames;
     hal_base_.dropped += now.dropped;

@@ -4,8 +4,7 @@
 //! the superloop.
 //!
 //! Calling rate: poll() once per camera task tick. Reads only through
-//! hal/camera.hpp; time comes in as now_us arguments. Never blocks; at most
-//! one frame is converted per poll().
+//! hal/camera.hpp; time comes in as now_us arguments. Never blocks.
 //! Memory: everything inside the object (one FrameImage, 57.6 KB, plus a few
 //! hundred bytes): declare it FW_STATIC. No heap. Not reentrant.
 //!
@@ -15,7 +14,18 @@
 //! source pixels its box covers (a 640x480 grabber gives 4x4 boxes; a
 //! smaller source repeats pixels). YUYV is BT.601 limited range, in integer
 //! arithmetic (x256). The app reads the latest frame PX4-style: keep the
-//! generation you last copied, check updated(seen), then copy().
+//! generation you last read, check updated(seen), then latest() or copy().
+//!
+//! Converted when read: poll() takes the newest frame from the HAL and holds
+//! it (one at most, lent by the HAL) until the app reads it, when it is
+//! converted and given back, or until a newer one is waiting
+//! (hal::camera_frame_waiting), when it is given back unread (before an
+//! error or a hang-up it is converted instead, and kept). The firmware
+//! reads one frame a control cycle (10 Hz) of the camera's 30, so two in three
+//! are never converted (a 640x480 YUYV frame's box averaging on the robot; the
+//! whole render in the simulator, whose frames are rendered when read).
+//! Closing the camera converts a frame still held, so the last one taken is
+//! kept.
 //!
 //! States and the retry policy:
 //! - off: disabled (--camera none) or after end().
@@ -54,7 +64,9 @@ struct CameraDriverConfig {
 };
 
 struct CameraStats {
-    uint32_t frames;            //!< converted and published
+    uint32_t frames;            //!< taken from the HAL and published (generation)
+    uint32_t frames_read;       //!< of those, converted for the app
+    uint32_t frames_unread;     //!< of those, given back unread when a newer one came
     uint32_t open_attempts;
     uint32_t open_failures;     //!< camera_open failed, or the format was unusable
     uint32_t hang_ups;
@@ -62,7 +74,8 @@ struct CameraStats {
     uint32_t restarts;          //!< successful camera_restart calls
     uint32_t restart_failures;
     uint32_t other_errors;      //!< any other dequeue error (then a reopen)
-    uint32_t bad_frames;        //!< frames shorter than the format says, skipped
+    uint32_t bad_frames;        //!< frames shorter than the format says, or whose pixels the HAL
+                                //!< could not give when read, skipped
     hal::CameraCounters hal;    //!< the HAL's counters summed over every session
 };
 
@@ -95,10 +108,14 @@ public:
     //! 0 until the first frame; +1 for every frame published.
     uint32_t generation() const { return generation_; }
     bool updated(uint32_t seen_generation) const { return generation_ != seen_generation; }
-    //! Copies the latest frame; returns its generation.
-    uint32_t copy(app::vision::FrameImage* out) const;
-    //! The latest frame itself (valid until the next poll()).
-    const app::vision::FrameImage& frame() const { return image_; }
+    //! The latest frame (generation()), converted on its first read; valid
+    //! until the next poll(). nullptr when there is none yet, or when it could
+    //! not be read (its pixels lost: counted in bad_frames; a frame given back
+    //! unread because the next one was waiting, which then failed to arrive).
+    const app::vision::FrameImage* latest();
+    //! Copies latest() into `out`; returns its generation, 0 when there is none.
+    uint32_t copy(app::vision::FrameImage* out);
+    //! The latest frame's (generation()'s) device counter and capture time.
     uint32_t frame_sequence() const { return frame_sequence_; }
     uint64_t frame_timestamp_us() const { return frame_timestamp_us_; }
 
@@ -117,6 +134,8 @@ private:
     void lose(uint64_t now_us);
     void schedule_retry(uint64_t now_us);
     void close_session();
+    void convert_held();
+    void give_back_held();
     void set_reason(const char* prefix, const char* detail);
 
     CameraDriverConfig config_{};
@@ -130,6 +149,9 @@ private:
     CameraStats stats_{};
     hal::CameraCounters hal_base_{};  // closed sessions' HAL counters
     uint32_t generation_ = 0;
+    uint32_t image_generation_ = 0;  // the frame image_ holds (0: none)
+    bool holding_ = false;           // held_ is lent to us, not converted yet
+    hal::FrameRef held_{nullptr, 0, 0, 0, -1};
     uint32_t frame_sequence_ = 0;
     uint64_t frame_timestamp_us_ = 0;
     char reason_[kReason_bytes] = "";

@@ -30,7 +30,7 @@ KindInfo info_of(Kind kind) {
         case Kind::serial_settings: return {"serial_settings", 8, bit(0), 0};
         case Kind::serial_close: return {"serial_close", 1, bit(0), 0};
         case Kind::camera_open: return {"camera_open", 12, static_cast<uint16_t>(bit(1) | bit(4)), 0};
-        case Kind::camera_dequeue: return {"camera_dequeue", 5, static_cast<uint16_t>(bit(1) | bit(4)), bit(3)};
+        case Kind::camera_dequeue: return {"camera_dequeue", 6, static_cast<uint16_t>(bit(1) | bit(4)), bit(3)};
         case Kind::camera_release: return {"camera_release", 1, bit(0), 0};
         case Kind::camera_restart: return {"camera_restart", 2, bit(1), 0};
         case Kind::camera_close: return {"camera_close", 0, 0, 0};
@@ -50,6 +50,8 @@ KindInfo info_of(Kind kind) {
         case Kind::telemetry_close: return {"telemetry_close", 0, 0, 0};
         case Kind::file_write: return {"file_write", 3, bit(1), 0};
         case Kind::file_remove: return {"file_remove", 0, 0, 0};
+        case Kind::camera_waiting: return {"camera_waiting", 1, 0, 0};
+        case Kind::camera_pixels: return {"camera_pixels", 2, bit(0), 0};
         case Kind::host_call: return {"host_call", 4, 0, 0};
         case Kind::host_stop: return {"host_stop", 1, 0, 0};
         case Kind::checkpoint: return {"checkpoint", 8, 0, 0};

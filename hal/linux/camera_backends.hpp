@@ -14,6 +14,8 @@ namespace linux_camera {
 OpenResult v4l2_open(const CameraConfig& config, CameraFormat* format_out);
 Status v4l2_try_dequeue(FrameRef* frame_out, int32_t* os_error_out);
 void v4l2_release(const FrameRef& frame);
+CameraWaiting v4l2_frame_waiting();
+const uint8_t* v4l2_frame_pixels(const FrameRef& frame);
 OpenResult v4l2_restart();
 void v4l2_close();
 CameraCounters v4l2_counters();
@@ -22,6 +24,8 @@ const char* v4l2_error_text();
 OpenResult ppm_open(const CameraConfig& config, CameraFormat* format_out);
 Status ppm_try_dequeue(FrameRef* frame_out, int32_t* os_error_out);
 void ppm_release(const FrameRef& frame);
+CameraWaiting ppm_frame_waiting();
+const uint8_t* ppm_frame_pixels(const FrameRef& frame);
 OpenResult ppm_restart();
 void ppm_close();
 CameraCounters ppm_counters();

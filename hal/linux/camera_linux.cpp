@@ -43,6 +43,24 @@ void camera_release(const FrameRef& frame) {
     }
 }
 
+CameraWaiting camera_frame_waiting() {
+    switch (g_open) {
+        case Backend::v4l2: return linux_camera::v4l2_frame_waiting();
+        case Backend::ppm: return linux_camera::ppm_frame_waiting();
+        case Backend::none: break;
+    }
+    return CameraWaiting::trouble;  // try_dequeue says what is wrong (EBADF)
+}
+
+const uint8_t* camera_frame_pixels(const FrameRef& frame) {
+    switch (g_open) {
+        case Backend::v4l2: return linux_camera::v4l2_frame_pixels(frame);
+        case Backend::ppm: return linux_camera::ppm_frame_pixels(frame);
+        case Backend::none: break;
+    }
+    return nullptr;
+}
+
 OpenResult camera_restart() {
     switch (g_open) {
         case Backend::v4l2: return linux_camera::v4l2_restart();

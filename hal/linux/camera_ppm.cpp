@@ -326,6 +326,24 @@ void ppm_release(const FrameRef& frame) {
     }
 }
 
+CameraWaiting ppm_frame_waiting() {
+    if (!g_ppm.open) {
+        return CameraWaiting::trouble;  // try_dequeue says so (EBADF)
+    }
+    // The scan try_dequeue makes, without taking the file: a name after the
+    // last one taken, or a directory that cannot be read.
+    const Scan scan = scan_directory(!g_ppm.every_file);
+    if (scan.error_number != 0) {
+        return CameraWaiting::trouble;
+    }
+    return scan.found ? CameraWaiting::frame : CameraWaiting::nothing;
+}
+
+const uint8_t* ppm_frame_pixels(const FrameRef& frame) {
+    // Decoded in g_file at dequeue, where it stays while lent.
+    return g_ppm.open && g_ppm.lent && frame.buffer_index == 0 ? g_file : nullptr;
+}
+
 OpenResult ppm_restart() {
     if (!g_ppm.open) {
         return {Status::error, EBADF};

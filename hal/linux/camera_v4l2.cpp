@@ -479,6 +479,33 @@ Status v4l2_try_dequeue(FrameRef* frame_out, int32_t* os_error_out) {
     return Status::ok;
 }
 
+CameraWaiting v4l2_frame_waiting() {
+    init_once();
+    if (g_camera.fd < 0) {
+        return CameraWaiting::trouble;  // try_dequeue says so (EBADF)
+    }
+    // The same question try_dequeue asks first: a buffer done, or an error
+    // or a hang-up to report (POLLERR, POLLHUP come without asking).
+    pollfd poll_fd{g_camera.fd, POLLIN, 0};
+    const int ready = linux_v4l2::ops().poll(&poll_fd, 1, 0);
+    if (ready < 0) {
+        return errno == EINTR ? CameraWaiting::nothing : CameraWaiting::trouble;
+    }
+    if (ready == 0) {
+        return CameraWaiting::nothing;
+    }
+    return (poll_fd.revents & (POLLERR | POLLHUP)) != 0 ? CameraWaiting::trouble : CameraWaiting::frame;
+}
+
+const uint8_t* v4l2_frame_pixels(const FrameRef& frame) {
+    init_once();
+    // The MMAP buffer is the frame: it is in memory from the dequeue on.
+    if (g_camera.fd < 0 || frame.buffer_index < 0 || frame.buffer_index != g_camera.lent_index) {
+        return nullptr;
+    }
+    return static_cast<const uint8_t*>(g_camera.buffers[frame.buffer_index].start);
+}
+
 void v4l2_release(const FrameRef& frame) {
     init_once();
     // A frame from before a restart or reopen is no longer ours to queue.

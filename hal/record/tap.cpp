@@ -59,6 +59,8 @@ HAL_TAP(OpenResult, camera_open, "_ZN3hal11camera_openERKNS_12CameraConfigEPNS_1
         (const CameraConfig& config, CameraFormat* format_out))
 HAL_TAP(Status, camera_try_dequeue, "_ZN3hal18camera_try_dequeueEPNS_8FrameRefEPi", (FrameRef* frame_out, int32_t* os_error_out))
 HAL_TAP(void, camera_release, "_ZN3hal14camera_releaseERKNS_8FrameRefE", (const FrameRef& frame))
+HAL_TAP(CameraWaiting, camera_frame_waiting, "_ZN3hal20camera_frame_waitingEv", ())
+HAL_TAP(const uint8_t*, camera_frame_pixels, "_ZN3hal19camera_frame_pixelsERKNS_8FrameRefE", (const FrameRef& frame))
 HAL_TAP(OpenResult, camera_restart, "_ZN3hal14camera_restartEv", ())
 HAL_TAP(void, camera_close, "_ZN3hal12camera_closeEv", ())
 HAL_TAP(CameraCounters, camera_counters, "_ZN3hal15camera_countersEv", ())
@@ -206,11 +208,41 @@ Status tap_camera_try_dequeue(FrameRef* frame_out, int32_t* os_error_out) {
         const rec::Nested nested;
         status = real_camera_try_dequeue(frame_out, os_error_out);
     }
+    // The pixels are recorded when the firmware reads them (camera_pixels):
+    // a frame given back unread is only this record.
     const FrameRef& f = *frame_out;
-    const bool frame = status == Status::ok && f.data != nullptr;
-    const uint64_t fields[] = {st(status), s64(*os_error_out), f.sequence, f.timestamp_us, s64(f.buffer_index)};
-    rec::append(Kind::camera_dequeue, fields, 5, frame ? f.data : nullptr, frame ? f.bytes : 0);
+    const uint64_t fields[] = {st(status),      s64(*os_error_out),      f.sequence,
+                               f.timestamp_us,  s64(f.buffer_index),     f.bytes};
+    rec::append(Kind::camera_dequeue, fields, 6);
     return status;
+}
+
+CameraWaiting tap_camera_frame_waiting() {
+    if (!rec::active()) {
+        return real_camera_frame_waiting();
+    }
+    CameraWaiting waiting = CameraWaiting::nothing;
+    {
+        const rec::Nested nested;
+        waiting = real_camera_frame_waiting();
+    }
+    const uint64_t fields[] = {static_cast<uint64_t>(waiting)};
+    rec::append(Kind::camera_waiting, fields, 1);
+    return waiting;
+}
+
+const uint8_t* tap_camera_frame_pixels(const FrameRef& frame) {
+    if (!rec::active()) {
+        return real_camera_frame_pixels(frame);
+    }
+    const uint8_t* pixels = nullptr;
+    {
+        const rec::Nested nested;
+        pixels = real_camera_frame_pixels(frame);
+    }
+    const uint64_t fields[] = {s64(frame.buffer_index), pixels != nullptr ? 1u : 0u};
+    rec::append(Kind::camera_pixels, fields, 2, pixels, pixels != nullptr ? frame.bytes : 0);
+    return pixels;
 }
 
 void tap_camera_release(const FrameRef& frame) {

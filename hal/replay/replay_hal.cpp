@@ -529,8 +529,8 @@ Status camera_try_dequeue(FrameRef* frame_out, int32_t* os_error_out) {
     *os_error_out = int_field(*r, 1);
     const Status status = status_field(*r, 0);
     if (status == Status::ok) {
-        std::memcpy(g_frame, r->blob, r->blob_bytes);
-        *frame_out = FrameRef{r->blob_bytes > 0 ? g_frame : nullptr, r->blob_bytes, static_cast<uint32_t>(r->fields[2]),
+        // The pixels come with the camera_pixels record, if the firmware read them.
+        *frame_out = FrameRef{nullptr, static_cast<size_t>(r->fields[5]), static_cast<uint32_t>(r->fields[2]),
                               r->fields[3], int_field(*r, 4)};
         ++g.summary.frames;
     }
@@ -543,6 +543,28 @@ void camera_release(const FrameRef& frame) {
         check_argument(*r, "camera_release", "buffer_index", r->fields[0],
                        static_cast<uint64_t>(static_cast<int64_t>(frame.buffer_index)));
     }
+}
+
+CameraWaiting camera_frame_waiting() {
+    const Record* r = take(Kind::camera_waiting, "camera_frame_waiting");
+    if (r == nullptr || r->fields[0] > static_cast<uint64_t>(CameraWaiting::trouble)) {
+        return CameraWaiting::nothing;  // past the recording (or out of step: reported)
+    }
+    return static_cast<CameraWaiting>(r->fields[0]);
+}
+
+const uint8_t* camera_frame_pixels(const FrameRef& frame) {
+    const Record* r = take(Kind::camera_pixels, "camera_frame_pixels");
+    if (r == nullptr) {
+        return nullptr;
+    }
+    check_argument(*r, "camera_frame_pixels", "buffer_index", r->fields[0],
+                   static_cast<uint64_t>(static_cast<int64_t>(frame.buffer_index)));
+    if (r->fields[1] == 0 || r->blob_bytes != frame.bytes) {
+        return nullptr;
+    }
+    std::memcpy(g_frame, r->blob, r->blob_bytes);
+    return g_frame;
 }
 
 OpenResult camera_restart() {

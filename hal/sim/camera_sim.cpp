@@ -2,8 +2,9 @@
 // SimCamera (sim_device.hpp) on the virtual clock.
 //
 // Model (see sim_device.hpp): frame k is due at open + k / fps; the poll at
-// or after that renders it at the poll's virtual time (so the frame shows the
-// robot exactly where it is at its timestamp), with sequence number k. Due
+// or after that takes its picture at the poll's virtual time (so the frame
+// shows the robot exactly where it is at its timestamp), with sequence
+// number k, and camera_frame_pixels renders it on the first read. Due
 // frames not polled in time are skipped (dropped: the newest-first rule).
 // kSlots static buffers: a frame is lent until camera_release; with every
 // slot lent the device has nowhere to capture, and due frames are lost
@@ -21,9 +22,9 @@
 namespace hal {
 namespace {
 
-// One frame lent to the firmware, one being rendered, one spare: the
+// One frame lent to the firmware, one being taken, one spare: the
 // firmware holds at most one at a time (camera.hpp: newest first).
-constexpr int kSlots = 3;
+constexpr int kSlots = sim::kSimCameraSlots;
 constexpr uint64_t kMicrosecondsPerSecond = 1000000;
 constexpr uint32_t kMaxFps = 1000;  // one frame a millisecond: far above any camera
 
@@ -43,11 +44,12 @@ struct SimCameraState {
     uint64_t origin_us;   // when streaming started: frame k is due k / fps later
     uint64_t last_frame;  // the last frame number handled (0: none yet)
     bool lent[kSlots];
+    bool developed[kSlots];  // the slot's pixels are its last capture's
     CameraCounters counters;
     const char* error_text;  // camera_error_text(): a fixed string
 };
 
-SimCameraState g_camera{nullptr, sim::kSimCameraDefaultFps, false, false, false, false, 0, 0, {}, {}, ""};
+SimCameraState g_camera{nullptr, sim::kSimCameraDefaultFps, false, false, false, false, 0, 0, {}, {}, {}, ""};
 
 void start_streaming() {
     g_camera.origin_us = clock_now_us();
@@ -134,15 +136,44 @@ Status camera_try_dequeue(FrameRef* frame_out, int32_t* os_error_out) {
     g_camera.counters.dropped += static_cast<uint32_t>(due - g_camera.last_frame - 1);
     g_camera.last_frame = due;
     uint8_t* pixels = g_slots.pixels[slot];
-    if (!g_camera.camera->render(now_us, pixels, sim::kSimCameraFrameBytes)) {
+    g_camera.developed[slot] = false;
+    if (!g_camera.camera->capture(now_us, slot, pixels, sim::kSimCameraFrameBytes)) {
         g_camera.error_text = "sim camera: a capture failed (frame skipped)";
         ++g_camera.counters.error_flagged;
         return Status::would_block;
     }
     g_camera.lent[slot] = true;
     ++g_camera.counters.frames;
-    *frame_out = FrameRef{pixels, sim::kSimCameraFrameBytes, static_cast<uint32_t>(due), now_us, slot};
+    // No data pointer: the pixels are rendered on the first camera_frame_pixels.
+    *frame_out = FrameRef{nullptr, sim::kSimCameraFrameBytes, static_cast<uint32_t>(due), now_us, slot};
     return Status::ok;
+}
+
+CameraWaiting camera_frame_waiting() {
+    if (!g_camera.open || g_camera.camera == nullptr || g_camera.hung_up || g_camera.failed) {
+        return CameraWaiting::trouble;  // try_dequeue has something to say
+    }
+    const uint64_t due = (clock_now_us() - g_camera.origin_us) * g_camera.fps / kMicrosecondsPerSecond;
+    if (due <= g_camera.last_frame) {
+        return CameraWaiting::nothing;
+    }
+    // An injected EIO comes with the next due frame, as in try_dequeue.
+    return g_camera.io_error_pending ? CameraWaiting::trouble : CameraWaiting::frame;
+}
+
+const uint8_t* camera_frame_pixels(const FrameRef& frame) {
+    const int slot = frame.buffer_index;
+    if (!g_camera.open || slot < 0 || slot >= kSlots || !g_camera.lent[slot] || g_camera.camera == nullptr) {
+        return nullptr;
+    }
+    uint8_t* pixels = g_slots.pixels[slot];
+    if (!g_camera.developed[slot]) {
+        if (!g_camera.camera->develop(slot, pixels, sim::kSimCameraFrameBytes)) {
+            return nullptr;
+        }
+        g_camera.developed[slot] = true;
+    }
+    return pixels;
 }
 
 void camera_release(const FrameRef& frame) {

@@ -50,25 +50,37 @@ void hang_up();
 // SimCamera (tools/sim/sim_camera_source.hpp renders the simulated robot's
 // view), in virtual time. Frame k (k = 1, 2, ...) is due kSimCameraDefaultFps
 // (or set_camera_fps) times a second after camera_open; a camera_try_dequeue
-// at or after its due time renders it, at that call's virtual time, which is
-// also its timestamp (hal::clock_now_us()); its sequence number is k. Due
-// frames nobody dequeued in time are skipped and counted as dropped (the
-// newest-first rule of hal/include/hal/camera.hpp). The frames are always
-// rgb24, kSimCameraWidth x kSimCameraHeight, rows top to bottom, no padding,
-// whatever size the firmware asked for (the device answers with its own).
+// at or after its due time takes the picture, at that call's virtual time,
+// which is also its timestamp (hal::clock_now_us()); its sequence number is
+// k. The picture is rendered when the firmware first reads the frame's pixels
+// (hal::camera_frame_pixels), from what was taken at the dequeue (the pose,
+// the movers), so it shows the same scene as a render at the dequeue, and a
+// frame given back unread is never rendered. Due frames nobody dequeued in
+// time are skipped and counted as dropped (the newest-first rule of
+// hal/include/hal/camera.hpp). The frames are always rgb24, kSimCameraWidth x
+// kSimCameraHeight, rows top to bottom, no padding, whatever size the
+// firmware asked for (the device answers with its own).
 
 constexpr uint32_t kSimCameraWidth = 160;   //!< the thesis' frames (section 4.1.1)
 constexpr uint32_t kSimCameraHeight = 120;
 constexpr size_t kSimCameraFrameBytes = size_t{kSimCameraWidth} * kSimCameraHeight * 3u;
 constexpr uint32_t kSimCameraDefaultFps = 30;  //!< the thesis' camera: NTSC-rate frames
+//! The HAL's frame buffers: one lent to the firmware, one being taken, one spare.
+constexpr int kSimCameraSlots = 3;
 
 //! The far end of the simulated camera.
 class SimCamera {
 public:
-    //! Fills `rgb` (`bytes` = kSimCameraFrameBytes) with the frame seen at
-    //! virtual time now_us. False: this capture failed; the HAL skips it and
+    //! Takes the picture seen at virtual time now_us for buffer `slot`
+    //! (0 .. kSimCameraSlots - 1; `rgb` is its kSimCameraFrameBytes bytes):
+    //! either renders it into `rgb` now, or keeps what develop() needs to
+    //! render it later. False: this capture failed; the HAL skips it and
     //! counts it as error_flagged.
-    virtual bool render(uint64_t now_us, uint8_t* rgb, size_t bytes) = 0;
+    virtual bool capture(uint64_t now_us, int slot, uint8_t* rgb, size_t bytes) = 0;
+    //! Makes `rgb` hold the picture the last capture() of `slot` took (a
+    //! render, unless capture() rendered it already). Called at most once a
+    //! capture. False: it cannot (the HAL then has no pixels to give).
+    virtual bool develop(int slot, uint8_t* rgb, size_t bytes) = 0;
 
 protected:
     ~SimCamera() = default;

@@ -30,6 +30,8 @@ struct FakeCamera {
     int closes = 0;
     int restarts = 0;
     int releases = 0;
+    int pixel_reads = 0;
+    bool fail_pixels = false;
     hal::CameraConfig config;
     hal::CameraCounters counters{};
 };
@@ -98,6 +100,8 @@ int opens() { return g_camera.opens; }
 int closes() { return g_camera.closes; }
 int restarts() { return g_camera.restarts; }
 int releases() { return g_camera.releases; }
+int pixel_reads() { return g_camera.pixel_reads; }
+void fail_next_pixels() { g_camera.fail_pixels = true; }
 bool frame_lent() { return g_camera.is_lent; }
 const hal::CameraConfig& last_config() { return g_camera.config; }
 
@@ -151,8 +155,9 @@ Status camera_try_dequeue(FrameRef* frame_out, int32_t* os_error_out) {
     g_camera.queue.clear();
     g_camera.is_lent = true;
     ++g_camera.counters.frames;
-    *frame_out = FrameRef{g_camera.lent.bytes.data(), g_camera.lent.bytes.size(), g_camera.lent.sequence,
-                          0, 0};
+    // No data pointer, as the simulator's frames: the pixels come only
+    // through camera_frame_pixels (which counts the reads).
+    *frame_out = FrameRef{nullptr, g_camera.lent.bytes.size(), g_camera.lent.sequence, 0, 0};
     return Status::ok;
 }
 
@@ -161,6 +166,25 @@ void camera_release(const FrameRef& frame) {
         g_camera.is_lent = false;
         ++g_camera.releases;
     }
+}
+
+CameraWaiting camera_frame_waiting() {
+    if (!g_camera.open || g_camera.hung_up || g_camera.injected) {
+        return CameraWaiting::trouble;
+    }
+    return g_camera.queue.empty() ? CameraWaiting::nothing : CameraWaiting::frame;
+}
+
+const uint8_t* camera_frame_pixels(const FrameRef& frame) {
+    if (!g_camera.open || !g_camera.is_lent || frame.buffer_index != 0) {
+        return nullptr;
+    }
+    if (g_camera.fail_pixels) {
+        g_camera.fail_pixels = false;
+        return nullptr;
+    }
+    ++g_camera.pixel_reads;
+    return g_camera.lent.bytes.data();
 }
 
 OpenResult camera_restart() {

@@ -2,9 +2,10 @@
 //! The camera double for the unit tests (tests/fakes/camera_fake.cpp
 //! implements hal/camera.hpp): frames pushed through a back door come out of
 //! camera_try_dequeue as a V4L2 device would hand them (draining to the
-//! newest, older ones counted as dropped); faults are injected one call at a
-//! time. Call reset() in each test group's teardown (the frames are heap
-//! memory while a test runs).
+//! newest, older ones counted as dropped), but without a data pointer: their
+//! pixels come through camera_frame_pixels, as the simulator's do. Faults are
+//! injected one call at a time. Call reset() in each test group's teardown
+//! (the frames are heap memory while a test runs).
 #pragma once
 
 #include <cstddef>
@@ -38,6 +39,10 @@ int opens();       //!< camera_open calls, failed ones included
 int closes();
 int restarts();
 int releases();
+//! camera_frame_pixels calls that returned the pixels (the frames read).
+int pixel_reads();
+//! The next camera_frame_pixels returns nullptr (pixels that cannot be read).
+void fail_next_pixels();
 bool frame_lent();  //!< a frame is out and not yet released
 const hal::CameraConfig& last_config();
 

@@ -112,6 +112,24 @@ TEST(CameraPpm, DeliversEachFileOnceDrainingToTheNewest) {
     LONGS_EQUAL(0, c.sequence_gaps);
 }
 
+TEST(CameraPpm, SaysWhetherANewerFileWaitsWithoutTakingIt) {
+    CHECK_TRUE(hal::camera_frame_waiting() == hal::CameraWaiting::trouble);  // not open
+    open_ok();
+    CHECK_TRUE(hal::camera_frame_waiting() == hal::CameraWaiting::nothing);
+    write("frame-000001.ppm", p6(160, 120, 1));
+    CHECK_TRUE(hal::camera_frame_waiting() == hal::CameraWaiting::frame);
+    CHECK_TRUE(hal::camera_frame_waiting() == hal::CameraWaiting::frame);  // not taken by asking
+    CHECK_TRUE(dequeue() == hal::Status::ok);
+    CHECK_TRUE(hal::camera_frame_waiting() == hal::CameraWaiting::nothing);
+    POINTERS_EQUAL(frame.data, hal::camera_frame_pixels(frame));
+    LONGS_EQUAL(1, hal::camera_frame_pixels(frame)[0]);
+    hal::camera_release(frame);
+    CHECK_TRUE(hal::camera_frame_pixels(frame) == nullptr);  // no longer lent
+    const std::string command = std::string("rm -rf ") + directory;
+    CHECK_EQUAL(0, std::system(command.c_str()));
+    CHECK_TRUE(hal::camera_frame_waiting() == hal::CameraWaiting::trouble);  // the directory is gone
+}
+
 TEST(CameraPpm, EveryFileModeReplaysInNameOrder) {
     write("frame-000003.ppm", p6(160, 120, 3));
     write("frame-000001.ppm", p6(160, 120, 1));

@@ -214,6 +214,30 @@ TEST(CameraV4l2, AFrameIsLentUntilReleasedAndThenRequeued) {
     LONGS_EQUAL(1, hal::camera_counters().frames);
 }
 
+TEST(CameraV4l2, SaysWhatIsWaitingWithoutDequeuing) {
+    CHECK_TRUE(hal::camera_frame_waiting() == hal::CameraWaiting::trouble);  // not open
+    open_ok();
+    CHECK_TRUE(hal::camera_frame_waiting() == hal::CameraWaiting::nothing);
+    CHECK_TRUE(fake_v4l2::push_frame(0, 0, 0x11));
+    CHECK_TRUE(hal::camera_frame_waiting() == hal::CameraWaiting::frame);
+    CHECK_TRUE(hal::camera_frame_waiting() == hal::CameraWaiting::frame);  // still there
+    CHECK_TRUE(dequeue() == hal::Status::ok);
+    CHECK_TRUE(hal::camera_frame_waiting() == hal::CameraWaiting::nothing);
+    hal::camera_release(frame);
+    fake_v4l2::unplug();
+    CHECK_TRUE(hal::camera_frame_waiting() == hal::CameraWaiting::trouble);
+}
+
+TEST(CameraV4l2, ALentFramesPixelsAreItsBuffer) {
+    open_ok();
+    CHECK_TRUE(fake_v4l2::push_frame(0, 0, 0x42));
+    CHECK_TRUE(dequeue() == hal::Status::ok);
+    POINTERS_EQUAL(frame.data, hal::camera_frame_pixels(frame));
+    LONGS_EQUAL(0x42, hal::camera_frame_pixels(frame)[0]);
+    hal::camera_release(frame);
+    CHECK_TRUE(hal::camera_frame_pixels(frame) == nullptr);  // no longer lent
+}
+
 TEST(CameraV4l2, DrainsToTheNewestFrameAndRequeuesTheOlderAtOnce) {
     open_ok();
     CHECK_TRUE(fake_v4l2::push_frame(0, 0, 0x10));

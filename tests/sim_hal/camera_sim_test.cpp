@@ -17,22 +17,34 @@
 
 namespace {
 
+// Each capture's frame is filled with its capture number, when developed.
 class PatternCamera final : public hal::sim::SimCamera {
 public:
-    bool render(uint64_t now_us, uint8_t* rgb, size_t bytes) override {
+    bool capture(uint64_t now_us, int slot, uint8_t*, size_t bytes) override {
         ++calls;
         last_now_us = now_us;
         last_bytes = bytes;
         if (fail) {
             return false;
         }
-        std::memset(rgb, static_cast<int>(calls & 0xFF), bytes);
+        taken[slot] = calls;
         return true;
     }
-    int calls = 0;
+    bool develop(int slot, uint8_t* rgb, size_t bytes) override {
+        ++develops;
+        if (fail_develop) {
+            return false;
+        }
+        std::memset(rgb, taken[slot] & 0xFF, bytes);
+        return true;
+    }
+    int calls = 0;  // captures
+    int develops = 0;
+    int taken[hal::sim::kSimCameraSlots] = {};
     uint64_t last_now_us = 0;
     size_t last_bytes = 0;
     bool fail = false;
+    bool fail_develop = false;
 };
 
 constexpr uint64_t kStart_us = 5000000;
@@ -89,7 +101,12 @@ TEST(SimCameraHal, DeliversFramesAtTheRateInVirtualTime) {
     CHECK_EQUAL(kStart_us + 33334, camera.last_now_us);
     CHECK_EQUAL(hal::sim::kSimCameraFrameBytes, frame.bytes);
     CHECK_EQUAL(57600u, camera.last_bytes);
-    CHECK_EQUAL(1, frame.data[0]);
+    CHECK(frame.data == nullptr);  // rendered when read
+    CHECK_EQUAL(0, camera.develops);
+    const uint8_t* pixels = hal::camera_frame_pixels(frame);
+    CHECK(pixels != nullptr);
+    CHECK_EQUAL(1, pixels[0]);
+    CHECK_EQUAL(1, camera.develops);
     hal::camera_release(frame);
     CHECK(dequeue() == hal::Status::would_block);  // one frame per period
     // One second: 30 frames.
@@ -112,8 +129,55 @@ TEST(SimCameraHal, SkipsToTheNewestFrameAndCountsTheDropped) {
     fake::clock::advance_us(100001);  // frames 1..3 due
     CHECK(dequeue() == hal::Status::ok);
     CHECK_EQUAL(3u, frame.sequence);
-    CHECK_EQUAL(1, camera.calls);  // only the newest is rendered
+    CHECK_EQUAL(1, camera.calls);  // only the newest is taken
+    CHECK_EQUAL(0, camera.develops);  // and not yet rendered
     CHECK_EQUAL(2u, hal::camera_counters().dropped);
+}
+
+TEST(SimCameraHal, RendersAFrameOnItsFirstReadOnlyAndOnlyWhileLent) {
+    CHECK(hal::camera_open(hal::CameraConfig{}, &format).status == hal::Status::ok);
+    fake::clock::advance_us(33334);
+    CHECK(dequeue() == hal::Status::ok);
+    const uint8_t* first = hal::camera_frame_pixels(frame);
+    CHECK(first != nullptr);
+    POINTERS_EQUAL(first, hal::camera_frame_pixels(frame));
+    CHECK_EQUAL(1, camera.develops);
+    hal::camera_release(frame);
+    CHECK(hal::camera_frame_pixels(frame) == nullptr);
+    hal::FrameRef bogus = frame;
+    bogus.buffer_index = hal::sim::kSimCameraSlots;
+    CHECK(hal::camera_frame_pixels(bogus) == nullptr);
+}
+
+TEST(SimCameraHal, AFrameThatCannotBeRenderedHasNoPixels) {
+    CHECK(hal::camera_open(hal::CameraConfig{}, &format).status == hal::Status::ok);
+    fake::clock::advance_us(33334);
+    CHECK(dequeue() == hal::Status::ok);
+    camera.fail_develop = true;
+    CHECK(hal::camera_frame_pixels(frame) == nullptr);
+}
+
+TEST(SimCameraHal, SaysWhatADequeueWouldGiveWithoutTakingIt) {
+    using hal::CameraWaiting;
+    CHECK(hal::camera_frame_waiting() == CameraWaiting::trouble);  // closed: the dequeue says EBADF
+    CHECK(hal::camera_open(hal::CameraConfig{}, &format).status == hal::Status::ok);
+    CHECK(hal::camera_frame_waiting() == CameraWaiting::nothing);
+    fake::clock::advance_us(33334);
+    CHECK(hal::camera_frame_waiting() == CameraWaiting::frame);
+    CHECK(hal::camera_frame_waiting() == CameraWaiting::frame);  // asking takes nothing
+    CHECK(dequeue() == hal::Status::ok);
+    hal::camera_release(frame);
+    CHECK(hal::camera_frame_waiting() == CameraWaiting::nothing);
+    hal::sim::camera_inject_io_error();
+    CHECK(hal::camera_frame_waiting() == CameraWaiting::nothing);  // the EIO comes with the next frame
+    fake::clock::advance_us(33334);
+    CHECK(hal::camera_frame_waiting() == CameraWaiting::trouble);
+    CHECK(dequeue() == hal::Status::error);
+    CHECK(hal::camera_frame_waiting() == CameraWaiting::trouble);  // EIO until restarted
+    CHECK(hal::camera_restart().status == hal::Status::ok);
+    CHECK(hal::camera_frame_waiting() == CameraWaiting::nothing);
+    hal::sim::camera_hang_up();
+    CHECK(hal::camera_frame_waiting() == CameraWaiting::trouble);
 }
 
 TEST(SimCameraHal, LosesFramesWhenEveryBufferIsLent) {

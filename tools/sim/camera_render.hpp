@@ -141,6 +141,9 @@ public:
 
     void set_illumination(const Illumination& light);
     const Illumination& illumination() const { return m_light; }
+    //! Whether render() draws from the noise stream (noise on): its frames
+    //! then depend on how many were rendered before, not on the scene alone.
+    bool draws_noise() const { return m_light.noise_sigma_levels > 0.0; }
     //! Restarts the noise stream: the same calls then give the same frames.
     void reseed(uint64_t seed);
 

@@ -58,23 +58,58 @@ bool SimCameraSource::init(const World& world, const RobotSim* robot, const SimC
         return false;
     }
     m_robot = robot;
+    m_mover_places.assign(static_cast<size_t>(hal::sim::kSimCameraSlots) * robot->mover_count(), MoverPoint{0.0, 0.0});
+    for (Exposure& exposure : m_exposures) {
+        exposure = Exposure{Pose{}, false};
+    }
+    m_captures = 0;
     m_failure_rate = config.failure_rate;
     m_failure_rng.seed(derive_seed(config.render.seed, kFailureStream));
     m_frames = 0;
     return true;
 }
 
-bool SimCameraSource::render(uint64_t, uint8_t* rgb, size_t bytes) {
-    if (m_robot == nullptr) {
+bool SimCameraSource::capture(uint64_t, int slot, uint8_t* rgb, size_t bytes) {
+    if (m_robot == nullptr || slot < 0 || slot >= hal::sim::kSimCameraSlots) {
         return false;
     }
     if (m_failure_rng.chance(m_failure_rate)) {
         return false;
     }
-    sync_movers(&m_renderer, *m_robot);
-    if (!render_robot_view(&m_renderer, m_robot->true_pose(), rgb, bytes)) {
+    ++m_captures;
+    Exposure& exposure = m_exposures[slot];
+    exposure.pose = m_robot->true_pose();
+    const size_t movers = m_robot->mover_count();
+    for (size_t k = 0; k < movers; ++k) {
+        m_mover_places[static_cast<size_t>(slot) * movers + k] = m_robot->mover_position(k);
+    }
+    exposure.pending = true;
+    // Noise: the stream's draws must come in the order of the captures.
+    return m_renderer.draws_noise() ? render_exposure(slot, rgb, bytes) : true;
+}
+
+bool SimCameraSource::develop(int slot, uint8_t* rgb, size_t bytes) {
+    if (slot < 0 || slot >= hal::sim::kSimCameraSlots) {
         return false;
     }
+    return !m_exposures[slot].pending || render_exposure(slot, rgb, bytes);
+}
+
+bool SimCameraSource::render(uint64_t now_us, uint8_t* rgb, size_t bytes) {
+    return capture(now_us, 0, rgb, bytes) && develop(0, rgb, bytes);
+}
+
+bool SimCameraSource::render_exposure(int slot, uint8_t* rgb, size_t bytes) {
+    Exposure& exposure = m_exposures[slot];
+    const size_t movers = m_robot->mover_count();
+    for (size_t k = 0; k < movers; ++k) {
+        const MoverPoint at = m_mover_places[static_cast<size_t>(slot) * movers + k];
+        m_renderer.set_mover_position(k, at.x_m, at.y_m);
+    }
+    if (!render_robot_view(&m_renderer, exposure.pose, rgb, bytes)) {
+        return false;
+    }
+    exposure.pending = false;
     ++m_frames;
     return true;
 }

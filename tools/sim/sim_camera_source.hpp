@@ -8,18 +8,26 @@
 //!     camera_source.init(world, &robot, sim::SimCameraSourceConfig{...}, error, sizeof error);
 //!     hal::sim::attach_camera(&camera_source);
 //!     hal::sim::set_camera_fps(30);  // optional: 30 is the default
-//! before the firmware opens the camera; the HAL renders at the virtual
-//! time of the firmware's poll, after the clock has advanced the robot there,
-//! so the frame shows the pose at its timestamp.
+//! before the firmware opens the camera. The HAL takes the picture at the
+//! virtual time of the firmware's poll, after the clock has advanced the robot
+//! there, so the frame shows the pose at its timestamp: capture() keeps the
+//! robot's true pose and the movers' places, and develop() renders them when
+//! the firmware reads the frame (a frame it never reads is never rendered;
+//! the firmware reads one in three at 30 fps). With sensor noise on, a
+//! frame's noise depends on the frames rendered before it, so capture()
+//! renders at once, every frame, as before.
 //!
-//! Memory: init() allocates (the renderer's tables); render() never does.
+//! Memory: init() allocates (the renderer's tables, the movers' places per
+//! slot); capture() and develop() never do.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "../../hal/sim/sim_device.hpp"
 #include "sim/camera_render.hpp"
+#include "sim/mover.hpp"
 #include "sim/robot_sim.hpp"
 #include "sim/sim_math.hpp"
 #include "sim/world.hpp"
@@ -43,17 +51,32 @@ public:
     bool init(const World& world, const RobotSim* robot, const SimCameraSourceConfig& config, char* error,
               size_t error_capacity);
 
-    //! hal::sim::SimCamera: the frame at the robot's true pose now.
-    bool render(uint64_t now_us, uint8_t* rgb, size_t bytes) override;
+    //! hal::sim::SimCamera: the picture at the robot's true pose now.
+    bool capture(uint64_t now_us, int slot, uint8_t* rgb, size_t bytes) override;
+    //! hal::sim::SimCamera: the picture the slot's capture took.
+    bool develop(int slot, uint8_t* rgb, size_t bytes) override;
+    //! A capture and its develop at once: the frame at the robot's true pose now.
+    bool render(uint64_t now_us, uint8_t* rgb, size_t bytes);
 
     CameraRenderer& renderer() { return m_renderer; }
+    uint32_t frames_captured() const { return m_captures; }
     uint32_t frames_rendered() const { return m_frames; }
 
 private:
+    // What a capture took: enough to render its frame later.
+    struct Exposure {
+        Pose pose;
+        bool pending;  // taken, not rendered yet
+    };
+    bool render_exposure(int slot, uint8_t* rgb, size_t bytes);
+
     const RobotSim* m_robot = nullptr;
     CameraRenderer m_renderer;
     double m_failure_rate = 0.0;
     Rng m_failure_rng;
+    Exposure m_exposures[hal::sim::kSimCameraSlots] = {};
+    std::vector<MoverPoint> m_mover_places;  // per slot, the movers in the world's order
+    uint32_t m_captures = 0;
     uint32_t m_frames = 0;
 };
 

@@ -14,6 +14,13 @@
 //!   device flagged as damaged are skipped and counted), would_block (none
 //!   yet), error with os_error EIO (restart streaming: camera_restart),
 //!   hang_up (ENODEV/POLLHUP: the device is gone; close and reopen later).
+//! - one frame at most is lent at a time; a caller that holds one it may yet
+//!   read asks camera_frame_waiting() whether a newer one (or trouble) is
+//!   there before it gives the one it holds back and dequeues;
+//! - a lent frame's pixels are read through camera_frame_pixels(). V4L2 and
+//!   PPM frames are in memory at dequeue; the simulator takes the picture at
+//!   dequeue (the scene and the pose at the timestamp) and renders it there,
+//!   so a frame given back unread costs it nothing.
 #pragma once
 
 #include "hal/status.hpp"
@@ -55,7 +62,8 @@ struct CameraFormat {
 
 //! A frame lent by the HAL until camera_release.
 struct FrameRef {
-    const uint8_t* data;
+    const uint8_t* data;    //!< the pixels where they are in memory at dequeue, else nullptr:
+                            //!< read them through camera_frame_pixels()
     size_t bytes;
     uint32_t sequence;      //!< the device's frame counter (gaps mean lost frames)
     uint64_t timestamp_us;  //!< when it was captured, on hal::clock's time base where known
@@ -74,6 +82,17 @@ struct CameraCounters {
 OpenResult camera_open(const CameraConfig& config, CameraFormat* format_out);
 Status camera_try_dequeue(FrameRef* frame_out, int32_t* os_error_out);
 void camera_release(const FrameRef& frame);
+//! What camera_try_dequeue would now answer, without taking anything.
+enum class CameraWaiting : uint8_t {
+    nothing,  //!< would_block
+    frame,    //!< a frame newer than the one lent (the dequeue may yet find it
+              //!< damaged, or a simulated capture fail, and skip it)
+    trouble,  //!< an error or a hang-up to report
+};
+CameraWaiting camera_frame_waiting();
+//! The `frame.bytes` bytes of a frame that is lent now; nullptr when they
+//! cannot be read (`frame` is not the one lent). Cheap after the first call.
+const uint8_t* camera_frame_pixels(const FrameRef& frame);
 //! After EIO: stop and start streaming again (buffers kept).
 OpenResult camera_restart();
 void camera_close();

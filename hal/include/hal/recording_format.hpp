@@ -8,7 +8,7 @@
 //! so hal/record (a file), hal/replay (a file) and the unit tests (memory)
 //! share one implementation of the format.
 //!
-//! Layout, version 1 (all fixed-size integers little-endian):
+//! Layout, version 2 (all fixed-size integers little-endian):
 //!
 //!   file    := header chunk*                 (the last record is `end`)
 //!   header  := "B21RREC\n"  u32 version  u32 text_bytes  text  u32 crc32(version .. text)
@@ -33,7 +33,10 @@ namespace hal {
 namespace recording {
 
 constexpr uint8_t kMagic[8] = {'B', '2', '1', 'R', 'R', 'E', 'C', '\n'};
-constexpr uint32_t kVersion = 1;
+//! 2: a frame's pixels are a record of their own (camera_pixels), written
+//! only for the frames the firmware read, and camera_waiting asks before a
+//! held frame is given back; version 1 recorded every frame at its dequeue.
+constexpr uint32_t kVersion = 2;
 constexpr uint8_t kChunkSync[4] = {'C', 'H', 'N', 'K'};
 constexpr size_t kChunkHeader_bytes = 12;
 //! The header text's limit: the parameter table is about 4 KiB.
@@ -59,7 +62,7 @@ enum class Kind : uint8_t {
     camera_open = 8,       //!< status, os_error, width, height, input, standard, buffer_count, flags
                            //!< (ppm_directory, ppm_every_file), then the format: width, height,
                            //!< bytes_per_line, pixel format; blob: the device
-    camera_dequeue = 9,    //!< status, os_error, sequence, timestamp_us (time), buffer_index; blob: the frame
+    camera_dequeue = 9,    //!< status, os_error, sequence, timestamp_us (time), buffer_index, bytes
     camera_release = 10,   //!< buffer_index
     camera_restart = 11,   //!< status, os_error
     camera_close = 12,     //!< (none)
@@ -79,6 +82,8 @@ enum class Kind : uint8_t {
     telemetry_close = 26,  //!< (none)
     file_write = 27,       //!< status, os_error, path_bytes; blob: the path, then the data
     file_remove = 28,      //!< blob: the path
+    camera_waiting = 29,   //!< what is waiting (hal::CameraWaiting: nothing, frame, trouble)
+    camera_pixels = 30,    //!< buffer_index, readable; blob: the frame's bytes (none when not readable)
     host_call = 40,        //!< call, a0, a1, a2 (doubles as their bit patterns); blob: its text
     host_stop = 41,        //!< value: the host's stop check said stop
     checkpoint = 42,       //!< control_cycle, state, pose_known, x, y, theta, v, omega (doubles as bits)

@@ -4,8 +4,9 @@
 //
 // The real firmware (fw::Firmware: every task of the table, the rFLEX driver,
 // the camera driver, localization, both VFH controllers) runs on the
-// simulation HAL as in b21r-sim: the lab world, the camera rendering at 30 fps
-// of virtual time, the mission localizing on the tapes and then driving
+// simulation HAL as in b21r-sim: the lab world, the camera taking 30 frames a
+// second of virtual time (the firmware reads the newest at each control
+// cycle; only those are rendered), the mission localizing on the tapes and then driving
 // between the world's goal and its start for as long as the benchmark lasts.
 // Busy time is the host's time from one cycle's start to the next minus what
 // the simulation itself costs (the robot's physics and the camera's
@@ -94,9 +95,15 @@ public:
 class TimedCamera final : public hal::sim::SimCamera {
 public:
     sim::SimCameraSource source;
-    bool render(uint64_t now_us, uint8_t* rgb, size_t bytes) override {
+    bool capture(uint64_t now_us, int slot, uint8_t* rgb, size_t bytes) override {
         const int64_t t0 = host_ns();
-        const bool ok = source.render(now_us, rgb, bytes);
+        const bool ok = source.capture(now_us, slot, rgb, bytes);
+        g_simulation_ns += host_ns() - t0;
+        return ok;
+    }
+    bool develop(int slot, uint8_t* rgb, size_t bytes) override {
+        const int64_t t0 = host_ns();
+        const bool ok = source.develop(slot, rgb, bytes);
         g_simulation_ns += host_ns() - t0;
         return ok;
     }
@@ -284,8 +291,9 @@ void bench_cycle_time() {
     bench::report("cycle busy time, 99.9th percentile (us)", percentile_us(driver.busy_ns, 0.999), "us");
     bench::report("control cycle busy time, worst (us)", driver.worst_control_ns / 1000.0, "us");
     bench::report("control cycle busy time, median (us)", percentile_us(driver.control_busy_ns, 0.5), "us");
-    std::snprintf(note, sizeof note, "(%u trips between goal and start, %u frames%s)", driver.trips,
-                  g_camera.source.frames_rendered(), driver.localization_failed ? "; localization failed" : "");
+    std::snprintf(note, sizeof note, "(%u trips between goal and start, %u frames taken, %u read%s)", driver.trips,
+                  g_camera.source.frames_captured(), g_camera.source.frames_rendered(),
+                  driver.localization_failed ? "; localization failed" : "");
     bench::report("cycle busy time, worst with disturbed cycles (us)", raw_max_us, "us", -1.0, note);
     bench::report("heap allocations in the 10,000 control cycles", static_cast<double>(allocations), "allocs", 0.0);
     const double virtual_s = static_cast<double>(kControlCycles) * kControlPeriod_us / 1e6;

@@ -34,6 +34,13 @@ bool frame_is(const app::vision::FrameImage& image, int r, int g, int b, int tol
     return true;
 }
 
+// The driver's latest frame, which must be there.
+const app::vision::FrameImage& latest_frame() {
+    const app::vision::FrameImage* frame = g_driver.latest();
+    CHECK_TRUE(frame != nullptr);
+    return *frame;
+}
+
 }  // namespace
 
 TEST_GROUP(CameraDriver) {
@@ -69,12 +76,13 @@ TEST(CameraDriver, OpensOnTheFirstPollAndPublishesFramesWithAGeneration) {
     tick();
     LONGS_EQUAL(1, g_driver.generation());
     CHECK_TRUE(g_driver.updated(0));
+    LONGS_EQUAL(7, g_driver.frame_sequence());
+    CHECK_TRUE(fake::camera::frame_lent());  // held until read
     LONGS_EQUAL(1, g_driver.copy(&g_copy));
     LONGS_EQUAL(160, g_copy.width);
     LONGS_EQUAL(120, g_copy.height);
     CHECK_TRUE(frame_is(g_copy, 200, 100, 50, 0));
-    LONGS_EQUAL(7, g_driver.frame_sequence());
-    CHECK_FALSE(fake::camera::frame_lent());  // released at once
+    CHECK_FALSE(fake::camera::frame_lent());  // given back once read
     LONGS_EQUAL(1, g_driver.stats().frames);
     LONGS_EQUAL(1, g_driver.stats().hal.frames);
 }
@@ -84,7 +92,7 @@ TEST(CameraDriver, BgrIsSwappedIntoRgb) {
     start();
     fake::camera::push_solid(10, 20, 30);
     tick();
-    CHECK_TRUE(frame_is(g_driver.frame(), 10, 20, 30, 0));
+    CHECK_TRUE(frame_is(latest_frame(), 10, 20, 30, 0));
 }
 
 TEST(CameraDriver, YuyvIsConvertedWithBt601) {
@@ -92,13 +100,13 @@ TEST(CameraDriver, YuyvIsConvertedWithBt601) {
     start();
     fake::camera::push_solid(255, 0, 0);
     tick();
-    CHECK_TRUE(frame_is(g_driver.frame(), 255, 0, 0, 3));
+    CHECK_TRUE(frame_is(latest_frame(), 255, 0, 0, 3));
     fake::camera::push_solid(0, 0, 255);
     tick();
-    CHECK_TRUE(frame_is(g_driver.frame(), 0, 0, 255, 3));
+    CHECK_TRUE(frame_is(latest_frame(), 0, 0, 255, 3));
     fake::camera::push_solid(128, 128, 128);
     tick();
-    CHECK_TRUE(frame_is(g_driver.frame(), 128, 128, 128, 2));
+    CHECK_TRUE(frame_is(latest_frame(), 128, 128, 128, 2));
     LONGS_EQUAL(3, g_driver.generation());
 }
 
@@ -171,7 +179,7 @@ TEST(CameraDriver, PaddedRowsAreSkipped) {
     start();
     fake::camera::push_solid(1, 2, 3);
     tick();
-    CHECK_TRUE(frame_is(g_driver.frame(), 1, 2, 3, 0));
+    CHECK_TRUE(frame_is(latest_frame(), 1, 2, 3, 0));
 }
 
 TEST(CameraDriver, LargerFramesAreAveragedDownTo160x120) {
@@ -180,7 +188,7 @@ TEST(CameraDriver, LargerFramesAreAveragedDownTo160x120) {
     start();
     fake::camera::push_solid(0, 255, 0);
     tick();
-    CHECK_TRUE(frame_is(g_driver.frame(), 0, 255, 0, 4));
+    CHECK_TRUE(frame_is(latest_frame(), 0, 255, 0, 4));
     // A checkerboard of 4x4 blocks... each output pixel is one block's mean:
     // alternate black and white source columns average to grey.
     const hal::CameraFormat rgb_vga{640, 480, 1920, hal::PixelFormat::rgb24};
@@ -193,7 +201,7 @@ TEST(CameraDriver, LargerFramesAreAveragedDownTo160x120) {
             for (size_t c = 0; c < 3; ++c) stripes[row * 1920 + col * 3 + c] = col % 2 == 0 ? 0 : 255;
     fake::camera::push_frame(stripes);
     tick();
-    CHECK_TRUE(frame_is(g_driver.frame(), 128, 128, 128, 0));
+    CHECK_TRUE(frame_is(latest_frame(), 128, 128, 128, 0));
 }
 
 TEST(CameraDriver, NonIntegerAndSmallerSizesFillEveryPixel) {
@@ -335,7 +343,7 @@ TEST(CameraDriver, AHangUpClosesAndReopensWithBackOff) {
     CHECK_TRUE(g_driver.state() == CameraState::ok);
     // The last frame stays available through the outage.
     LONGS_EQUAL(1, g_driver.generation());
-    CHECK_TRUE(frame_is(g_driver.frame(), 5, 5, 5, 0));
+    CHECK_TRUE(frame_is(latest_frame(), 5, 5, 5, 0));
     LONGS_EQUAL(1, g_driver.stats().hal.frames);  // summed over both sessions
 }
 
@@ -353,9 +361,71 @@ TEST(CameraDriver, DroppedFramesFromTheHalAreReported) {
     fake::camera::push_solid(2, 2, 2, 2);
     fake::camera::push_solid(3, 3, 3, 3);
     tick();
-    CHECK_TRUE(frame_is(g_driver.frame(), 3, 3, 3, 0));
+    CHECK_TRUE(frame_is(latest_frame(), 3, 3, 3, 0));
     LONGS_EQUAL(2, g_driver.stats().hal.dropped);
     LONGS_EQUAL(1, g_driver.generation());
+}
+
+TEST(CameraDriver, AFrameIsHeldUnconvertedUntilTheAppReadsIt) {
+    start();
+    fake::camera::push_solid(4, 5, 6, 1);
+    tick();
+    tick();
+    tick();
+    LONGS_EQUAL(1, g_driver.generation());
+    CHECK_TRUE(fake::camera::frame_lent());
+    LONGS_EQUAL(0, fake::camera::pixel_reads());
+    CHECK_TRUE(frame_is(latest_frame(), 4, 5, 6, 0));
+    LONGS_EQUAL(1, fake::camera::pixel_reads());
+    LONGS_EQUAL(1, g_driver.stats().frames_read);
+}
+
+TEST(CameraDriver, AFrameNotReadBeforeTheNextOneWaitsIsGivenBackUnread) {
+    start();
+    fake::camera::push_solid(1, 1, 1, 1);
+    tick();
+    fake::camera::push_solid(2, 2, 2, 2);
+    tick();
+    LONGS_EQUAL(2, g_driver.generation());
+    LONGS_EQUAL(2, g_driver.frame_sequence());
+    LONGS_EQUAL(1, fake::camera::releases());
+    LONGS_EQUAL(1, g_driver.stats().frames_unread);
+    CHECK_TRUE(frame_is(latest_frame(), 2, 2, 2, 0));
+    LONGS_EQUAL(1, fake::camera::pixel_reads());  // the first frame's pixels were never asked for
+}
+
+TEST(CameraDriver, AFrameIsConvertedOnceHoweverOftenItIsRead) {
+    start();
+    fake::camera::push_solid(7, 7, 7);
+    tick();
+    (void)latest_frame();
+    tick();
+    CHECK_TRUE(frame_is(latest_frame(), 7, 7, 7, 0));
+    LONGS_EQUAL(1, fake::camera::pixel_reads());
+    LONGS_EQUAL(1, g_driver.stats().frames_read);
+}
+
+TEST(CameraDriver, PixelsTheHalCannotGiveAreCountedAndGiveNoFrame) {
+    start();
+    fake::camera::push_solid(3, 3, 3);
+    tick();
+    fake::camera::fail_next_pixels();
+    CHECK_TRUE(g_driver.latest() == nullptr);
+    LONGS_EQUAL(1, g_driver.stats().bad_frames);
+    CHECK_FALSE(fake::camera::frame_lent());
+    CHECK_TRUE(std::strstr(g_driver.reason(), "could not be read") != nullptr);
+    fake::camera::push_solid(4, 4, 4);
+    tick();
+    CHECK_TRUE(frame_is(latest_frame(), 4, 4, 4, 0));
+}
+
+TEST(CameraDriver, EndingKeepsTheFrameStillHeld) {
+    start();
+    fake::camera::push_solid(9, 8, 7);
+    tick();
+    g_driver.end();
+    CHECK_FALSE(fake::camera::frame_lent());
+    CHECK_TRUE(frame_is(latest_frame(), 9, 8, 7, 0));
 }
 
 TEST(CameraDriver, DisabledDoesNothing) {

@@ -66,8 +66,10 @@ std::string small_recording(size_t buffer_bytes = 256) {
     for (size_t i = 0; i < frame.size(); ++i) {
         frame[i] = static_cast<uint8_t>(i * 7);
     }
-    const uint64_t dequeue[] = {0, 0, 42, 1005000, 2};  // a timestamp before the last clock reading
-    CHECK_TRUE(writer.append(Kind::camera_dequeue, dequeue, 5, frame.data(), frame.size()));
+    const uint64_t dequeue[] = {0, 0, 42, 1005000, 2, frame.size()};  // a timestamp before the last clock reading
+    CHECK_TRUE(writer.append(Kind::camera_dequeue, dequeue, 6, nullptr, 0));
+    const uint64_t pixels[] = {2, 1};
+    CHECK_TRUE(writer.append(Kind::camera_pixels, pixels, 2, frame.data(), frame.size()));
     const uint64_t sleep[] = {1020000};
     CHECK_TRUE(writer.append(Kind::clock_sleep, sleep, 1, nullptr, 0));
     const uint64_t end[] = {writer.records()};
@@ -136,6 +138,10 @@ TEST(RecordingFormat, WhatIsWrittenIsReadBackFieldForFieldAndByteForByte) {
     CHECK_TRUE(opened.reader.next(&r) == ReadStatus::ok);
     CHECK_TRUE(r.kind == Kind::camera_dequeue);
     UNSIGNED_LONGLONGS_EQUAL(1005000, r.fields[3]);
+    UNSIGNED_LONGLONGS_EQUAL(1000, r.fields[5]);
+    CHECK_TRUE(opened.reader.next(&r) == ReadStatus::ok);
+    CHECK_TRUE(r.kind == Kind::camera_pixels);
+    LONGS_EQUAL(2, static_cast<int64_t>(r.fields[0]));
     LONGS_EQUAL(1000, r.blob_bytes);
     BYTES_EQUAL(static_cast<uint8_t>(999 * 7), r.blob[999]);
     CHECK_TRUE(opened.reader.next(&r) == ReadStatus::ok);
@@ -143,7 +149,7 @@ TEST(RecordingFormat, WhatIsWrittenIsReadBackFieldForFieldAndByteForByte) {
     UNSIGNED_LONGLONGS_EQUAL(1020000, r.fields[0]);
     CHECK_TRUE(opened.reader.next(&r) == ReadStatus::ended);
     CHECK_TRUE(r.kind == Kind::end);
-    UNSIGNED_LONGLONGS_EQUAL(6, r.index);
+    UNSIGNED_LONGLONGS_EQUAL(7, r.index);
 }
 
 TEST(RecordingFormat, TheSameRecordsMakeTheSameFileWhateverTheBufferSize) {
@@ -196,10 +202,10 @@ TEST(RecordingFormat, AFileThatIsNotARecordingIsRefusedAtOffsetZero) {
 
 TEST(RecordingFormat, ARecordingOfAnotherVersionNamesBothVersions) {
     std::string file = small_recording();
-    put_u32(&file, 8, 2);
+    put_u32(&file, 8, 1);
     Opened opened(file);
     CHECK_TRUE(opened.header_status == ReadStatus::wrong_version);
-    STRCMP_EQUAL("run.rec: offset 8: recording format version 2; this build reads version 1", opened.reader.message());
+    STRCMP_EQUAL("run.rec: offset 8: recording format version 1; this build reads version 2", opened.reader.message());
 }
 
 TEST(RecordingFormat, ADamagedHeaderFailsItsChecksum) {

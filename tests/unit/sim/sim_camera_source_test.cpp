@@ -3,6 +3,7 @@
 // a random light from the seed.
 #include <CppUTest/TestHarness.h>
 
+#include <cmath>
 #include <cstring>
 #include <new>
 
@@ -25,6 +26,19 @@ sim::World source_world() {
     red.y2_m = 3.5;
     w.tapes = {red};
     w.start = sim::WorldPose{1.2, 2.0, 0.0};  // the tape 1.4 m ahead, across the view
+    return w;
+}
+
+// The same room with a blue mover crossing the view 1 m ahead of the robot
+// at 1 m/s.
+sim::World mover_world() {
+    sim::World w = source_world();
+    sim::Mover mover;
+    mover.radius_m = 0.2;
+    mover.path = {sim::Waypoint{2.2, 1.4}, sim::Waypoint{2.2, 2.6}};
+    mover.speed_mps = 1.0;
+    mover.attributes.base = sim::BaseColour::blue;
+    w.movers = {mover};
     return w;
 }
 
@@ -52,7 +66,8 @@ TEST(SimCameraSource, RendersTheRobotsTruePose) {
     config.render.light.noise_sigma_levels = 0.0;
     CHECK_TRUE(source.init(world, &robot(), config, error, sizeof error));
     hal::sim::SimCamera& camera = source;
-    CHECK_TRUE(camera.render(1000, g_frame, sizeof g_frame));
+    CHECK_TRUE(camera.capture(1000, 0, g_frame, sizeof g_frame));
+    CHECK_TRUE(camera.develop(0, g_frame, sizeof g_frame));
     CHECK_EQUAL(1u, source.frames_rendered());
     sim::CameraRenderer reference;
     CHECK_TRUE(reference.init(world, config.render, error, sizeof error));
@@ -62,6 +77,56 @@ TEST(SimCameraSource, RendersTheRobotsTruePose) {
     // The red tape crosses the image centre (row 60, column 80: byte offset).
     const uint8_t* centre = g_frame + ((60 - 1) * 160 + (80 - 1)) * 3;
     CHECK(centre[0] > 1.8 * centre[1] && centre[0] > 1.7 * centre[2]);
+}
+
+TEST(SimCameraSource, AFrameIsRenderedOnlyWhenDevelopedAndShowsTheSceneAtItsCapture) {
+    delete robot_sim;
+    world = mover_world();
+    robot_sim = new sim::RobotSim;
+    CHECK_TRUE(robot().init(world, sim::SimConfig{}, error, sizeof error));
+    sim::SimCameraSource source;
+    sim::SimCameraSourceConfig config;
+    CHECK_TRUE(source.init(world, &robot(), config, error, sizeof error));
+    robot().advance_to(0);
+    CHECK_TRUE(source.capture(0, 2, g_frame, sizeof g_frame));
+    const sim::MoverPoint taken = robot().mover_position(0);
+    CHECK_EQUAL(1u, source.frames_captured());
+    CHECK_EQUAL(0u, source.frames_rendered());
+    robot().advance_to(300000);  // the mover 0.3 m on
+    CHECK(std::fabs(robot().mover_position(0).y_m - taken.y_m) > 0.25);
+    CHECK_TRUE(source.develop(2, g_frame, sizeof g_frame));
+    CHECK_EQUAL(1u, source.frames_rendered());
+    sim::CameraRenderer reference;
+    CHECK_TRUE(reference.init(world, config.render, error, sizeof error));
+    const sim::Pose pose = robot().true_pose();
+    reference.set_mover_position(0, taken.x_m, taken.y_m);
+    reference.render(pose.x_m, pose.y_m, pose.theta_rad, g_expected.view());
+    MEMCMP_EQUAL(g_expected.pixels, g_frame, sizeof g_frame);
+    // ... and not the scene now.
+    const sim::MoverPoint now = robot().mover_position(0);
+    reference.set_mover_position(0, now.x_m, now.y_m);
+    reference.render(pose.x_m, pose.y_m, pose.theta_rad, g_expected.view());
+    CHECK(std::memcmp(g_expected.pixels, g_frame, sizeof g_frame) != 0);
+    // A second develop of the same capture renders nothing again.
+    CHECK_TRUE(source.develop(2, g_frame, sizeof g_frame));
+    CHECK_EQUAL(1u, source.frames_rendered());
+}
+
+TEST(SimCameraSource, WithNoiseEveryCaptureIsRenderedAtOnceInCaptureOrder) {
+    sim::SimCameraSource source;
+    sim::SimCameraSourceConfig config;
+    config.render.light.noise_sigma_levels = 3.0;
+    CHECK_TRUE(source.init(world, &robot(), config, error, sizeof error));
+    CHECK_TRUE(source.capture(0, 0, g_frame, sizeof g_frame));
+    CHECK_EQUAL(1u, source.frames_rendered());
+    CHECK_TRUE(source.develop(0, g_frame, sizeof g_frame));
+    CHECK_EQUAL(1u, source.frames_rendered());
+    // The noise stream's first frame, as a renderer of the same seed draws it.
+    sim::CameraRenderer reference;
+    CHECK_TRUE(reference.init(world, config.render, error, sizeof error));
+    const sim::Pose pose = robot().true_pose();
+    reference.render(pose.x_m, pose.y_m, pose.theta_rad, g_expected.view());
+    MEMCMP_EQUAL(g_expected.pixels, g_frame, sizeof g_frame);
 }
 
 TEST(SimCameraSource, RefusesASmallBufferAndFailsCapturesAtItsRate) {
