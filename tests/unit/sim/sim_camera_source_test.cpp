@@ -58,6 +58,14 @@ TEST_GROUP(SimCameraSource) {
         CHECK_TRUE(robot().init(world, config, error, sizeof error));
     }
     void teardown() override { delete robot_sim; }
+    // g_frame is the first frame a renderer of `config` draws of the robot's true pose.
+    bool frame_is_a_fresh_renderers(const sim::SimCameraSourceConfig& config) {
+        sim::CameraRenderer reference;
+        CHECK_TRUE(reference.init(world, config.render, error, sizeof error));
+        const sim::Pose pose = robot().true_pose();
+        reference.render(pose.x_m, pose.y_m, pose.theta_rad, g_expected.view());
+        return std::memcmp(g_expected.pixels, g_frame, sizeof g_frame) == 0;
+    }
 };
 
 TEST(SimCameraSource, RendersTheRobotsTruePose) {
@@ -69,11 +77,7 @@ TEST(SimCameraSource, RendersTheRobotsTruePose) {
     CHECK_TRUE(camera.capture(1000, 0, g_frame, sizeof g_frame));
     CHECK_TRUE(camera.develop(0, g_frame, sizeof g_frame));
     CHECK_EQUAL(1u, source.frames_rendered());
-    sim::CameraRenderer reference;
-    CHECK_TRUE(reference.init(world, config.render, error, sizeof error));
-    const sim::Pose pose = robot().true_pose();
-    reference.render(pose.x_m, pose.y_m, pose.theta_rad, g_expected.view());
-    MEMCMP_EQUAL(g_expected.pixels, g_frame, sizeof g_frame);
+    CHECK_TRUE(frame_is_a_fresh_renderers(config));
     // The red tape crosses the image centre (row 60, column 80: byte offset).
     const uint8_t* centre = g_frame + ((60 - 1) * 160 + (80 - 1)) * 3;
     CHECK(centre[0] > 1.8 * centre[1] && centre[0] > 1.7 * centre[2]);
@@ -122,11 +126,7 @@ TEST(SimCameraSource, WithNoiseEveryCaptureIsRenderedAtOnceInCaptureOrder) {
     CHECK_TRUE(source.develop(0, g_frame, sizeof g_frame));
     CHECK_EQUAL(1u, source.frames_rendered());
     // The noise stream's first frame, as a renderer of the same seed draws it.
-    sim::CameraRenderer reference;
-    CHECK_TRUE(reference.init(world, config.render, error, sizeof error));
-    const sim::Pose pose = robot().true_pose();
-    reference.render(pose.x_m, pose.y_m, pose.theta_rad, g_expected.view());
-    MEMCMP_EQUAL(g_expected.pixels, g_frame, sizeof g_frame);
+    CHECK_TRUE(frame_is_a_fresh_renderers(config));
 }
 
 TEST(SimCameraSource, RefusesASmallBufferAndFailsCapturesAtItsRate) {
