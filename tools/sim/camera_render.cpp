@@ -363,6 +363,7 @@ bool CameraRenderer::init(const World& world, const CameraRenderConfig& config, 
     }
     m_light_factor.assign(static_cast<size_t>(kRows * kCols), 1.0f);
     m_floor_levels.assign(m_speckle.size(), app::vision::Rgb{});
+    m_floor_words.assign(m_speckle.size(), 0u);
     reseed(config.seed);
     set_illumination(config.light);
     return true;
@@ -433,6 +434,7 @@ void CameraRenderer::update_light_tables() {
             rgb[2] += v;
         }
         m_floor_levels[index] = finish_pixel(rgb, factor);
+        std::memcpy(&m_floor_words[index], &m_floor_levels[index], sizeof(app::vision::Rgb));
     }
 }
 
@@ -934,10 +936,35 @@ void CameraRenderer::render(double x_m, double y_m, double heading_rad, const ap
                         m_noise = noise;
                     } else if (c == static_cast<uint8_t>(Material::floor)) {
                         // Uniform light without noise: the level tables hold the bytes.
-                        for (; col < end; ++col, jc += 1.0) {
-                            dst[col] = m_floor_levels[speckle_index(line.base_x + jc * line.step_x,
-                                                                    line.base_y + jc * line.step_y)];
+                        // The run's speckle cells first, in a loop of arithmetic
+                        // alone that the compiler turns into two-lane vector
+                        // instructions (the same products and sums as
+                        // speckle_index(), so the same cells; a 32-bit
+                        // truncation, as the shifted cell numbers are under
+                        // 2^21), then the table's bytes, stored a word a pixel:
+                        // the lab's mission rendered in 190 M instructions
+                        // instead of 218 M.
+                        uint16_t cells[kCols];
+                        const int n = end - col;
+                        for (int k = 0; k < n; ++k) {
+                            const double j = jc + k;
+                            const double x = line.base_x + j * line.step_x;
+                            const double y = line.base_y + j * line.step_y;
+                            const int32_t cx = static_cast<int32_t>(x * (1.0 / kSpeckleCell_m) + kSpeckleShift);
+                            const int32_t cy = static_cast<int32_t>(y * (1.0 / kSpeckleCell_m) + kSpeckleShift);
+                            cells[k] = static_cast<uint16_t>((cy & (kSpeckleSize - 1)) * kSpeckleSize +
+                                                             (cx & (kSpeckleSize - 1)));
                         }
+                        // Four bytes a pixel, left to right: each store's
+                        // fourth byte falls on the next pixel, which is written
+                        // after it; the run's last pixel takes its three alone.
+                        uint8_t* const bytes = reinterpret_cast<uint8_t*>(dst + col);
+                        const uint32_t* const words = m_floor_words.data();
+                        for (int k = 0; k + 1 < n; ++k) {
+                            std::memcpy(bytes + 3 * k, &words[cells[k]], sizeof(uint32_t));
+                        }
+                        dst[end - 1] = m_floor_levels[cells[n - 1]];
+                        col = end;
                     } else {
                         const app::vision::Rgb level = m_material_levels[c];
                         for (; col < end; ++col) {

@@ -284,6 +284,9 @@ private:
     bool m_flat_light = false;
     app::vision::Rgb m_material_levels[kMaterialCount] = {};
     std::vector<app::vision::Rgb> m_floor_levels;
+    //! The same bytes as m_floor_levels, each in a 32-bit word (R, G, B in its
+    //! low three bytes, memory order), for one 4-byte store a pixel.
+    std::vector<uint32_t> m_floor_words;
     std::vector<int8_t> m_speckle;           //!< the floor's speckle table
 };
 
