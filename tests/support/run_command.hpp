@@ -15,6 +15,7 @@ struct CommandResult {
     bool timed_out;     //!< it ran past the limit and was killed
     std::string out;    //!< its stdout
     std::string err;    //!< its stderr
+    double cpu_s = 0.0; //!< the CPU time it used, user and system
 };
 
 //! Runs argv[0] with the arguments, stdin from /dev/null (or `input`),

@@ -23,10 +23,13 @@ namespace {
 // Runs a built binary as a user does, without a shell between (popen's
 // /bin/sh -c cost the lab's 15 ms mission 3-9 ms of its wall time): what it
 // printed, and the wall time from its spawn to its exit.
-bool run(const std::vector<std::string>& argv, std::string* out, double* wall_s) {
+bool run(const std::vector<std::string>& argv, std::string* out, double* wall_s, double* cpu_s = nullptr) {
     const auto start = std::chrono::steady_clock::now();
     const support::CommandResult r = support::run_command(argv, 600000);
     *wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (cpu_s != nullptr) {
+        *cpu_s = r.cpu_s;
+    }
     *out = r.out;
     if (!r.exited || r.exit_code != 0) {
         std::fprintf(stderr, "bench: '%s' failed (exit %d, signal %d%s)\n", argv[0].c_str(), r.exit_code,
@@ -64,6 +67,7 @@ std::string json_word(const std::string& text, const std::string& key) {
 struct SimRun {
     bool ok = false;
     double wall_s = 0.0;
+    double cpu_s = 0.0;
     double virtual_s = 0.0;
     double allocations = 0.0;
     std::string result;
@@ -74,7 +78,7 @@ SimRun sim(const std::string& arguments) {
     std::string out;
     std::vector<std::string> argv = words(arguments);
     argv.insert(argv.begin(), support::bin_path("b21r-sim"));
-    r.ok = run(argv, &out, &r.wall_s);
+    r.ok = run(argv, &out, &r.wall_s, &r.cpu_s);
     r.virtual_s = json_number(out, "time_s");
     r.allocations = json_number(out, "heap_allocations_after_init");
     r.result = json_word(out, "result");
@@ -109,21 +113,28 @@ std::string walled_lab_world() {
 constexpr double kSpeedTarget_x = 1000.0;  // a lower bound: bench::report's targets are upper ones
 
 // The median speed of `repeats` runs, the process's start included (what a
-// user of b21r-sim waits for).
+// user of b21r-sim waits for); beside it the median over the CPU time the
+// process used, which another process's load on a shared machine moves less
+// (it still counts the time the CPU itself is slowed or stolen).
 void report_speed(const char* name, const std::string& arguments, int repeats) {
     std::vector<double> speeds;
+    std::vector<double> cpu_speeds;
     SimRun last;
     for (int i = 0; i < repeats; ++i) {
         last = sim(arguments);
         if (!last.ok) return;
         speeds.push_back(last.virtual_s / last.wall_s);
+        cpu_speeds.push_back(last.cpu_s > 0.0 ? last.virtual_s / last.cpu_s : 0.0);
     }
     std::sort(speeds.begin(), speeds.end());
+    std::sort(cpu_speeds.begin(), cpu_speeds.end());
     const double median = speeds[speeds.size() / 2];
-    char note[192];
-    std::snprintf(note, sizeof note, "target > %g x: %s (median of %d; %.1f s virtual in %.3f s, result %s)",
-                  kSpeedTarget_x, median > kSpeedTarget_x ? "met" : "NOT met", repeats, last.virtual_s, last.wall_s,
-                  last.result.c_str());
+    char note[224];
+    std::snprintf(note, sizeof note,
+                  "target > %g x: %s (median of %d, fastest %.0f x, %.0f x in CPU time; %.1f s virtual in %.3f s, "
+                  "result %s)",
+                  kSpeedTarget_x, median > kSpeedTarget_x ? "met" : "NOT met", repeats, speeds.back(),
+                  cpu_speeds[cpu_speeds.size() / 2], last.virtual_s, last.wall_s, last.result.c_str());
     bench::report(name, median, "x", -1.0, note);
 }
 
