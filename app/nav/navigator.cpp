@@ -329,9 +329,13 @@ NavOutput Navigator::step(const NavInput& input) {
             }
             // The region round the robot and the goal, then the whole window,
             // then the relaxed plan of last resort (planner.hpp).
+            // After a relaxed plan the strict tries most likely fail again:
+            // asked first (the same plan; in the walled lab with the camera
+            // 316 failed region searches of 2,700 cells each, 7 % of the run).
             const Planner::Outcome plan = planner_.plan_with_fallbacks(
                 sonar_grid_, config_.sonar_enabled, *plan_vision, config_.vision_enabled, pose.x_m, pose.y_m,
-                input.goal.x_m, input.goal.y_m, config_.camera_clears_floor ? &floor_grid_ : nullptr, !last_planned_);
+                input.goal.x_m, input.goal.y_m, config_.camera_clears_floor ? &floor_grid_ : nullptr,
+                !last_planned_ || last_relaxed_);
             last_planned_ = plan.planned;
             last_relaxed_ = plan.relaxed;
         }

@@ -598,8 +598,10 @@ bool Planner::any_crossable_cell(const HistogramGrid& sonar, bool use_sonar, con
 Planner::Outcome Planner::plan_with_fallbacks(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision,
                                               bool use_vision, double robot_x_m, double robot_y_m, double goal_x_m,
                                               double goal_y_m, const HistogramGrid* floor_seen, bool last_failed) {
-    // In a run of failed plans (a goal walled in) the region's try most
-    // likely fails too: then it asks first whether a way exists at all.
+    // In a run of failed plans (a goal walled in), or of relaxed ones, the
+    // region's try most likely fails too: then it asks first whether a way
+    // exists at all. (A relaxed plan leaves a path, so the maps below are
+    // shared only after a failure.)
     // (The floor seen bare matters to the strict plans only for the smear rule.)
     const HistogramGrid* strict_floor = config_.smear_floor_frames > 0 ? floor_seen : nullptr;
     // Then, too, the two strict tries share one cost map, the whole

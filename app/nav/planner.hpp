@@ -132,9 +132,10 @@ public:
     //! reaches the robot: the region, the whole window, and the relaxed plan
     //! (with `floor_seen`). Plans as those three plan() calls would, and
     //! leaves the same plan behind, with less work where a try must fail:
-    //! `last_failed` (the previous call found no way) makes the region's try
-    //! ask first whether a way exists at all; the relaxed try is skipped when
-    //! no sonar cell is crossable (its map is then the whole window's).
+    //! `last_failed` (the previous call's strict tries found no way: it
+    //! failed, or only its relaxed plan reached the robot) makes the region's
+    //! try ask first whether a way exists at all; the relaxed try is skipped
+    //! when no sonar cell is crossable (its map is then the whole window's).
     struct Outcome {
         bool planned;
         bool relaxed;  //!< only the relaxed plan reached the robot
