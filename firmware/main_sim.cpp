@@ -14,7 +14,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <cstdint>
 #include <ctime>
+
+#include <sys/mman.h>
 
 #include "config_loader.hpp"
 #include "firmware.hpp"
@@ -196,6 +199,50 @@ void print_json_string(const char* text) {
 }
 
 }  // namespace
+
+// The static pools (.fw_static, linker/budget.ld.in) on a transparent huge
+// page where the kernel offers them: b21r-sim runs are tens of
+// milliseconds, and each 4 KB page of the pools a run first touches was a
+// page fault of some 15 us on this machine (a virtual machine), about 100 of
+// them in the lab mission (1.5 ms of its 16). The range from the first 2 MB
+// boundary in the pools to the boundary after their end gets a mapping of
+// its own (zero pages, as the pools' are: this runs before the static
+// constructors, which are the first to touch the pools) marked for huge
+// pages; when the address space past the pools is taken, or a call fails,
+// the pools keep their 4 KB pages. Nothing the firmware computes changes.
+extern "C" char __fw_static_start[];  // linker/budget.ld.in
+extern "C" char __fw_static_end[];
+
+__attribute__((constructor(101))) void back_pools_with_huge_pages() {
+    constexpr uintptr_t kHuge_bytes = uintptr_t{2} * 1024 * 1024;
+    constexpr uintptr_t kPage_bytes = 4096;
+    const uintptr_t start = reinterpret_cast<uintptr_t>(__fw_static_start);
+    const uintptr_t end = reinterpret_cast<uintptr_t>(__fw_static_end);
+    const uintptr_t first = (start + kHuge_bytes - 1) & ~(kHuge_bytes - 1);
+    const uintptr_t last = (end + kHuge_bytes - 1) & ~(kHuge_bytes - 1);
+    const uintptr_t mapped_end = (end + kPage_bytes - 1) & ~(kPage_bytes - 1);  // the pools' mapping ends here
+    if (first >= end) {
+        return;
+    }
+    if (mapped_end < last) {
+        // Past the pools: free address space, or nothing is done.
+        void* tail = mmap(reinterpret_cast<void*>(mapped_end), last - mapped_end, PROT_READ | PROT_WRITE,
+                          MAP_PRIVATE | MAP_ANONYMOUS | MAP_FIXED_NOREPLACE, -1, 0);
+        if (tail == MAP_FAILED) {
+            return;
+        }
+        if (tail != reinterpret_cast<void*>(mapped_end)) {  // a kernel without MAP_FIXED_NOREPLACE
+            (void)munmap(tail, last - mapped_end);
+            return;
+        }
+    }
+    void* range = mmap(reinterpret_cast<void*>(first), last - first, PROT_READ | PROT_WRITE,
+                       MAP_PRIVATE | MAP_ANONYMOUS | MAP_FIXED, -1, 0);
+    if (range == MAP_FAILED) {
+        return;  // the old mapping stays
+    }
+    (void)madvise(range, last - first, MADV_HUGEPAGE);
+}
 
 int main(int argc, char** argv) {
     fw::SimOptions options;
