@@ -203,13 +203,14 @@ void print_json_string(const char* text) {
 // The static pools (.fw_static, linker/budget.ld.in) on a transparent huge
 // page where the kernel offers them: b21r-sim runs are tens of
 // milliseconds, and each 4 KB page of the pools a run first touches was a
-// page fault of some 15 us on this machine (a virtual machine), about 100 of
-// them in the lab mission (1.5 ms of its 16). The range from the first 2 MB
-// boundary in the pools to the boundary after their end gets a mapping of
-// its own (zero pages, as the pools' are: this runs before the static
-// constructors, which are the first to touch the pools) marked for huge
-// pages; when the address space past the pools is taken, or a call fails,
-// the pools keep their 4 KB pages. Nothing the firmware computes changes.
+// page fault of some 15 us on this machine (a virtual machine): the lab
+// mission's faults fall from 173 to 66. The pools start on a 2 MB boundary
+// (the linker script); from there to the boundary after their end they get
+// a mapping of their own (zero pages, as the pools' are: this runs before
+// the static constructors, which are the first to touch the pools) marked
+// for huge pages. When the address space past the pools is taken, or a call
+// fails, the pools keep their 4 KB pages. Nothing the firmware computes
+// changes.
 extern "C" char __fw_static_start[];  // linker/budget.ld.in
 extern "C" char __fw_static_end[];
 
