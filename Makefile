@@ -52,6 +52,8 @@ OPENCV_LIBS := -lopencv_ximgproc -lopencv_imgcodecs -lopencv_imgproc -lopencv_co
 # The firmware's heap guard wraps the C allocators (see firmware/heap_guard.hpp).
 HEAP_WRAP := -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=aligned_alloc,--wrap=posix_memalign
 BUDGET_LD := $(BUILD)/linker/budget.ld
+# b21r-sim's: the pools on a 2 MiB boundary (linker/budget.ld.in).
+BUDGET_SIM_LD := $(BUILD)/linker/budget-sim.ld
 
 # ---- sources ------------------------------------------------------------------
 find_cpp = $(shell find $(1) -name '*.cpp' 2>/dev/null | LC_ALL=C sort)
@@ -164,6 +166,10 @@ $(BUDGET_LD): linker/budget.ld.in linker/memory_budget.h
 	@mkdir -p $(@D)
 	$(Q)$(CXX) -E -P -x c -Ilinker $< -o $@
 
+$(BUDGET_SIM_LD): linker/budget.ld.in linker/memory_budget.h
+	@mkdir -p $(@D)
+	$(Q)$(CXX) -E -P -x c -Ilinker -DFW_STATIC_ALIGN=0x200000 $< -o $@
+
 # ---- the firmware ---------------------------------------------------------------
 # The recording tap interposes the device HAL at link time: -Wl,--wrap for
 # every symbol its HAL_TAP lines name (hal/record/tap.cpp explains).
@@ -199,11 +205,15 @@ $(call fw_obj,$(APP_SRC) $(DRIVERS_SRC) $(SIM_SRC)): FW_CXXFLAGS += -O3
 # the dynamic loader's relocations of libstdc++ were a third of the 10 ms its
 # start took (measured: 10 ms of CPU time to 5).
 SIM_LDFLAGS := -static
+# 2 MiB segment alignment: the pools' 2 MiB boundary (budget-sim.ld) then
+# stays inside the one read-write segment (a segment of its own, with no
+# file bytes, made valgrind drop the binary's symbols).
+SIM_LDFLAGS += -Wl,-z,max-page-size=0x200000
 
-$(SIMULATOR): $(SIMULATOR_OBJ) $(BUDGET_LD)
+$(SIMULATOR): $(SIMULATOR_OBJ) $(BUDGET_SIM_LD)
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  LINK    $@")
-	$(Q)$(CXX) -o $@ $(SIMULATOR_OBJ) $(SIM_LDFLAGS) -Wl,-T,$(BUDGET_LD) -Wl,-Map,$@.map $(HEAP_WRAP) $(TAP_WRAP)
+	$(Q)$(CXX) -o $@ $(SIMULATOR_OBJ) $(SIM_LDFLAGS) -Wl,-T,$(BUDGET_SIM_LD) -Wl,-Map,$@.map $(HEAP_WRAP) $(TAP_WRAP)
 
 # ---- the replay: the same firmware on a recording ----------------------------------
 # hal/replay answers the device HAL from the file; panic and the log sink are

@@ -204,13 +204,13 @@ void print_json_string(const char* text) {
 // page where the kernel offers them: b21r-sim runs are tens of
 // milliseconds, and each 4 KB page of the pools a run first touches was a
 // page fault of some 15 us on this machine (a virtual machine): the lab
-// mission's faults fall from 173 to 66. The pools start on a 2 MB boundary
-// (the linker script); from there to the boundary after their end they get
-// a mapping of their own (zero pages, as the pools' are: this runs before
-// the static constructors, which are the first to touch the pools) marked
-// for huge pages. When the address space past the pools is taken, or a call
-// fails, the pools keep their 4 KB pages. Nothing the firmware computes
-// changes.
+// mission's faults fall from 173 to 63. The pools start on a 2 MB boundary
+// (the Makefile's budget-sim.ld); the address space from their end to the
+// next boundary is mapped too (zero pages, which the kernel joins to the
+// pools' mapping), and the whole is marked for huge pages. This runs before
+// the static constructors, the first to touch the pools. When the address
+// space past the pools is taken, or a call fails, the pools keep their 4 KB
+// pages. Nothing the firmware computes changes.
 extern "C" char __fw_static_start[];  // linker/budget.ld.in
 extern "C" char __fw_static_end[];
 
@@ -237,12 +237,7 @@ __attribute__((constructor(101))) void back_pools_with_huge_pages() {
             return;
         }
     }
-    void* range = mmap(reinterpret_cast<void*>(first), last - first, PROT_READ | PROT_WRITE,
-                       MAP_PRIVATE | MAP_ANONYMOUS | MAP_FIXED, -1, 0);
-    if (range == MAP_FAILED) {
-        return;  // the old mapping stays
-    }
-    (void)madvise(range, last - first, MADV_HUGEPAGE);
+    (void)madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
 }
 
 int main(int argc, char** argv) {
