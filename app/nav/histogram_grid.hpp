@@ -87,6 +87,8 @@ public:
     //! decrement() of cells ix0..ix1 (inclusive) of row iy, in one pass over
     //! the storage row (the sonar cone's clearing, row by row).
     void decrement_run(int ix0, int ix1, int iy, uint8_t amount);
+    //! The same down a column: cells iy0..iy1 (inclusive) of column ix.
+    void decrement_column_run(int ix, int iy0, int iy1, uint8_t amount);
     //! For tests and benchmarks: sets a cell (capped at max_certainty).
     void set(int ix, int iy, uint8_t value);
 

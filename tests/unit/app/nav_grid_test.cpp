@@ -238,3 +238,35 @@ TEST(NavGrid, DecrementsARunOfARowAsItsCellsOneByOneWouldAcrossTheWindowsEdgesAn
         }
     }
 }
+
+TEST(NavGrid, DecrementsARunOfAColumnAsItsCellsOneByOneWouldAcrossTheWindowsEdgesAndItsWrap) {
+    // decrement_run()'s test down the columns (the sonar cones along them).
+    static HistogramGrid expected;
+    uint32_t state = 54321u;
+    auto below = [&state](int n) {
+        state = state * 1664525u + 1013904223u;
+        return static_cast<int>((state >> 8) % static_cast<uint32_t>(n));
+    };
+    for (int iy = -54; iy < 74; ++iy) {
+        for (int ix = -54; ix < 74; ++ix) {
+            g_grid.set(ix, iy, static_cast<uint8_t>(below(8)));
+        }
+    }
+    expected = g_grid;
+    int changed = 0;
+    for (int k = 0; k < 300; ++k) {
+        const int ix = -60 + below(140), iy0 = -60 + below(140), iy1 = iy0 + below(40) - 5;
+        const uint8_t amount = static_cast<uint8_t>(1 + below(3));
+        g_grid.decrement_column_run(ix, iy0, iy1, amount);
+        for (int iy = iy0; iy <= iy1; ++iy) {
+            changed += expected.at(ix, iy) > 0 ? 1 : 0;
+            expected.decrement(ix, iy, amount);
+        }
+    }
+    CHECK_TRUE(changed > 1000);
+    for (int iy = -60; iy < 80; ++iy) {
+        for (int ix = -60; ix < 80; ++ix) {
+            LONGS_EQUAL(expected.at(ix, iy), g_grid.at(ix, iy));
+        }
+    }
+}

@@ -501,6 +501,24 @@ TEST(NavSonarCone, ClearsExactlyTheCellsATestOfItsWholeBoundingBoxFindsOnRandomR
     }
 }
 
+TEST(NavSonarCone, ClearsExactlyTheCellsATestOfItsWholeBoundingBoxFindsForConesAlongTheColumns) {
+    // Axes within 45 deg of +-y, which clear_cone clears column by column
+    // (those with an edge near a row or a column aside, which it clears by
+    // rows): the same cells as the reference's test of every cell.
+    static HistogramGrid expected;
+    support::Xorshift64Star rng{0x94D049BB133111EBull};
+    auto uniform = [&rng]() { return rng.uniform(); };
+    config.clear_amount = 1;
+    for (int k = 0; k < 400; ++k) {
+        fill_round_the_robot(&expected);
+        const double axis = (k % 2 == 0 ? kPi / 2.0 : -kPi / 2.0) + (uniform() - 0.5) * (kPi / 2.0);
+        const app::nav::SonarSample sample{0.25 + 3.7 * uniform(), 4.0 + 2.0 * uniform(), 4.0 + 2.0 * uniform(), axis,
+                                           true};
+        (void)app::nav::add_sonar_readings(g_sonar, config, &sample, 1);
+        (void)check_against_the_reference_cone(expected, sample, config);
+    }
+}
+
 TEST(NavSonarCone, ClearsExactlyTheCellsATestOfItsWholeBoundingBoxFindsWhereCellCentresLieOnTheConesEdges) {
     // Sensors on cell centres and corners, axes at multiples of 7.5 deg (an
     // edge along the columns, or through a line of centres), ranges of
