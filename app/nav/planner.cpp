@@ -78,13 +78,19 @@ void Planner::configure(const PlannerConfig& config) {
         camera_stamp_by_distance2_[d2] =
             inside ? band_cost(d_m, camera_lethal_m, camera_band_m, config.clearance_cost_per_cell) : 0;
     }
-    std::memset(obstacle_, 0, sizeof obstacle_);
-    std::memset(cell_cost_, 0, sizeof cell_cost_);
-    for (uint32_t& c : cost_to_goal_) {
-        c = kUnreached;
-    }
-    for (int16_t& p : heap_position_) {
-        p = -1;
+    // The static navigator's constructor configures its planner, and the
+    // firmware's start again: the second finds the arrays as the first left
+    // them (130 KB of fills, 0.23 M of b21r-sim's 1.54 M instructions of start-up).
+    if (!arrays_as_configured_) {
+        std::memset(obstacle_, 0, sizeof obstacle_);
+        std::memset(cell_cost_, 0, sizeof cell_cost_);
+        for (uint32_t& c : cost_to_goal_) {
+            c = kUnreached;
+        }
+        for (int16_t& p : heap_position_) {
+            p = -1;
+        }
+        arrays_as_configured_ = true;
     }
     searched_x0_ = 0;
     searched_y0_ = 0;
@@ -637,6 +643,7 @@ bool Planner::plan_try(const HistogramGrid& sonar, bool use_sonar, const Histogr
                        const HistogramGrid* floor_seen, bool whole_window, bool ask_first, CostMap map) {
     FW_ASSERT(sonar.origin_ix() == vision.origin_ix() && sonar.origin_iy() == vision.origin_iy());
     FW_ASSERT(map != CostMap::reuse || (origin_ix_ == sonar.origin_ix() && origin_iy_ == sonar.origin_iy()));
+    arrays_as_configured_ = false;  // the arrays change from here on
     origin_ix_ = sonar.origin_ix();
     origin_iy_ = sonar.origin_iy();
 

@@ -189,6 +189,9 @@ private:
     int descend(int local) const;  // the neighbour with the lowest cost to go, or -1
 
     PlannerConfig config_;
+    // No plan since the last configure(): the arrays hold what its fills
+    // wrote, and the next configure() need not write them again.
+    bool arrays_as_configured_ = false;
     int origin_ix_ = 0;  // the window's low corner, world cells, at the last plan
     int origin_iy_ = 0;
     int region_x0_ = 0, region_y0_ = 0, region_x1_ = kGridCells - 1, region_y1_ = kGridCells - 1;  // local cells

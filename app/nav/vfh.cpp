@@ -280,6 +280,19 @@ void Vfh::configure(const VfhConfig& config) {
     have_lookahead_goal_ = false;  // set again before each update (set_lookahead_goal)
     const double a = config.b_per_m * kWindowMaxDistance_m;  // a - b d_max = 0
     const double enlarge_m = config.robot_radius_m + config.safety_margin_m;
+    // The tables depend on these alone (and the fixed window): the static
+    // navigator's constructor builds them with the defaults, the firmware's
+    // configure() with its own, most often the same (the two VFH tables'
+    // 1,089 asin were 0.25 M of b21r-sim's 1.54 M instructions of start-up).
+    if (tables_built_ && tables_b_per_m_ == config.b_per_m && tables_enlarge_m_ == enlarge_m &&
+        tables_enlarge_ == config.enlarge) {
+        reset();
+        return;
+    }
+    tables_built_ = true;
+    tables_b_per_m_ = config.b_per_m;
+    tables_enlarge_m_ = enlarge_m;
+    tables_enlarge_ = config.enlarge;
     const WindowGeometry& geometry = window_geometry();
     for (int j = -kHalfWindow; j <= kHalfWindow; ++j) {
         for (int i = -kHalfWindow; i <= kHalfWindow; ++i) {

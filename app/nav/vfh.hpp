@@ -317,6 +317,12 @@ private:
     };
 
     VfhConfig config_;
+    // What the window's tables were built from (configure()): a configure()
+    // with the same four builds the same tables and skips them.
+    bool tables_built_ = false;
+    double tables_b_per_m_ = 0.0;
+    double tables_enlarge_m_ = 0.0;  // robot_radius_m + safety_margin_m
+    bool tables_enlarge_ = false;
     double min_weight_ = -1.0;  // cells whose a - b d is below this are past the distance limit
     double weight_[kWindowCellCount];  //!< a - b d per window cell (0 for the centre)
     uint8_t sector_[kWindowCellCount];  //!< eq. 5.7 per window cell

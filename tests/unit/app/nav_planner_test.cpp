@@ -132,6 +132,34 @@ TEST(NavPlanner, PlansTowardsAGoalOutsideTheWindow) {
     DOUBLES_EQUAL(5.05, y, 1e-9);
 }
 
+TEST(NavPlanner, AReconfigurationAfterAPlanClearsWhatThePlanLeftAndOnlyASecondInARowSkipsIt) {
+    // configure() skips its fills when no plan ran since the last one; a
+    // plan's costs, marks and map must all be gone after the next.
+    sonar_wall(60, 40, 60);
+    CHECK_TRUE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05));
+    CHECK_TRUE(g_planner.occupied(60, 50));
+    CHECK_TRUE(g_planner.cost_to_goal(50, 50) != kUnreached);
+    g_planner.configure(PlannerConfig{});
+    g_planner.configure(PlannerConfig{});  // nothing to clear: skipped
+    for (int iy = g_sonar.origin_iy(); iy < g_sonar.origin_iy() + 128; ++iy) {
+        for (int ix = g_sonar.origin_ix(); ix < g_sonar.origin_ix() + 128; ++ix) {
+            CHECK_FALSE(g_planner.occupied(ix, iy));
+            CHECK_EQUAL(kUnreached, g_planner.cost_to_goal(ix, iy));
+            CHECK_EQUAL(0, g_planner.cell_cost(ix, iy));
+        }
+    }
+    // And it plans as a planner configured once does.
+    static Planner fresh;
+    fresh.configure(PlannerConfig{});
+    CHECK_TRUE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05));
+    CHECK_TRUE(fresh.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05));
+    double x = 0.0, y = 0.0, fresh_x = 0.0, fresh_y = 0.0;
+    CHECK_TRUE(g_planner.waypoint(5.05, 5.05, &x, &y));
+    CHECK_TRUE(fresh.waypoint(5.05, 5.05, &fresh_x, &fresh_y));
+    DOUBLES_EQUAL(fresh_x, x, 0.0);
+    DOUBLES_EQUAL(fresh_y, y, 0.0);
+}
+
 TEST(NavPlanner, StartsFromANearbyCellWhenTheRobotStandsInsideAnInflatedObstacle) {
     g_sonar.set(52, 50, 15);  // 0.2 m ahead of the robot: its cell is impassable
     CHECK_TRUE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 3.05, 5.05));

@@ -692,3 +692,47 @@ TEST(NavVfh, LookaheadCreatesNoMoreNodesThanItsBudget) {
     LONGS_EQUAL(5, g_vfh.lookahead_nodes());
     CHECK_TRUE(s.kind != SteerKind::blocked);
 }
+
+TEST(NavVfh, AReconfigurationBuildsTheTablesOfItsOwnConfigurationWhateverCameBefore) {
+    // configure() skips the window's tables when what they are built from
+    // is unchanged: each of these, in turn on one Vfh, must give a freshly
+    // configured one's weights and (with the enlargement) histogram.
+    put(6, 2, 7);
+    put(-3, 8, 4);
+    put(2, -5, 9);
+    put(-9, -9, 3);
+    VfhConfig configs[5];
+    for (VfhConfig& config : configs) {
+        config.enlarge = true;  // the robot's radius and margin count
+    }
+    configs[1].safety_margin_m += 0.2;
+    configs[2].b_per_m *= 2.0;
+    configs[3].enlarge = !configs[3].enlarge;
+    configs[4].robot_radius_m += 0.1;
+    static Vfh fresh;
+    for (int round = 0; round < 2; ++round) {
+        for (const VfhConfig& config : configs) {
+            g_vfh.configure(config);
+            // The reference first built from something else in every one of
+            // the four, so that it builds its tables for `config` whatever
+            // the skip compares.
+            VfhConfig other = config;
+            other.b_per_m = 1.5 * config.b_per_m + 1.0;
+            other.robot_radius_m += 0.33;
+            other.safety_margin_m += 0.17;
+            other.enlarge = !config.enlarge;
+            fresh.configure(other);
+            fresh.configure(config);
+            (void)g_vfh.update(g_grid, kRobot_m, kRobot_m, 0.0, 0.0);
+            (void)fresh.update(g_grid, kRobot_m, kRobot_m, 0.0, 0.0);
+            for (int j = -8; j <= 8; ++j) {
+                for (int i = -8; i <= 8; ++i) {
+                    DOUBLES_EQUAL(fresh.table_weight(i, j), g_vfh.table_weight(i, j), 0.0);
+                }
+            }
+            for (int k = 0; k < kSectors; ++k) {
+                DOUBLES_EQUAL(fresh.polar_histogram()[k], g_vfh.polar_histogram()[k], 0.0);
+            }
+        }
+    }
+}
