@@ -143,15 +143,21 @@ void bench_sim_speed() {
     // tables) weighs little; the open lab's mission is over in 15 virtual
     // seconds. The walled lab is the planner's worst world (a goal no plan
     // reaches: ten seconds of failed plans before `stuck`); the lab's own
-    // mission, a goal reached, is the ordinary one, measured beside it.
+    // mission, a goal reached, is the ordinary one, measured beside it, and
+    // with the camera it is what `b21r-sim tools/worlds/lab.world` runs.
     const std::string walled = walled_lab_world();
     if (walled.empty()) return;
+    // (More runs for the short rows: their medians move most with the
+    // machine's other load.)
     report_speed("b21r-sim, no camera, walled lab (--known-start --sensors sonar)",
-                 walled + " --known-start --sensors sonar --max-time 300", 5);
+                 walled + " --known-start --sensors sonar --max-time 300", 15);
     report_speed("b21r-sim, no camera, the lab's mission (goal reached)",
-                 "tools/worlds/lab.world --known-start --sensors sonar --max-time 300", 9);
-    report_speed("b21r-sim, camera (localize, then navigate)", walled + " --max-time 300", 3);
-    report_speed("b21r-sim, camera (--known-start, sensors both)", walled + " --known-start --max-time 300", 3);
+                 "tools/worlds/lab.world --known-start --sensors sonar --max-time 300", 15);
+    report_speed("b21r-sim, camera, the lab's mission (the default run: localize, then navigate)",
+                 "tools/worlds/lab.world --max-time 300", 9);
+    report_speed("b21r-sim, camera, walled lab (localize, then navigate)", walled + " --max-time 300", 5);
+    report_speed("b21r-sim, camera, walled lab (--known-start, sensors both)", walled + " --known-start --max-time 300",
+                 5);
     unlink(walled.c_str());
 }
 
