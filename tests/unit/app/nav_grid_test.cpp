@@ -21,6 +21,33 @@ VisionGridUpdater g_vision;
 // A reading from (1.05, 1.05) along +x: its echo at 1.05 + r.
 SonarSample east_reading(double range_m) { return SonarSample{range_m, 1.05, 1.05, 0.0, true}; }
 
+// The run tests' random numbers: a linear congruential generator.
+struct Lcg {
+    uint32_t state;
+    int below(int n) {
+        state = state * 1664525u + 1013904223u;
+        return static_cast<int>((state >> 8) % static_cast<uint32_t>(n));
+    }
+};
+
+// The window at (-54, -54)..(73, 73) filled with certainties 0..7.
+void fill_window(HistogramGrid* grid, Lcg* random) {
+    for (int iy = -54; iy < 74; ++iy) {
+        for (int ix = -54; ix < 74; ++ix) {
+            grid->set(ix, iy, static_cast<uint8_t>(random->below(8)));
+        }
+    }
+}
+
+// Every cell of the window and a margin round it alike.
+void check_same_cells(const HistogramGrid& expected, const HistogramGrid& grid) {
+    for (int iy = -60; iy < 80; ++iy) {
+        for (int ix = -60; ix < 80; ++ix) {
+            LONGS_EQUAL(expected.at(ix, iy), grid.at(ix, iy));
+        }
+    }
+}
+
 }  // namespace
 
 TEST_GROUP(NavGrid) {
@@ -210,21 +237,13 @@ TEST(NavGrid, DecrementsARunOfARowAsItsCellsOneByOneWouldAcrossTheWindowsEdgesAn
     // rows outside it, and runs over the storage's wrap (world column 0 is
     // not storage column 0 here), against decrement() cell by cell.
     static HistogramGrid expected;
-    uint32_t state = 12345u;
-    auto below = [&state](int n) {
-        state = state * 1664525u + 1013904223u;
-        return static_cast<int>((state >> 8) % static_cast<uint32_t>(n));
-    };
-    for (int iy = -54; iy < 74; ++iy) {
-        for (int ix = -54; ix < 74; ++ix) {
-            g_grid.set(ix, iy, static_cast<uint8_t>(below(8)));
-        }
-    }
+    Lcg random{12345u};
+    fill_window(&g_grid, &random);
     expected = g_grid;
     int changed = 0;
     for (int k = 0; k < 300; ++k) {
-        const int iy = -60 + below(140), ix0 = -60 + below(140), ix1 = ix0 + below(40) - 5;
-        const uint8_t amount = static_cast<uint8_t>(1 + below(3));
+        const int iy = -60 + random.below(140), ix0 = -60 + random.below(140), ix1 = ix0 + random.below(40) - 5;
+        const uint8_t amount = static_cast<uint8_t>(1 + random.below(3));
         g_grid.decrement_run(ix0, ix1, iy, amount);
         for (int ix = ix0; ix <= ix1; ++ix) {
             changed += expected.at(ix, iy) > 0 ? 1 : 0;
@@ -232,31 +251,19 @@ TEST(NavGrid, DecrementsARunOfARowAsItsCellsOneByOneWouldAcrossTheWindowsEdgesAn
         }
     }
     CHECK_TRUE(changed > 1000);
-    for (int iy = -60; iy < 80; ++iy) {
-        for (int ix = -60; ix < 80; ++ix) {
-            LONGS_EQUAL(expected.at(ix, iy), g_grid.at(ix, iy));
-        }
-    }
+    check_same_cells(expected, g_grid);
 }
 
 TEST(NavGrid, DecrementsARunOfAColumnAsItsCellsOneByOneWouldAcrossTheWindowsEdgesAndItsWrap) {
     // decrement_run()'s test down the columns (the sonar cones along them).
     static HistogramGrid expected;
-    uint32_t state = 54321u;
-    auto below = [&state](int n) {
-        state = state * 1664525u + 1013904223u;
-        return static_cast<int>((state >> 8) % static_cast<uint32_t>(n));
-    };
-    for (int iy = -54; iy < 74; ++iy) {
-        for (int ix = -54; ix < 74; ++ix) {
-            g_grid.set(ix, iy, static_cast<uint8_t>(below(8)));
-        }
-    }
+    Lcg random{54321u};
+    fill_window(&g_grid, &random);
     expected = g_grid;
     int changed = 0;
     for (int k = 0; k < 300; ++k) {
-        const int ix = -60 + below(140), iy0 = -60 + below(140), iy1 = iy0 + below(40) - 5;
-        const uint8_t amount = static_cast<uint8_t>(1 + below(3));
+        const int ix = -60 + random.below(140), iy0 = -60 + random.below(140), iy1 = iy0 + random.below(40) - 5;
+        const uint8_t amount = static_cast<uint8_t>(1 + random.below(3));
         g_grid.decrement_column_run(ix, iy0, iy1, amount);
         for (int iy = iy0; iy <= iy1; ++iy) {
             changed += expected.at(ix, iy) > 0 ? 1 : 0;
@@ -264,9 +271,5 @@ TEST(NavGrid, DecrementsARunOfAColumnAsItsCellsOneByOneWouldAcrossTheWindowsEdge
         }
     }
     CHECK_TRUE(changed > 1000);
-    for (int iy = -60; iy < 80; ++iy) {
-        for (int ix = -60; ix < 80; ++ix) {
-            LONGS_EQUAL(expected.at(ix, iy), g_grid.at(ix, iy));
-        }
-    }
+    check_same_cells(expected, g_grid);
 }
