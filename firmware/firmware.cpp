@@ -209,7 +209,8 @@ bool Firmware::start(const FirmwareSetup& setup, const Parameters& parameters) {
     // an operator's attention; the 10 ms tick leaves room for all of them.
     m_loop.add_task({"link", 1, 0, 500, task_link, this});
     m_loop.add_task({"control", kControlPeriod_ticks, 0, 2000, task_control, this});
-    // A frame's conversion to 160x120 RGB is the camera task's work.
+    // The camera task takes the newest frame; the control task reads (and
+    // so converts) it (drivers/camera/camera_driver.hpp).
     m_loop.add_task({"camera", 1, 0, 1000, task_camera, this});
     m_loop.add_task({"console", 1, 0, 500, task_console, this});
     m_loop.add_task({"log", 1, 0, 200, task_log, this});

@@ -204,7 +204,7 @@ void print_json_string(const char* text) {
 // page where the kernel offers them: b21r-sim runs are tens of
 // milliseconds, and each 4 KB page of the pools a run first touches was a
 // page fault of some 15 us on this machine (a virtual machine): the lab
-// mission's faults fall from 173 to 63. The pools start on a 2 MB boundary
+// mission's faults fall from 173 to 53. The pools start on a 2 MB boundary
 // (the Makefile's budget-sim.ld); the address space from their end to the
 // next boundary is mapped too (zero pages, which the kernel joins to the
 // pools' mapping), and the whole is marked for huge pages. This runs before

@@ -172,6 +172,13 @@ constexpr double kUnsure_m = 1e-5;
 int first_centre_at_or_above(double x_m) { return cell_index(x_m - 0.5 * kCellSize_m) + 1; }
 int last_centre_at_or_below(double x_m) { return cell_index(x_m - 0.5 * kCellSize_m); }
 
+// Whether both edges of a cone along (c, s) cross the rows well away from
+// running along them: the inward normals' x components (n1x, n2x below)
+// are 1e-3 or more in size.
+bool edges_cross_rows(double c, double s, double cos_half, double sin_half) {
+    return std::fabs(s * cos_half + c * sin_half) >= 1e-3 && std::fabs(-(s * cos_half - c * sin_half)) >= 1e-3;
+}
+
 // clear_cone()'s cells, line by line: the rows (x along them) or, with
 // kByColumns, the columns, the caller having swapped x and y (the sensor's
 // coordinates and the axis's cosine and sine): then "x" below is y, "iy" a
@@ -228,7 +235,7 @@ void clear_cone_lines(HistogramGrid& grid, double sensor_x_m, double sensor_y_m,
     // interval's ends is tested, as the widened interval's walk does. Else
     // the interval's ends are good to far better than kUnsure_m (the chord's
     // square root near the tangent rows included: about 1e-7 m at worst).
-    const bool well_conditioned = std::fabs(n1x) >= 1e-3 && std::fabs(n2x) >= 1e-3;
+    const bool well_conditioned = edges_cross_rows(c, s, cos_half, sin_half);
     for (int iy = y0; iy <= y1; ++iy) {
         const double oy = cell_centre_m(iy) - sensor_y_m;
         const double half_chord2 = reach2 - oy * oy;
@@ -300,8 +307,6 @@ void clear_cone_lines(HistogramGrid& grid, double sensor_x_m, double sensor_y_m,
     }
 }
 
-}
-
 // The cells whose centre is inside the cone and nearer than the echo less
 // one cell, decremented. A cone along the columns crosses many rows in
 // short runs (the rows' work is per row: some 120 instructions a row, 3.8
@@ -322,16 +327,17 @@ void clear_cone(HistogramGrid& grid, const SonarSample& sample, const ConeTrig& 
     }
     const double c = trig.c, s = trig.s;
     const double cos_half = trig.cos_half, sin_half = trig.sin_half;
-    // clear_cone_lines()'s well_conditioned, for the rows and for the columns.
-    const bool rows_conditioned =
-        std::fabs(s * cos_half + c * sin_half) >= 1e-3 && std::fabs(-(s * cos_half - c * sin_half)) >= 1e-3;
-    const bool columns_conditioned =
-        std::fabs(c * cos_half + s * sin_half) >= 1e-3 && std::fabs(-(c * cos_half - s * sin_half)) >= 1e-3;
+    // clear_cone_lines()'s well_conditioned, for the rows and for the
+    // columns (x and y swapped).
+    const bool rows_conditioned = edges_cross_rows(c, s, cos_half, sin_half);
+    const bool columns_conditioned = edges_cross_rows(s, c, cos_half, sin_half);
     if (std::fabs(s) > std::fabs(c) && rows_conditioned && columns_conditioned) {
         clear_cone_lines<true>(grid, sample.sensor_y_m, sample.sensor_x_m, s, c, trig, reach_m, amount);
     } else {
         clear_cone_lines<false>(grid, sample.sensor_x_m, sample.sensor_y_m, c, s, trig, reach_m, amount);
     }
+}
+
 }  // namespace
 
 int add_sonar_readings(HistogramGrid& grid, const SonarGridConfig& config, const SonarSample* samples, int count) {

@@ -51,6 +51,10 @@ struct SimCameraState {
 
 SimCameraState g_camera{nullptr, sim::kSimCameraDefaultFps, false, false, false, false, 0, 0, {}, {}, {}, ""};
 
+// The number of the newest frame due at now_us (frame k is due k / fps
+// after streaming started).
+uint64_t due_frame(uint64_t now_us) { return (now_us - g_camera.origin_us) * g_camera.fps / kMicrosecondsPerSecond; }
+
 void start_streaming() {
     g_camera.origin_us = clock_now_us();
     g_camera.last_frame = 0;
@@ -109,7 +113,7 @@ Status camera_try_dequeue(FrameRef* frame_out, int32_t* os_error_out) {
         return Status::error;
     }
     const uint64_t now_us = clock_now_us();
-    const uint64_t due = (now_us - g_camera.origin_us) * g_camera.fps / kMicrosecondsPerSecond;
+    const uint64_t due = due_frame(now_us);
     if (due <= g_camera.last_frame) {
         return Status::would_block;
     }
@@ -153,7 +157,7 @@ CameraWaiting camera_frame_waiting() {
     if (!g_camera.open || g_camera.camera == nullptr || g_camera.hung_up || g_camera.failed) {
         return CameraWaiting::trouble;  // try_dequeue has something to say
     }
-    const uint64_t due = (clock_now_us() - g_camera.origin_us) * g_camera.fps / kMicrosecondsPerSecond;
+    const uint64_t due = due_frame(clock_now_us());
     if (due <= g_camera.last_frame) {
         return CameraWaiting::nothing;
     }

@@ -476,9 +476,11 @@ Material CameraRenderer::material_at(double x_m, double y_m) const {
 
 size_t CameraRenderer::speckle_index(double x, double y) {
     // Truncation is floor() for positive numbers: shift by 2^20 cells
-    // (21 km, beyond any room; a multiple of the table's period) first.
-    const long long cx = static_cast<long long>(x * (1.0 / kSpeckleCell_m) + kSpeckleShift);
-    const long long cy = static_cast<long long>(y * (1.0 / kSpeckleCell_m) + kSpeckleShift);
+    // (21 km, beyond any room; a multiple of the table's period) first. The
+    // shifted cell numbers stay under 2^21, so a 32-bit truncation gives the
+    // 64-bit one's, and render()'s floor runs vectorize it.
+    const int32_t cx = static_cast<int32_t>(x * (1.0 / kSpeckleCell_m) + kSpeckleShift);
+    const int32_t cy = static_cast<int32_t>(y * (1.0 / kSpeckleCell_m) + kSpeckleShift);
     return static_cast<size_t>((cy & (kSpeckleSize - 1)) * kSpeckleSize + (cx & (kSpeckleSize - 1)));
 }
 
@@ -938,22 +940,15 @@ void CameraRenderer::render(double x_m, double y_m, double heading_rad, const ap
                         // Uniform light without noise: the level tables hold the bytes.
                         // The run's speckle cells first, in a loop of arithmetic
                         // alone that the compiler turns into two-lane vector
-                        // instructions (the same products and sums as
-                        // speckle_index(), so the same cells; a 32-bit
-                        // truncation, as the shifted cell numbers are under
-                        // 2^21), then the table's bytes, stored a word a pixel:
-                        // the lab's mission rendered in 190 M instructions
-                        // instead of 218 M.
+                        // instructions, then the table's bytes, stored a word a
+                        // pixel: the lab's mission rendered in 190 M
+                        // instructions instead of 218 M.
                         uint16_t cells[kCols];
                         const int n = end - col;
                         for (int k = 0; k < n; ++k) {
                             const double j = jc + k;
-                            const double x = line.base_x + j * line.step_x;
-                            const double y = line.base_y + j * line.step_y;
-                            const int32_t cx = static_cast<int32_t>(x * (1.0 / kSpeckleCell_m) + kSpeckleShift);
-                            const int32_t cy = static_cast<int32_t>(y * (1.0 / kSpeckleCell_m) + kSpeckleShift);
-                            cells[k] = static_cast<uint16_t>((cy & (kSpeckleSize - 1)) * kSpeckleSize +
-                                                             (cx & (kSpeckleSize - 1)));
+                            cells[k] = static_cast<uint16_t>(
+                                speckle_index(line.base_x + j * line.step_x, line.base_y + j * line.step_y));
                         }
                         // Four bytes a pixel, left to right: each store's
                         // fourth byte falls on the next pixel, which is written

@@ -6,8 +6,9 @@
 // the camera driver, localization, both VFH controllers) runs on the
 // simulation HAL as in b21r-sim: the lab world, the camera taking 30 frames a
 // second of virtual time (the firmware reads the newest at each control
-// cycle; only those are rendered), the mission localizing on the tapes and then driving
-// between the world's goal and its start for as long as the benchmark lasts.
+// cycle; only those are rendered), the mission localizing on the tapes and
+// then driving between the world's goal and its start for as long as the
+// benchmark lasts.
 // Busy time is the host's time from one cycle's start to the next minus what
 // the simulation itself costs (the robot's physics and the camera's
 // rendering, which on the robot are the world and the framegrabber): the
@@ -291,7 +292,7 @@ void bench_cycle_time() {
     bench::report("cycle busy time, 99.9th percentile (us)", percentile_us(driver.busy_ns, 0.999), "us");
     bench::report("control cycle busy time, worst (us)", driver.worst_control_ns / 1000.0, "us");
     bench::report("control cycle busy time, median (us)", percentile_us(driver.control_busy_ns, 0.5), "us");
-    std::snprintf(note, sizeof note, "(%u trips between goal and start, %u frames taken, %u read%s)", driver.trips,
+    std::snprintf(note, sizeof note, "(%u trips between goal and start, %u frames taken, %u rendered%s)", driver.trips,
                   g_camera.source.frames_captured(), g_camera.source.frames_rendered(),
                   driver.localization_failed ? "; localization failed" : "");
     bench::report("cycle busy time, worst with disturbed cycles (us)", raw_max_us, "us", -1.0, note);
