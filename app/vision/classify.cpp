@@ -3,6 +3,15 @@
 
 #include <cstring>
 
+// The SSSE3 kernel (below) is x86-64's; elsewhere only the table's runs.
+// (A compiler header, not the operating system's.)
+#if defined(__x86_64__)
+#include <tmmintrin.h>
+#define B21R_CLASSIFY_SSSE3 1
+#else
+#define B21R_CLASSIFY_SSSE3 0
+#endif
+
 namespace app {
 namespace vision {
 namespace {
@@ -96,13 +105,13 @@ inline uint32_t second_index(uint64_t w) {
     return static_cast<uint32_t>(((w >> 17) & 0x7C00u) | ((w >> 30) & 0x3E0u) | ((w >> 43) & 0x1Fu));
 }
 
-// Step 1 of a row: each pixel's table entry into `classes`, then the exact
+// Step 1 of a row (the table's kernel): each pixel's table entry into `classes`, then the exact
 // rule for the entries a class boundary cuts (kClassMixed; most rows have
 // none, so the second loop rarely runs). Four pixels from two 8-byte loads
 // (their twelve bytes and two of the next pixel's: the loop stops while a
 // fifth pixel follows, so the loads stay inside the row), their four
 // entries stored as one word.
-void classify_row(const Rgb* in, int width, uint8_t* classes) {
+void classify_row_by_table(const Rgb* in, int width, uint8_t* classes) {
     const uint8_t* bytes = reinterpret_cast<const uint8_t*>(in);
     uint32_t any = 0;
     int col = 0;
@@ -127,6 +136,134 @@ void classify_row(const Rgb* in, int width, uint8_t* classes) {
             }
         }
     }
+}
+
+#if B21R_CLASSIFY_SSSE3
+// Step 1 of a row (the SSSE3 kernel): the thesis' inequalities themselves,
+// 16 pixels an iteration, about 4.5 instructions a pixel where the table's
+// takes 15 (two thirds of them cutting the table's index out of the bytes).
+// The bytes are the same, to the last pixel: the exhaustive tests run every
+// colour through both kernels.
+// - The 48 bytes of 16 pixels are gathered into one register per channel
+//   (pshufb), then interleaved into pairs (r, g), (r, b), (g, b).
+// - Each ratio rule is one linear form of a pair, a R + b G > 0 and the
+//   like: pmaddubsw multiplies a pair's unsigned bytes by two signed byte
+//   coefficients and adds them, exactly, into a 16-bit lane (|sum| <=
+//   255 * 228 < 2^15). Its sign survives packsswb's saturation to a byte,
+//   so 16 pixels' signs are one compare.
+// - The brightness floors (R, G > kMinTapeLevel, B > kMinBlueLevel) compare
+//   the channel bytes themselves, unsigned by way of a flipped top bit.
+// - The classes are exclusive (classify.hpp): the class byte is the OR of
+//   the three masks, each ANDed with its bit.
+
+// pshufb's byte picks that gather one channel of 16 packed RGB pixels (48
+// bytes, three 16-byte loads) into one register: lane k takes byte 3k + c
+// of the 48, which lies in load (3k + c) / 16; in the other two loads the
+// lane's pick is 0x80, which pshufb turns into a zero.
+struct ChannelGather {
+    uint8_t pick[3][3][16];  // [channel][load][lane]
+    constexpr ChannelGather() : pick() {
+        for (int channel = 0; channel < 3; ++channel) {
+            for (int load = 0; load < 3; ++load) {
+                for (int lane = 0; lane < 16; ++lane) {
+                    const int byte = 3 * lane + channel;
+                    pick[channel][load][lane] = static_cast<uint8_t>(byte / 16 == load ? byte % 16 : 0x80);
+                }
+            }
+        }
+    }
+};
+constexpr ChannelGather kGather{};
+
+// The coefficients (first, second) of a pair's linear form, repeated for
+// pmaddubsw's eight pairs.
+__attribute__((target("ssse3"))) inline __m128i pair_coefficients(int first, int second) {
+    return _mm_set1_epi16(static_cast<short>((second << 8) | (first & 0xFF)));
+}
+
+// 0xFF in each byte whose pixel's form first * p + second * q is > 0, for
+// 16 pixels whose (p, q) pairs are `low` (pixels 0-7) and `high` (8-15).
+__attribute__((target("ssse3"), always_inline)) inline __m128i form_positive(__m128i low, __m128i high,
+                                                                           __m128i coefficients) {
+    const __m128i sums = _mm_packs_epi16(_mm_maddubs_epi16(low, coefficients), _mm_maddubs_epi16(high, coefficients));
+    return _mm_cmpgt_epi8(sums, _mm_setzero_si128());
+}
+
+// 0xFF in each byte of `channel` above `level` (an unsigned compare).
+__attribute__((target("ssse3"), always_inline)) inline __m128i above(__m128i channel, int level) {
+    const __m128i flip = _mm_set1_epi8(static_cast<char>(0x80));
+    return _mm_cmpgt_epi8(_mm_xor_si128(channel, flip), _mm_set1_epi8(static_cast<char>(level ^ 0x80)));
+}
+
+__attribute__((target("ssse3"))) void classify_row_ssse3(const Rgb* in, int width, uint8_t* classes) {
+    const uint8_t* bytes = reinterpret_cast<const uint8_t*>(in);
+    __m128i pick[3][3];
+    for (int channel = 0; channel < 3; ++channel) {
+        for (int load = 0; load < 3; ++load) {
+            pick[channel][load] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(kGather.pick[channel][load]));
+        }
+    }
+    // The forms, each > 0 where its rule holds (classify_pixel()'s integers).
+    const __m128i red_over_green = pair_coefficients(10, -18);    // (r, g): eq. 4.1, 10 R > 18 G
+    const __m128i red_over_blue = pair_coefficients(10, -17);     // (r, b): eq. 4.1, 10 R > 17 B
+    const __m128i green_over_red = pair_coefficients(-13, 10);    // (r, g): eq. 4.2, 10 G > 13 R
+    const __m128i green_over_blue = pair_coefficients(10, -13);   // (g, b): eq. 4.2, 10 G > 13 B
+    const __m128i blue_over_red = pair_coefficients(-128, 100);   // (r, b): eq. 5.12, 100 B > 128 R
+    const __m128i blue_over_green = pair_coefficients(-110, 100); // (g, b): eq. 5.12, 100 B > 110 G
+    int col = 0;
+    for (; col + 16 <= width; col += 16) {
+        const __m128i* src = reinterpret_cast<const __m128i*>(bytes + 3 * col);
+        const __m128i load[3] = {_mm_loadu_si128(src), _mm_loadu_si128(src + 1), _mm_loadu_si128(src + 2)};
+        __m128i channel[3];
+        for (int c = 0; c < 3; ++c) {
+            channel[c] = _mm_or_si128(_mm_or_si128(_mm_shuffle_epi8(load[0], pick[c][0]),
+                                                   _mm_shuffle_epi8(load[1], pick[c][1])),
+                                      _mm_shuffle_epi8(load[2], pick[c][2]));
+        }
+        const __m128i r = channel[0], g = channel[1], b = channel[2];
+        const __m128i rg_low = _mm_unpacklo_epi8(r, g), rg_high = _mm_unpackhi_epi8(r, g);
+        const __m128i rb_low = _mm_unpacklo_epi8(r, b), rb_high = _mm_unpackhi_epi8(r, b);
+        const __m128i gb_low = _mm_unpacklo_epi8(g, b), gb_high = _mm_unpackhi_epi8(g, b);
+        const __m128i red = _mm_and_si128(_mm_and_si128(above(r, kMinTapeLevel),
+                                                        form_positive(rg_low, rg_high, red_over_green)),
+                                          form_positive(rb_low, rb_high, red_over_blue));
+        const __m128i green = _mm_and_si128(_mm_and_si128(above(g, kMinTapeLevel),
+                                                          form_positive(rg_low, rg_high, green_over_red)),
+                                            form_positive(gb_low, gb_high, green_over_blue));
+        const __m128i blue = _mm_and_si128(_mm_and_si128(above(b, kMinBlueLevel),
+                                                         form_positive(rb_low, rb_high, blue_over_red)),
+                                           form_positive(gb_low, gb_high, blue_over_green));
+        const __m128i class_bits =
+            _mm_or_si128(_mm_or_si128(_mm_and_si128(red, _mm_set1_epi8(kClassRed)),
+                                      _mm_and_si128(green, _mm_set1_epi8(kClassGreen))),
+                         _mm_and_si128(blue, _mm_set1_epi8(kClassBlue)));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(classes + col), class_bits);
+    }
+    for (; col < width; ++col) {
+        classes[col] = classify_pixel(in[col]);
+    }
+}
+
+bool cpu_has_ssse3() {
+    __builtin_cpu_init();  // (it may run before libgcc's own constructor has)
+    return __builtin_cpu_supports("ssse3") != 0;
+}
+#else
+bool cpu_has_ssse3() { return false; }
+#endif
+
+// The kernel classify() uses: chosen once, from what the CPU has, before
+// main(); select_classify_kernel() changes it for the tests and the bench.
+ClassifyKernel g_kernel = cpu_has_ssse3() ? ClassifyKernel::ssse3 : ClassifyKernel::table;
+
+inline void classify_row(const Rgb* in, int width, uint8_t* classes) {
+#if B21R_CLASSIFY_SSSE3
+    if (g_kernel == ClassifyKernel::ssse3) {
+        classify_row_ssse3(in, width, classes);
+        return;
+    }
+#endif
+    classify_row_by_table(in, width, classes);
 }
 
 // The sum of the eight byte lanes of `lanes` (each at most 80: a row's words).
@@ -199,6 +336,20 @@ void check_output(const GrayView& view, const ConstRgbView& frame) {
 }  // namespace
 
 uint8_t class_table_entry(Rgb p) { return kTable.bins[table_index(p)]; }
+
+bool classify_kernel_available(ClassifyKernel kernel) {
+    return kernel == ClassifyKernel::table || (kernel == ClassifyKernel::ssse3 && cpu_has_ssse3());
+}
+
+bool select_classify_kernel(ClassifyKernel kernel) {
+    if (!classify_kernel_available(kernel)) {
+        return false;
+    }
+    g_kernel = kernel;
+    return true;
+}
+
+ClassifyKernel selected_classify_kernel() { return g_kernel; }
 
 ClassCounts classify(ConstRgbView frame, const ClassifyOutputs& outputs) {
     check_output(outputs.tape_mask, frame);

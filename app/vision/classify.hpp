@@ -24,6 +24,13 @@
 //! About 0.9 ns a pixel (17 us a 160x120 frame; the per-pixel test of every
 //! output was 42 us).
 //!
+//! On x86-64 CPUs with SSSE3 (chosen once, before main()) step one is instead
+//! the inequalities themselves in vector arithmetic, 16 pixels at a time
+//! (pmaddubsw gives each ratio rule's two products and their sum in one
+//! instruction, exactly): the same class bytes, the whole pass about twice
+//! as fast (see `make bench`'s classify rows). The table stays for every
+//! other CPU, and as the tests' second kernel.
+//!
 //! Calling rate: once per frame. Memory: none of its own beyond the table
 //! (and one row of class bytes on the stack when no class image is asked
 //! for).
@@ -68,6 +75,19 @@ inline uint8_t classify_pixel(Rgb p) { return classify_pixel(p.r, p.g, p.b); }
 
 //! The table's entry for a pixel (the class, or kClassMixed); for tests.
 uint8_t class_table_entry(Rgb p);
+
+//! How classify() computes the classes; every kernel gives the same bytes.
+enum class ClassifyKernel : uint8_t {
+    table,  //!< the lookup table, four pixels at a time (any CPU)
+    ssse3,  //!< the inequalities in vector arithmetic, 16 pixels at a time (x86-64 with SSSE3)
+};
+//! Whether this CPU can run `kernel`.
+bool classify_kernel_available(ClassifyKernel kernel);
+//! Makes classify() use `kernel` (the default is the fastest the CPU has);
+//! false, and nothing changed, if the CPU cannot run it. For the tests and
+//! the benchmarks: the kernels differ only in speed.
+bool select_classify_kernel(ClassifyKernel kernel);
+ClassifyKernel selected_classify_kernel();
 
 //! Pixels of each class in one frame.
 struct ClassCounts {

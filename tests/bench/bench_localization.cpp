@@ -14,6 +14,7 @@
 
 #include "bench.hpp"
 #include "localization/tape_finder.hpp"
+#include "vision/classify.hpp"
 #include "sim/camera_render.hpp"
 #include "sim/sim_math.hpp"
 #include "sim/tape_frame.hpp"
@@ -102,6 +103,11 @@ void bench_pipeline() {
     // works in place, so it is timed together with the dilation that
     // refills its input, and the dilation's own time is subtracted.
     const double classify_us = bench::median_ns_per_call(kRepeats, kCalls, [&] { counts = g_finder.stage_classify(g_frame.view()); }) / 1000.0;
+    // The same stage with the table's kernel, the one every CPU runs.
+    const app::vision::ClassifyKernel fastest = app::vision::selected_classify_kernel();
+    (void)app::vision::select_classify_kernel(app::vision::ClassifyKernel::table);
+    const double classify_table_us = bench::median_ns_per_call(kRepeats, kCalls, [&] { counts = g_finder.stage_classify(g_frame.view()); }) / 1000.0;
+    (void)app::vision::select_classify_kernel(fastest);
     const double dilate_us = bench::median_ns_per_call(kRepeats, kCalls, [&] { g_finder.stage_dilate(); }) / 1000.0;
     const double dilate_thin_us = bench::median_ns_per_call(kRepeats, kCalls, [&] {
         g_finder.stage_dilate();
@@ -115,7 +121,9 @@ void bench_pipeline() {
     static app::vision::FrameTopViewTable table;
     (void)app::vision::build_topview_table(app::vision::ThesisCamera{}, &table);
     const double opencv_us = opencv_pipeline_us(table);
-    bench::report("localization pipeline: classify (us)", classify_us, "us");
+    bench::report("localization pipeline: classify (us)", classify_us, "us", -1.0,
+                  fastest == app::vision::ClassifyKernel::ssse3 ? "(the SSSE3 kernel)" : "(the table's kernel)");
+    bench::report("localization pipeline: classify, the table's kernel (us)", classify_table_us, "us");
     bench::report("localization pipeline: dilate (us)", dilate_us, "us");
     bench::report("localization pipeline: thin (us)", dilate_thin_us - dilate_us, "us");
     bench::report("localization pipeline: top view (us)", project_us, "us");

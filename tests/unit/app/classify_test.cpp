@@ -6,7 +6,10 @@
 
 using namespace app::vision;
 
-TEST_GROUP(Classify){};
+TEST_GROUP(Classify) {
+    ClassifyKernel kernel_before = selected_classify_kernel();
+    void teardown() override { CHECK_TRUE(select_classify_kernel(kernel_before)); }
+};
 
 TEST(Classify, CallsRedOnlyAboveEighteenTenthsOfGreen) {
     // R > 1.8 G: 180 vs 100 is on the boundary (not red), 181 is red.
@@ -118,10 +121,13 @@ TEST(Classify, NeedsTheRedToGreenRatioWithinOnePointThree) {
     CHECK_FALSE(tapes_in_view(ClassCounts{1000, 1301, 0}));
 }
 
-TEST(Classify, GivesEveryOutputTheExactRuleOnEveryColourAtAnOddWidth) {
-    // All 2^24 colours again, through all three outputs and the counts at
-    // once, in rows of 251 pixels inside a 256-pixel stride: every row
-    // has the four-pixel, the single-pixel and the eight-byte tails.
+namespace {
+
+// All 2^24 colours through all three outputs and the counts at once, with
+// the kernel classify() has selected, in rows of 251 pixels inside a
+// 256-pixel stride: every row has the vector kernel's 11-pixel tail and the
+// table's four-pixel, single-pixel and eight-byte tails.
+void check_every_colour_through_every_output() {
     constexpr int kWidth = 251;
     constexpr int kStride = 256;
     constexpr int kRows = 262;  // 65,762 pixels per image: every (g, b) of one red level
@@ -160,6 +166,33 @@ TEST(Classify, GivesEveryOutputTheExactRuleOnEveryColourAtAnOddWidth) {
     }
     LONGS_EQUAL(0, mismatches);
     LONGS_EQUAL(0, count_mismatches);
+}
+
+}  // namespace
+
+TEST(Classify, GivesEveryOutputTheExactRuleOnEveryColourWithTheTable) {
+    CHECK_TRUE(select_classify_kernel(ClassifyKernel::table));
+    check_every_colour_through_every_output();
+}
+
+TEST(Classify, GivesEveryOutputTheExactRuleOnEveryColourWithTheVectorKernel) {
+    if (!classify_kernel_available(ClassifyKernel::ssse3)) {
+        // Not an x86-64 CPU with SSSE3: the kernel is refused, the table kept.
+        CHECK_FALSE(select_classify_kernel(ClassifyKernel::ssse3));
+        CHECK_TRUE(selected_classify_kernel() == ClassifyKernel::table);
+        return;
+    }
+    CHECK_TRUE(select_classify_kernel(ClassifyKernel::ssse3));
+    check_every_colour_through_every_output();
+}
+
+TEST(Classify, UsesTheVectorKernelWhereTheCpuHasIt) {
+    // The kernel chosen before main() (the teardown puts it back after each
+    // test); on a CPU without SSSE3 it must be the table.
+    const ClassifyKernel expected =
+        classify_kernel_available(ClassifyKernel::ssse3) ? ClassifyKernel::ssse3 : ClassifyKernel::table;
+    CHECK_TRUE(kernel_before == expected);
+    CHECK_TRUE(classify_kernel_available(ClassifyKernel::table));
 }
 
 TEST(Classify, CountsTheSameWithAndWithoutEachOutput) {
