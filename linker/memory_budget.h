@@ -18,9 +18,9 @@
 #define B21R_LINKER_MEMORY_BUDGET_H
 
 #define FW_BUDGET_TOTAL_STATIC_BYTES (2 * 1024 * 1024)
-/* The pools get 1.75 MiB (the navigator's grids and planner are most of
- * it); .data and .bss, about 90 KB today, share the last 0.25 MiB. */
-#define FW_BUDGET_POOL_BYTES (1792 * 1024)
-#define FW_BUDGET_DATA_BSS_BYTES (256 * 1024)
+/* The pools get 1.78 MiB (the navigator's grids and planner are most of
+ * it); .data and .bss, about 120 KB today, share the last 224 KiB. */
+#define FW_BUDGET_POOL_BYTES (1824 * 1024)
+#define FW_BUDGET_DATA_BSS_BYTES (224 * 1024)
 
 #endif

@@ -94,8 +94,9 @@ void Planner::configure(const PlannerConfig& config) {
     }
     searched_x0_ = 0;
     searched_y0_ = 0;
-    searched_x1_ = -1;  // nothing searched yet: an empty box
+    searched_x1_ = -1;  // nothing searched yet: an empty box, which no search repeats
     searched_y1_ = -1;
+    searches_repeated_ = 0;
     robot_local_ = -1;
     path_length_ = 0;
 }
@@ -337,6 +338,46 @@ void Planner::stamp_distances(uint8_t kind, const uint8_t* cost_by_distance2, in
             cost_row[x] = band[x] > cost_row[x] ? band[x] : cost_row[x];
         }
     }
+}
+
+// A search is a function of its two ends, its region and the region's cell
+// costs alone (nothing outside the region is read; the heap and the
+// heuristic are its own scratch), and leaves cost_to_goal_ holding its
+// result until the next. When all of those are as they were at the last
+// search, that result is still there, bit for bit, and the search is not
+// run again: a robot waiting in place, or a goal walled in whose relaxed
+// plan is asked for again each cycle over an unchanged map. The comparison
+// is a memcmp of the region's rows (16 KB at most); so is the copy kept.
+void Planner::search(int goal_local, int stop_local) {
+    if (search_repeats(goal_local, stop_local)) {
+        settled_cells_ = searched_settled_;
+        ++searches_repeated_;
+        return;
+    }
+    run_search(goal_local, stop_local);
+    searched_goal_ = goal_local;
+    searched_stop_ = stop_local;
+    searched_settled_ = settled_cells_;
+    const size_t width = static_cast<size_t>(region_x1_ - region_x0_ + 1);
+    for (int y = region_y0_; y <= region_y1_; ++y) {
+        const int row = y * kGridCells + region_x0_;
+        std::memcpy(searched_costs_ + row, cell_cost_ + row, width);
+    }
+}
+
+bool Planner::search_repeats(int goal_local, int stop_local) const {
+    if (goal_local != searched_goal_ || stop_local != searched_stop_ || region_x0_ != searched_x0_ ||
+        region_x1_ != searched_x1_ || region_y0_ != searched_y0_ || region_y1_ != searched_y1_) {
+        return false;
+    }
+    const size_t width = static_cast<size_t>(region_x1_ - region_x0_ + 1);
+    for (int y = region_y0_; y <= region_y1_; ++y) {
+        const int row = y * kGridCells + region_x0_;
+        if (std::memcmp(searched_costs_ + row, cell_cost_ + row, width) != 0) {
+            return false;
+        }
+    }
+    return true;
 }
 
 void Planner::run_search(int goal_local, int stop_local) {
@@ -714,7 +755,7 @@ bool Planner::plan_try(const HistogramGrid& sonar, bool use_sonar, const Histogr
         path_length_ = 0;
         return false;
     }
-    run_search(goal_local, stop_local);
+    search(goal_local, stop_local);
     search_ran_ = true;
     if (cost_to_goal_[stop_local] == kUnreached) {
         path_length_ = 0;

@@ -156,6 +156,9 @@ public:
     uint8_t cell_cost(int ix, int iy) const;
     int obstacle_cells() const { return obstacle_cells_; }
     int settled_cells() const { return settled_cells_; }
+    //! Searches not run because they would have repeated the last one
+    //! exactly (the same ends, region and cell costs), since configure().
+    uint32_t searches_repeated() const { return searches_repeated_; }
     //! Forgets the remembered path (a new goal).
     void forget_path() { path_length_ = 0; }
 
@@ -164,6 +167,9 @@ private:
     void build_cost_map(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
                         bool relaxed, const HistogramGrid* floor_seen);
     void run_search(int goal_local, int stop_local);
+    // run_search(), or nothing when it would repeat the last one (below).
+    void search(int goal_local, int stop_local);
+    bool search_repeats(int goal_local, int stop_local) const;
     // A try's cost map: its own (the region's, or the window's), the whole
     // window's though the try is the region's, or the last try's as it is
     // (the same grids and kind of plan, the whole window's map).
@@ -203,6 +209,13 @@ private:
     // The last search's region, local cells: the only cells of cost_to_goal_
     // that are not kUnreached (empty when x1 < x0).
     int searched_x0_ = 0, searched_y0_ = 0, searched_x1_ = -1, searched_y1_ = -1;
+    // Everything else the last search read: its two ends, and its region's
+    // cell costs (the rows of searched_costs_ inside the searched box), with
+    // what it settled; search_repeats() compares a new search's with them.
+    int searched_goal_ = -1, searched_stop_ = -1;
+    int searched_settled_ = 0;
+    uint32_t searches_repeated_ = 0;
+    uint8_t searched_costs_[kPlannerCells];
     // The disc each obstacle cell stamps: per offset, its cost (255 impassable).
     static constexpr int kMaxStampRadius = 10;  // cells: the widest band (camera-only, 0.95 m)
     // By squared distance in cells, 0 beyond the band's reach (stamp_radius_).

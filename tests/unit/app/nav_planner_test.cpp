@@ -160,6 +160,61 @@ TEST(NavPlanner, AReconfigurationAfterAPlanClearsWhatThePlanLeftAndOnlyASecondIn
     DOUBLES_EQUAL(fresh_y, y, 0.0);
 }
 
+namespace {
+
+// The plan of the wall with an opening (GoesAroundAWallThroughItsOpening),
+// asked for until its cost map stops changing: the second plan's map has
+// the first's path in it (the hysteresis), the third's the second's, the same.
+void plan_round_the_wall_three_times() {
+    sonar_wall(60, kBottom, 69);
+    sonar_wall(60, 80, kTop);
+    for (int k = 0; k < 3; ++k) {
+        CHECK_TRUE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05));
+    }
+}
+
+}  // namespace
+
+TEST(NavPlanner, DoesNotRunASearchThatWouldRepeatTheLastOneAndGivesItsResult) {
+    plan_round_the_wall_three_times();
+    LONGS_EQUAL(1, g_planner.searches_repeated());
+    double x = 0.0, y = 0.0;
+    CHECK_TRUE(g_planner.waypoint(5.05, 5.05, &x, &y));
+    CHECK_TRUE(y > 5.3);  // still up, towards the opening
+    CHECK_TRUE(g_planner.cost_to_goal(50, 50) > 600);
+    CHECK_TRUE(g_planner.settled_cells() > 0);  // the repeated search's count
+}
+
+TEST(NavPlanner, SearchesAgainWhenOneCellCostInTheRegionChanges) {
+    plan_round_the_wall_three_times();
+    const uint32_t before = g_planner.cost_to_goal(50, 50);
+    // A wall cell more, beside the path's way up: its band changes costs.
+    g_sonar.set(60, 68, 0);
+    g_sonar.set(56, 60, 15);
+    CHECK_TRUE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05));
+    LONGS_EQUAL(1, g_planner.searches_repeated());
+    CHECK_TRUE(g_planner.cost_to_goal(50, 50) != before);
+}
+
+TEST(NavPlanner, SearchesAgainWhenTheRobotHasMovedACell) {
+    plan_round_the_wall_three_times();
+    CHECK_TRUE(g_planner.plan(g_sonar, true, g_vision, true, 5.15, 5.05, 8.05, 5.05));
+    LONGS_EQUAL(1, g_planner.searches_repeated());
+}
+
+TEST(NavPlanner, ForgetsTheLastSearchOnAReconfiguration) {
+    // A failed plan leaves no path, so the next one's map is the same: but
+    // the reconfiguration cleared the costs the search left behind the wall.
+    sonar_wall(60, kBottom, kTop);
+    CHECK_FALSE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05));
+    const uint32_t behind_the_wall = g_planner.cost_to_goal(75, 50);
+    CHECK_TRUE(behind_the_wall != kUnreached);
+    g_planner.configure(PlannerConfig{});
+    CHECK_FALSE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05));
+    LONGS_EQUAL(0, g_planner.searches_repeated());
+    LONGS_EQUAL(behind_the_wall, g_planner.cost_to_goal(75, 50));
+}
+
 TEST(NavPlanner, StartsFromANearbyCellWhenTheRobotStandsInsideAnInflatedObstacle) {
     g_sonar.set(52, 50, 15);  // 0.2 m ahead of the robot: its cell is impassable
     CHECK_TRUE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 3.05, 5.05));
