@@ -103,10 +103,14 @@ void bench_pipeline() {
     // works in place, so it is timed together with the dilation that
     // refills its input, and the dilation's own time is subtracted.
     const double classify_us = bench::median_ns_per_call(kRepeats, kCalls, [&] { counts = g_finder.stage_classify(g_frame.view()); }) / 1000.0;
-    // The same stage with the table's kernel, the one every CPU runs.
+    // The same stage with each kernel the CPU has (the table's runs on every CPU).
     const app::vision::ClassifyKernel fastest = app::vision::selected_classify_kernel();
-    (void)app::vision::select_classify_kernel(app::vision::ClassifyKernel::table);
-    const double classify_table_us = bench::median_ns_per_call(kRepeats, kCalls, [&] { counts = g_finder.stage_classify(g_frame.view()); }) / 1000.0;
+    double kernel_us[2] = {-1.0, -1.0};  // table, ssse3
+    for (int k = 0; k < 2; ++k) {
+        if (app::vision::select_classify_kernel(static_cast<app::vision::ClassifyKernel>(k))) {
+            kernel_us[k] = bench::median_ns_per_call(kRepeats, kCalls, [&] { counts = g_finder.stage_classify(g_frame.view()); }) / 1000.0;
+        }
+    }
     (void)app::vision::select_classify_kernel(fastest);
     const double dilate_us = bench::median_ns_per_call(kRepeats, kCalls, [&] { g_finder.stage_dilate(); }) / 1000.0;
     const double dilate_thin_us = bench::median_ns_per_call(kRepeats, kCalls, [&] {
@@ -121,9 +125,14 @@ void bench_pipeline() {
     static app::vision::FrameTopViewTable table;
     (void)app::vision::build_topview_table(app::vision::ThesisCamera{}, &table);
     const double opencv_us = opencv_pipeline_us(table);
+    static const char* const kKernelNotes[2] = {"(the table's kernel)", "(the SSSE3 kernel)"};
     bench::report("localization pipeline: classify (us)", classify_us, "us", -1.0,
-                  fastest == app::vision::ClassifyKernel::ssse3 ? "(the SSSE3 kernel)" : "(the table's kernel)");
-    bench::report("localization pipeline: classify, the table's kernel (us)", classify_table_us, "us");
+                  kKernelNotes[static_cast<int>(fastest)]);
+    static const char* const kKernelRows[2] = {"localization pipeline: classify, the table's kernel (us)",
+                                               "localization pipeline: classify, the SSSE3 kernel (us)"};
+    for (int k = 0; k < 2; ++k) {
+        if (kernel_us[k] >= 0.0) bench::report(kKernelRows[k], kernel_us[k], "us");
+    }
     bench::report("localization pipeline: dilate (us)", dilate_us, "us");
     bench::report("localization pipeline: thin (us)", dilate_thin_us - dilate_us, "us");
     bench::report("localization pipeline: top view (us)", project_us, "us");
