@@ -88,10 +88,16 @@ int MoverTracker::find_blobs(const FloorPoint* blue, int count, double dt_s, dou
     std::memset(low_y_, 255, sizeof low_y_);
     std::memset(high_x_, 0, sizeof high_x_);
     std::memset(high_y_, 0, sizeof high_y_);
+    // The box of the cells that hold a point (empty: low > high).
+    int box_x0 = kMoverSquareCells, box_x1 = -1, box_y0 = kMoverSquareCells, box_y1 = -1;
     for (int k = 0; k < count; ++k) {
         const int ix = cell_index(blue[k].x_m), iy = cell_index(blue[k].y_m);
         const int lx = ix - ox, ly = iy - oy;
         if (lx >= 0 && lx < kMoverSquareCells && ly >= 0 && ly < kMoverSquareCells) {
+            box_x0 = lx < box_x0 ? lx : box_x0;
+            box_x1 = lx > box_x1 ? lx : box_x1;
+            box_y0 = ly < box_y0 ? ly : box_y0;
+            box_y1 = ly > box_y1 ? ly : box_y1;
             const int cell = square_index(lx, ly);
             points_[cell] = points_[cell] < 0xFFFFu ? static_cast<uint16_t>(points_[cell] + 1) : points_[cell];
             // Where in its cell the point lies, in 1/250 of a cell, as the
@@ -117,10 +123,16 @@ int MoverTracker::find_blobs(const FloorPoint* blue, int count, double dt_s, dou
                high_y_[cell] - low_y_[cell] >= min_spread;
     };
     // 8-connected blobs of blue cells, labelled 1..kMaxBlobs; cells beyond
-    // the last blob a frame can hold stay unlabelled (ignored).
+    // the last blob a frame can hold stay unlabelled (ignored). A blob
+    // starts at its first cell in row order; a blue cell holds points, so
+    // the starts are looked for in the points' box alone, in the same order
+    // (the whole square was 4,096 tests a frame, 3 % of the lab's mission).
     int blobs = 0;
     int min_x[kMaxBlobs], max_x[kMaxBlobs], min_y[kMaxBlobs], max_y[kMaxBlobs];
-    for (int start = 0; start < kMoverSquareCells * kMoverSquareCells && blobs < kMaxBlobs; ++start) {
+    const int box_width = box_x1 - box_x0 + 1;
+    const int box_cells = box_x1 >= box_x0 ? box_width * (box_y1 - box_y0 + 1) : 0;
+    for (int k = 0; k < box_cells && blobs < kMaxBlobs; ++k) {
+        const int start = square_index(box_x0 + k % box_width, box_y0 + k / box_width);
         if (!is_blue(start) || label_[start] != 0) {
             continue;
         }
