@@ -201,6 +201,7 @@ bool CameraRenderer::init(const World& world, const CameraRenderConfig& config, 
     }
     m_camera = app::vision::ThesisCamera(config.camera);
     m_samples = config.samples_per_axis;
+    (void)use_avx2_floor_cells(true);
     m_bounds = world.bounds;
     m_texture_levels = config.floor_texture_levels;
     for (int k = 0; k < kMaterialCount; ++k) {
@@ -892,6 +893,39 @@ void CameraRenderer::column_context(const RowShapes& row, int col, PixelContext*
     pixel->walls = row.walls && !row.room.contains(col);
 }
 
+// A floor run's speckle cells: arithmetic alone, which the compiler turns
+// into vector instructions, two lanes with SSE2 and four with AVX2 (the
+// same operations on each lane, no fused multiply-add: the same cells).
+inline __attribute__((always_inline)) void CameraRenderer::floor_cells_body(const RowLine& line, double jc, int n,
+                                                                            uint16_t* cells) {
+    for (int k = 0; k < n; ++k) {
+        const double j = jc + k;
+        cells[k] = static_cast<uint16_t>(speckle_index(line.base_x + j * line.step_x, line.base_y + j * line.step_y));
+    }
+}
+
+void CameraRenderer::floor_cells(const RowLine& line, double jc, int n, uint16_t* cells) {
+    floor_cells_body(line, jc, n, cells);
+}
+
+#if defined(__x86_64__)
+__attribute__((target("avx2")))
+#endif
+void CameraRenderer::floor_cells_avx2(const RowLine& line, double jc, int n, uint16_t* cells) {
+    floor_cells_body(line, jc, n, cells);
+}
+
+bool CameraRenderer::use_avx2_floor_cells(bool on) {
+#if defined(__x86_64__)
+    __builtin_cpu_init();
+    m_cells_avx2 = on && __builtin_cpu_supports("avx2") != 0;
+#else
+    (void)on;
+    m_cells_avx2 = false;
+#endif
+    return m_cells_avx2;
+}
+
 void CameraRenderer::render(double x_m, double y_m, double heading_rad, const app::vision::RgbView& out) {
     FW_ASSERT(out.width == kCols && out.height == kRows);
     const double cos_h = std::cos(heading_rad);
@@ -945,10 +979,10 @@ void CameraRenderer::render(double x_m, double y_m, double heading_rad, const ap
                         // instructions instead of 218 M.
                         uint16_t cells[kCols];
                         const int n = end - col;
-                        for (int k = 0; k < n; ++k) {
-                            const double j = jc + k;
-                            cells[k] = static_cast<uint16_t>(
-                                speckle_index(line.base_x + j * line.step_x, line.base_y + j * line.step_y));
+                        if (m_cells_avx2) {
+                            floor_cells_avx2(line, jc, n, cells);
+                        } else {
+                            floor_cells(line, jc, n, cells);
                         }
                         // Four bytes a pixel, left to right: each store's
                         // fourth byte falls on the next pixel, which is written

@@ -154,6 +154,11 @@ public:
 
     const app::vision::ThesisCamera& camera() const { return m_camera; }
     int samples_per_axis() const { return m_samples; }
+    //! Whether render()'s floor runs take AVX2's four lanes (the default
+    //! where the CPU has it) or SSE2's two; the same bytes either way. Asks
+    //! for `on`, and returns what it got (for the tests).
+    bool use_avx2_floor_cells(bool on);
+    bool avx2_floor_cells() const { return m_cells_avx2; }
     //! Pixels of the last frame that were supersampled (edge pixels).
     uint32_t last_edge_pixels() const { return m_edge_pixels; }
 
@@ -201,6 +206,10 @@ private:
         double step_x, step_y;
         double magnitude_m() const;  //!< a bound on the coordinates along the row
     };
+    static void floor_cells_body(const RowLine& line, double jc, int n, uint16_t* cells);
+    static void floor_cells(const RowLine& line, double jc, int n, uint16_t* cells);
+    static void floor_cells_avx2(const RowLine& line, double jc, int n, uint16_t* cells);
+    bool m_cells_avx2 = false;  // floor_cells_avx2() for the floor runs (use_avx2_floor_cells())
     //! What a pixel's tests need: the pose, and the shapes to test in order.
     struct PixelContext {
         double x_m, y_m, cos_h, sin_h;

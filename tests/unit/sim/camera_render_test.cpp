@@ -596,13 +596,18 @@ void random_pose(const sim::World& w, sim::Rng* rng, double* x, double* y, doubl
 // Renders `poses` random poses with both methods from two renderers of the
 // same config (so that their noise streams run alike); the movers go to
 // random places along the way. Returns the number of edge pixels seen.
+// `avx2_floor`: render()'s floor runs with AVX2's four lanes (where the CPU
+// has it: the default) or SSE2's two.
 uint64_t expect_identical_frames(const sim::World& world, const sim::CameraRenderConfig& config, int poses,
-                                 sim::Rng* rng) {
+                                 sim::Rng* rng, bool avx2_floor = true) {
     char error[128] = {};
     sim::CameraRenderer fast;  // local: their tables are freed before the leak check
     sim::CameraRenderer reference;
     CHECK_TRUE(fast.init(world, config, error, sizeof error));
     CHECK_TRUE(reference.init(world, config, error, sizeof error));
+    if (!avx2_floor) {
+        fast.use_avx2_floor_cells(false);
+    }
     static Frame a;
     static Frame b;
     uint64_t edges = 0;
@@ -658,6 +663,24 @@ TEST(CameraRender, RendersMovingObstaclesByteForByteAsThePerPixelReference) {
             expect_identical_frames(file_world, comparison_config(variant, &rng), 15, &rng);
         }
     }
+}
+
+TEST(CameraRender, RendersRandomRoomsByteForByteAsThePerPixelReferenceWithTheFloorInTwoLanes) {
+    // The path of a CPU without AVX2, on every CPU.
+    sim::Rng rng(14);
+    uint64_t edges = 0;
+    for (int room = 0; room < 12; ++room) {
+        const sim::World w = random_world(&rng);
+        edges += expect_identical_frames(w, comparison_config(room, &rng), 12, &rng, false);
+    }
+    CHECK(edges > 5000);
+}
+
+TEST(CameraRender, TakesTheFloorInFourLanesWhereTheCpuHasAvx2) {
+    const bool cpu_has_avx2 = __builtin_cpu_supports("avx2") != 0;
+    CHECK_EQUAL(cpu_has_avx2, renderer.avx2_floor_cells());  // init()'s choice
+    CHECK_EQUAL(cpu_has_avx2, renderer.use_avx2_floor_cells(true));
+    CHECK_FALSE(renderer.use_avx2_floor_cells(false));
 }
 
 TEST(CameraRender, RendersRandomRoomsByteForByteAsThePerPixelReference) {
