@@ -125,7 +125,7 @@ uint8_t Planner::cell_cost(int ix, int iy) const {
     return local >= 0 ? cell_cost_[local] : kImpassable;
 }
 
-void Planner::build_cost_map(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
+__attribute__((target_clones("avx2", "default"))) void Planner::build_cost_map(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
                              bool relaxed, const HistogramGrid* floor_seen) {
     // Off the remembered path every cell costs off_path_cost; on it (three
     // cells wide) nothing. The obstacles' stamps then take the larger cost.
@@ -264,7 +264,7 @@ void Planner::build_cost_map(const HistogramGrid& sonar, bool use_sonar, const H
 // Felzenszwalb and Huttenlocher's lower envelope of parabolas, exact at any
 // distance but scalar, with a division per cell: 4x the time.) Scratch:
 // distance_scratch_.
-void Planner::stamp_distances(uint8_t kind, const uint8_t* cost_by_distance2, int scan_y0, int scan_y1) {
+__attribute__((target_clones("avx2", "default"))) void Planner::stamp_distances(uint8_t kind, const uint8_t* cost_by_distance2, int scan_y0, int scan_y1) {
     const int r = stamp_radius_;
     const uint8_t cap = static_cast<uint8_t>(r + 1);
     uint8_t* column_distance = distance_scratch_;
