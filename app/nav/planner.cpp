@@ -8,6 +8,18 @@
 
 #include "hal/assert.hpp"
 
+// The cost map's fills and its distance transform are rows of byte
+// arithmetic that the compiler vectorizes: on x86-64 they are built twice,
+// for AVX2 (32 bytes an instruction) and for the baseline (SSE2, 16), and
+// the loader takes the one the CPU runs (GCC's target_clones, an ifunc).
+// The same operations on the same bytes: the same map. (The walled lab
+// with the camera: 3,171 M instructions to 3,027 M.)
+#if defined(__x86_64__)
+#define B21R_AVX2_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define B21R_AVX2_CLONES
+#endif
+
 namespace app {
 namespace nav {
 namespace {
@@ -125,7 +137,8 @@ uint8_t Planner::cell_cost(int ix, int iy) const {
     return local >= 0 ? cell_cost_[local] : kImpassable;
 }
 
-__attribute__((target_clones("avx2", "default"))) void Planner::build_cost_map(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
+B21R_AVX2_CLONES
+void Planner::build_cost_map(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
                              bool relaxed, const HistogramGrid* floor_seen) {
     // Off the remembered path every cell costs off_path_cost; on it (three
     // cells wide) nothing. The obstacles' stamps then take the larger cost.
@@ -264,7 +277,8 @@ __attribute__((target_clones("avx2", "default"))) void Planner::build_cost_map(c
 // Felzenszwalb and Huttenlocher's lower envelope of parabolas, exact at any
 // distance but scalar, with a division per cell: 4x the time.) Scratch:
 // distance_scratch_.
-__attribute__((target_clones("avx2", "default"))) void Planner::stamp_distances(uint8_t kind, const uint8_t* cost_by_distance2, int scan_y0, int scan_y1) {
+B21R_AVX2_CLONES
+void Planner::stamp_distances(uint8_t kind, const uint8_t* cost_by_distance2, int scan_y0, int scan_y1) {
     const int r = stamp_radius_;
     const uint8_t cap = static_cast<uint8_t>(r + 1);
     uint8_t* column_distance = distance_scratch_;
