@@ -987,8 +987,11 @@ void CameraRenderer::render(double x_m, double y_m, double heading_rad, const ap
                         // Four bytes a pixel, left to right: each store's
                         // fourth byte falls on the next pixel, which is written
                         // after it; the run's last pixel takes its three alone.
+                        // (Unrolled: the loop's own count and test were a
+                        // third of its instructions.)
                         uint8_t* const bytes = reinterpret_cast<uint8_t*>(dst + col);
                         const uint32_t* const words = m_floor_words.data();
+#pragma GCC unroll 4
                         for (int k = 0; k + 1 < n; ++k) {
                             std::memcpy(bytes + 3 * k, &words[cells[k]], sizeof(uint32_t));
                         }
