@@ -105,9 +105,9 @@ inline uint32_t second_index(uint64_t w) {
     return static_cast<uint32_t>(((w >> 17) & 0x7C00u) | ((w >> 30) & 0x3E0u) | ((w >> 43) & 0x1Fu));
 }
 
-// Step 1 of a row (the table's kernel): each pixel's table entry into `classes`, then the exact
-// rule for the entries a class boundary cuts (kClassMixed; most rows have
-// none, so the second loop rarely runs). Four pixels from two 8-byte loads
+// Step 1 of a row (the table's kernel): each pixel's table entry into
+// `classes`, then the exact rule for the entries a class boundary cuts
+// (kClassMixed; most rows have none, so the second loop rarely runs). Four pixels from two 8-byte loads
 // (their twelve bytes and two of the next pixel's: the loop stops while a
 // fifth pixel follows, so the loads stay inside the row), their four
 // entries stored as one word.
@@ -140,7 +140,7 @@ void classify_row_by_table(const Rgb* in, int width, uint8_t* classes) {
 
 #if B21R_CLASSIFY_SSSE3
 // Step 1 of a row (the SSSE3 kernel): the thesis' inequalities themselves,
-// 16 pixels an iteration, about 4.5 instructions a pixel where the table's
+// 16 pixels an iteration, about 6 instructions a pixel where the table's
 // takes 15 (two thirds of them cutting the table's index out of the bytes).
 // The bytes are the same, to the last pixel: the exhaustive tests run every
 // colour through both kernels.
@@ -148,9 +148,10 @@ void classify_row_by_table(const Rgb* in, int width, uint8_t* classes) {
 //   (pshufb), then interleaved into pairs (r, g), (r, b), (g, b).
 // - Each ratio rule is one linear form of a pair, a R + b G > 0 and the
 //   like: pmaddubsw multiplies a pair's unsigned bytes by two signed byte
-//   coefficients and adds them, exactly, into a 16-bit lane (|sum| <=
-//   255 * 228 < 2^15). Its sign survives packsswb's saturation to a byte,
-//   so 16 pixels' signs are one compare.
+//   coefficients and adds them, exactly, into a 16-bit lane (each form's
+//   two coefficients have opposite signs, so |sum| <= 128 * 255 = 32,640,
+//   below pmaddubsw's saturation at 32,767). Its sign survives packsswb's
+//   saturation to a byte, so 16 pixels' signs are one compare.
 // - The brightness floors (R, G > kMinTapeLevel, B > kMinBlueLevel) compare
 //   the channel bytes themselves, unsigned by way of a flipped top bit.
 // - The classes are exclusive (classify.hpp): the class byte is the OR of

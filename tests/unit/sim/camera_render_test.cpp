@@ -677,7 +677,11 @@ TEST(CameraRender, RendersRandomRoomsByteForByteAsThePerPixelReferenceWithTheFlo
 }
 
 TEST(CameraRender, TakesTheFloorInFourLanesWhereTheCpuHasAvx2) {
+#if defined(__x86_64__)
     const bool cpu_has_avx2 = __builtin_cpu_supports("avx2") != 0;
+#else
+    const bool cpu_has_avx2 = false;  // the lanes are x86-64's
+#endif
     CHECK_EQUAL(cpu_has_avx2, renderer.avx2_floor_cells());  // init()'s choice
     CHECK_EQUAL(cpu_has_avx2, renderer.use_avx2_floor_cells(true));
     CHECK_FALSE(renderer.use_avx2_floor_cells(false));
