@@ -33,7 +33,11 @@ WARNINGS := -Wall -Wextra -Werror -Wshadow -Wconversion -Wsign-conversion \
             -Wdouble-promotion -Wundef -Wold-style-cast \
             -Wduplicated-cond -Wlogical-op -Wredundant-decls
 INCLUDES := -Ihal/include -Idrivers -Iapp -Ifirmware -Ilinker -Itools -isystem /usr/include/eigen3
-BASEFLAGS := -std=c++17 -O2 -g -MMD -MP $(INCLUDES)
+# -ffp-contract=off: a * b + c stays two roundings on every target, so a
+# fused multiply-add (an "fma" or -march= target one day) cannot change the
+# results that the vector paths and the traces are checked to keep (GCC's
+# C++ default would fuse where the CPU has FMA).
+BASEFLAGS := -std=c++17 -O2 -g -ffp-contract=off -MMD -MP $(INCLUDES)
 # The firmware: no exceptions, no RTTI, and Eigen's run-time allocation check
 # armed (heap_lock() turns allocation off).
 FW_CXXFLAGS   := $(BASEFLAGS) $(WARNINGS) -fno-exceptions -fno-rtti -DEIGEN_RUNTIME_NO_MALLOC

@@ -51,6 +51,8 @@ void MoverTracker::configure(const MoverTrackerConfig& config, const VisionGridC
     // A moving track's direction is its velocity over its speed: the speed
     // must be bounded away from 0.
     FW_ASSERT(config.horizon_s >= 0.0 && config.min_speed_mps > 0.0 && config.max_size_m > 0.0);
+    // A blue cell holds points (find_blobs() looks for blobs only where there are).
+    FW_ASSERT(blue_rule.min_points_exclusive >= 0);
     config_ = config;
     min_points_exclusive_ = blue_rule.min_points_exclusive;
     min_spread_m_ = blue_rule.min_spread_m;

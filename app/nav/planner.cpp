@@ -7,18 +7,7 @@
 #include <type_traits>
 
 #include "hal/assert.hpp"
-
-// The cost map's fills and its distance transform are rows of byte
-// arithmetic that the compiler vectorizes: on x86-64 they are built twice,
-// for AVX2 (32 bytes an instruction) and for the baseline (SSE2, 16), and
-// the loader takes the one the CPU runs (GCC's target_clones, an ifunc).
-// The same operations on the same bytes: the same map. (The walled lab
-// with the camera: 3,171 M instructions to 3,027 M.)
-#if defined(__x86_64__)
-#define B21R_AVX2_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define B21R_AVX2_CLONES
-#endif
+#include "hal/cpu_features.hpp"
 
 namespace app {
 namespace nav {
@@ -137,9 +126,9 @@ uint8_t Planner::cell_cost(int ix, int iy) const {
     return local >= 0 ? cell_cost_[local] : kImpassable;
 }
 
-B21R_AVX2_CLONES
-void Planner::build_cost_map(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
-                             bool relaxed, const HistogramGrid* floor_seen) {
+inline __attribute__((always_inline)) void Planner::build_cost_map_body(const HistogramGrid& sonar, bool use_sonar,
+                                                                       const HistogramGrid& vision, bool use_vision,
+                                                                       bool relaxed, const HistogramGrid* floor_seen) {
     // Off the remembered path every cell costs off_path_cost; on it (three
     // cells wide) nothing. The obstacles' stamps then take the larger cost.
     const bool hysteresis = path_length_ > 0 && config_.off_path_cost > 0;
@@ -277,8 +266,8 @@ void Planner::build_cost_map(const HistogramGrid& sonar, bool use_sonar, const H
 // Felzenszwalb and Huttenlocher's lower envelope of parabolas, exact at any
 // distance but scalar, with a division per cell: 4x the time.) Scratch:
 // distance_scratch_.
-B21R_AVX2_CLONES
-void Planner::stamp_distances(uint8_t kind, const uint8_t* cost_by_distance2, int scan_y0, int scan_y1) {
+inline __attribute__((always_inline)) void Planner::stamp_distances_body(uint8_t kind, const uint8_t* cost_by_distance2,
+                                                                        int scan_y0, int scan_y1) {
     const int r = stamp_radius_;
     const uint8_t cap = static_cast<uint8_t>(r + 1);
     uint8_t* column_distance = distance_scratch_;
@@ -354,6 +343,51 @@ void Planner::stamp_distances(uint8_t kind, const uint8_t* cost_by_distance2, in
     }
 }
 
+// AVX2's instructions for a function (x86-64 only; use_avx2() checks the CPU).
+#if defined(__x86_64__)
+#define B21R_TARGET_AVX2 __attribute__((target("avx2")))
+#else
+#define B21R_TARGET_AVX2
+#endif
+
+// The cost map's fills and its distance transform are rows of byte
+// arithmetic that the compiler vectorizes: each is compiled twice, for the
+// baseline and for AVX2, and avx2_ picks (the same operations on the same
+// bytes: the same map; the tests build maps both ways). The walled lab with
+// the camera: 3,171 M instructions to 3,027 M.
+void Planner::build_cost_map(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
+                             bool relaxed, const HistogramGrid* floor_seen) {
+    if (avx2_) {
+        build_cost_map_avx2(sonar, use_sonar, vision, use_vision, relaxed, floor_seen);
+    } else {
+        build_cost_map_body(sonar, use_sonar, vision, use_vision, relaxed, floor_seen);
+    }
+}
+
+B21R_TARGET_AVX2 void Planner::build_cost_map_avx2(const HistogramGrid& sonar, bool use_sonar,
+                                                   const HistogramGrid& vision, bool use_vision, bool relaxed,
+                                                   const HistogramGrid* floor_seen) {
+    build_cost_map_body(sonar, use_sonar, vision, use_vision, relaxed, floor_seen);
+}
+
+void Planner::stamp_distances(uint8_t kind, const uint8_t* cost_by_distance2, int scan_y0, int scan_y1) {
+    if (avx2_) {
+        stamp_distances_avx2(kind, cost_by_distance2, scan_y0, scan_y1);
+    } else {
+        stamp_distances_body(kind, cost_by_distance2, scan_y0, scan_y1);
+    }
+}
+
+B21R_TARGET_AVX2 void Planner::stamp_distances_avx2(uint8_t kind, const uint8_t* cost_by_distance2, int scan_y0,
+                                                    int scan_y1) {
+    stamp_distances_body(kind, cost_by_distance2, scan_y0, scan_y1);
+}
+
+bool Planner::use_avx2(bool on) {
+    avx2_ = on && hal::cpu_has_avx2();
+    return avx2_;
+}
+
 // A search is a function of its two ends, its region and the region's cell
 // costs alone (nothing outside the region is read; the heap and the
 // heuristic are its own scratch), and leaves cost_to_goal_ holding its
@@ -363,7 +397,7 @@ void Planner::stamp_distances(uint8_t kind, const uint8_t* cost_by_distance2, in
 // plan is asked for again each cycle over an unchanged map. The comparison
 // is a memcmp of the region's rows (16 KB at most); so is the copy kept.
 void Planner::search(int goal_local, int stop_local) {
-    if (search_repeats(goal_local, stop_local)) {
+    if (skip_repeated_searches_ && search_repeats(goal_local, stop_local)) {
         settled_cells_ = searched_settled_;
         ++searches_repeated_;
         return;

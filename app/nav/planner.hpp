@@ -37,13 +37,14 @@
 //! cells in the outer quarter of lookahead_m (0.6-0.8 m) that the robot can
 //! reach in a straight line without crossing an impassable cell.
 //!
-//! Memory: seven arrays of one entry per window cell, 240 KB; the
+//! Memory: nine arrays of one entry per window cell, 288 KiB; the
 //! firmware keeps the navigator (and this inside it) static. Bounded: each
 //! cell is settled once.
 #pragma once
 
 #include <cstdint>
 
+#include "hal/cpu_features.hpp"
 #include "nav/histogram_grid.hpp"
 
 namespace app {
@@ -159,6 +160,13 @@ public:
     //! Searches not run because they would have repeated the last one
     //! exactly (the same ends, region and cell costs), since configure().
     uint32_t searches_repeated() const { return searches_repeated_; }
+    //! Whether the cost map is built with AVX2 (the default where the CPU
+    //! has it) or the baseline's instructions: the same map either way.
+    //! Asks for `on` and returns what it got (for the tests).
+    bool use_avx2(bool on);
+    //! Whether a search that would repeat the last one is skipped (the
+    //! default): for the tests, which compare the planner's state both ways.
+    void skip_repeated_searches(bool on) { skip_repeated_searches_ = on; }
     //! Forgets the remembered path (a new goal).
     void forget_path() { path_length_ = 0; }
 
@@ -166,6 +174,10 @@ private:
     int local_index(int ix, int iy) const;  // -1 outside the last plan's window
     void build_cost_map(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
                         bool relaxed, const HistogramGrid* floor_seen);
+    void build_cost_map_body(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
+                             bool relaxed, const HistogramGrid* floor_seen);  // build_cost_map()'s, inlined twice
+    void build_cost_map_avx2(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
+                             bool relaxed, const HistogramGrid* floor_seen);
     void run_search(int goal_local, int stop_local);
     // run_search(), or nothing when it would repeat the last one (below).
     void search(int goal_local, int stop_local);
@@ -215,6 +227,8 @@ private:
     int searched_goal_ = -1, searched_stop_ = -1;
     int searched_settled_ = 0;
     uint32_t searches_repeated_ = 0;
+    bool skip_repeated_searches_ = true;
+    bool avx2_ = hal::cpu_has_avx2();  // build_cost_map()'s instructions (use_avx2())
     uint8_t searched_costs_[kPlannerCells];
     // The disc each obstacle cell stamps: per offset, its cost (255 impassable).
     static constexpr int kMaxStampRadius = 10;  // cells: the widest band (camera-only, 0.95 m)
@@ -224,6 +238,8 @@ private:
     uint8_t crossable_stamp_by_distance2_[kStampTableSize];  // the same, relaxed_sonar_cost for impassable
     uint8_t camera_stamp_by_distance2_[kStampTableSize];     // the same, camera-only cells
     void stamp_distances(uint8_t kind, const uint8_t* cost_by_distance2, int scan_y0, int scan_y1);
+    void stamp_distances_body(uint8_t kind, const uint8_t* cost_by_distance2, int scan_y0, int scan_y1);
+    void stamp_distances_avx2(uint8_t kind, const uint8_t* cost_by_distance2, int scan_y0, int scan_y1);
     uint8_t distance_scratch_[kPlannerCells];  // the transform's column distances
     uint8_t row_obstacles_[kGridCells];         // 1: the row holds an obstacle cell of any kind
     int stamp_radius_ = 0;

@@ -1,7 +1,9 @@
-// Colour classes by lookup table: see classify.hpp.
+// Colour classes, by lookup table or by the inequalities in vector arithmetic: see classify.hpp.
 #include "vision/classify.hpp"
 
 #include <cstring>
+
+#include "hal/cpu_features.hpp"
 
 // The SSSE3 kernel (below) is x86-64's; elsewhere only the table's runs.
 // (A compiler header, not the operating system's.)
@@ -107,10 +109,10 @@ inline uint32_t second_index(uint64_t w) {
 
 // Step 1 of a row (the table's kernel): each pixel's table entry into
 // `classes`, then the exact rule for the entries a class boundary cuts
-// (kClassMixed; most rows have none, so the second loop rarely runs). Four pixels from two 8-byte loads
-// (their twelve bytes and two of the next pixel's: the loop stops while a
-// fifth pixel follows, so the loads stay inside the row), their four
-// entries stored as one word.
+// (kClassMixed; most rows have none, so the second loop rarely runs). Four
+// pixels from two 8-byte loads (their twelve bytes and two of the next
+// pixel's: the loop stops while a fifth pixel follows, so the loads stay
+// inside the row), their four entries stored as one word.
 void classify_row_by_table(const Rgb* in, int width, uint8_t* classes) {
     const uint8_t* bytes = reinterpret_cast<const uint8_t*>(in);
     uint32_t any = 0;
@@ -179,7 +181,9 @@ constexpr ChannelGather kGather{};
 // The coefficients (first, second) of a pair's linear form, repeated for
 // pmaddubsw's eight pairs.
 __attribute__((target("ssse3"))) inline __m128i pair_coefficients(int first, int second) {
-    return _mm_set1_epi16(static_cast<short>((second << 8) | (first & 0xFF)));
+    // The two's-complement bytes, the first in the low one (the pair's first byte).
+    const unsigned pair = static_cast<unsigned>(static_cast<uint8_t>(second)) << 8 | static_cast<uint8_t>(first);
+    return _mm_set1_epi16(static_cast<short>(pair));
 }
 
 // 0xFF in each byte whose pixel's form first * p + second * q is > 0, for
@@ -245,17 +249,11 @@ __attribute__((target("ssse3"))) void classify_row_ssse3(const Rgb* in, int widt
     }
 }
 
-bool cpu_has_ssse3() {
-    __builtin_cpu_init();  // (it may run before libgcc's own constructor has)
-    return __builtin_cpu_supports("ssse3") != 0;
-}
-#else
-bool cpu_has_ssse3() { return false; }
 #endif
 
 // The kernel classify() uses: chosen once, from what the CPU has, before
 // main(); select_classify_kernel() changes it for the tests and the bench.
-ClassifyKernel g_kernel = cpu_has_ssse3() ? ClassifyKernel::ssse3 : ClassifyKernel::table;
+ClassifyKernel g_kernel = hal::cpu_has_ssse3() ? ClassifyKernel::ssse3 : ClassifyKernel::table;
 
 inline void classify_row(const Rgb* in, int width, uint8_t* classes) {
 #if B21R_CLASSIFY_SSSE3
@@ -339,7 +337,7 @@ void check_output(const GrayView& view, const ConstRgbView& frame) {
 uint8_t class_table_entry(Rgb p) { return kTable.bins[table_index(p)]; }
 
 bool classify_kernel_available(ClassifyKernel kernel) {
-    return kernel == ClassifyKernel::table || (kernel == ClassifyKernel::ssse3 && cpu_has_ssse3());
+    return kernel == ClassifyKernel::table || (kernel == ClassifyKernel::ssse3 && hal::cpu_has_ssse3());
 }
 
 bool select_classify_kernel(ClassifyKernel kernel) {

@@ -17,7 +17,7 @@
 //! pool holds the next pass's trace starts instead). Sizes (x86-64, GCC 12):
 //! XiaFrameWorkspace (160x120) 425,914 bytes, 23% of hal::kPoolBudget_bytes;
 //! XiaWorkspace (640x480) 13,235,384 bytes, for host tools and benchmarks
-//! only (its pools are far beyond the firmware's 1.75 MiB).
+//! only (its pools are far beyond the firmware's 1.78 MiB).
 //!
 //! Budget: the localization pipeline has 150 us per 160x120 frame; thinning
 //! is its largest stage (tests/bench/bench_thinning.cpp measures it).

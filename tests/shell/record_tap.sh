@@ -11,8 +11,9 @@ cd "$(dirname "$0")/../.."
 # The firmware's inputs and outputs: recorded and replayed.
 tapped_headers="clock serial camera console system telemetry_sink files"
 # Pure code, or services whose answers change nothing the firmware does or
-# says (the log sink), or recording itself.
-untapped_headers="assert panic pnm static_memory status log_sink record recording_format"
+# says (the log sink; the CPU's vector instructions, whose paths give the
+# same results), or recording itself.
+untapped_headers="assert panic pnm static_memory status log_sink record recording_format cpu_features"
 # Functions of the tapped headers that are not the run's: pure code, and the
 # process set-up the host program does before the firmware starts.
 exempt="pixel_format_name system_init"

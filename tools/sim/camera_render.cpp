@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include "hal/cpu_features.hpp"
+
 namespace sim {
 namespace {
 
@@ -916,13 +918,7 @@ void CameraRenderer::floor_cells_avx2(const RowLine& line, double jc, int n, uin
 }
 
 bool CameraRenderer::use_avx2_floor_cells(bool on) {
-#if defined(__x86_64__)
-    __builtin_cpu_init();
-    m_cells_avx2 = on && __builtin_cpu_supports("avx2") != 0;
-#else
-    (void)on;
-    m_cells_avx2 = false;
-#endif
+    m_cells_avx2 = on && hal::cpu_has_avx2();
     return m_cells_avx2;
 }
 

@@ -124,38 +124,40 @@ TEST(Classify, NeedsTheRedToGreenRatioWithinOnePointThree) {
 namespace {
 
 // All 2^24 colours through all three outputs and the counts at once, with
-// the kernel classify() has selected, in rows of 251 pixels inside a
-// 256-pixel stride: every row has the vector kernel's 11-pixel tail and the
-// table's four-pixel, single-pixel and eight-byte tails.
-void check_every_colour_through_every_output() {
-    constexpr int kWidth = 251;
+// the kernel classify() has selected, in rows of `width` pixels inside a
+// 256-pixel stride, one image per red level (every (g, b) of it). At width
+// 256 the vector kernel takes every pixel in its 16-pixel steps; at 251
+// every row has its 11-pixel tail and the table's four-pixel, single-pixel
+// and eight-byte tails.
+void check_every_colour_through_every_output(int width) {
+    CHECK(width >= 251 && width <= 256);
     constexpr int kStride = 256;
-    constexpr int kRows = 262;  // 65,762 pixels per image: every (g, b) of one red level
-    static Rgb pixels[kStride * kRows];
-    static uint8_t tape[kStride * kRows];
-    static uint8_t blue[kStride * kRows];
-    static uint8_t classes[kStride * kRows];
+    const int rows = (256 * 256 + width - 1) / width;  // 256 or 262
+    static Rgb pixels[kStride * 262];
+    static uint8_t tape[kStride * 262];
+    static uint8_t blue[kStride * 262];
+    static uint8_t classes[kStride * 262];
     long mismatches = 0;
     long count_mismatches = 0;
     for (int r = 0; r < 256; ++r) {
         ClassCounts expected{0, 0, 0};
-        for (int k = 0; k < kWidth * kRows; ++k) {
+        for (int k = 0; k < width * rows; ++k) {
             const int gb = k % (256 * 256);
             const Rgb p{static_cast<uint8_t>(r), static_cast<uint8_t>(gb / 256), static_cast<uint8_t>(gb % 256)};
-            pixels[(k / kWidth) * kStride + k % kWidth] = p;
+            pixels[(k / width) * kStride + k % width] = p;
             const uint8_t c = classify_pixel(p);
             expected.red += c == kClassRed ? 1 : 0;
             expected.green += c == kClassGreen ? 1 : 0;
             expected.blue += c == kClassBlue ? 1 : 0;
         }
         ClassifyOutputs out;
-        out.tape_mask = GrayView{tape, kWidth, kRows, kStride};
-        out.blue_mask = GrayView{blue, kWidth, kRows, kStride};
-        out.class_image = GrayView{classes, kWidth, kRows, kStride};
-        const ClassCounts counts = classify(ConstRgbView{pixels, kWidth, kRows, kStride}, out);
+        out.tape_mask = GrayView{tape, width, rows, kStride};
+        out.blue_mask = GrayView{blue, width, rows, kStride};
+        out.class_image = GrayView{classes, width, rows, kStride};
+        const ClassCounts counts = classify(ConstRgbView{pixels, width, rows, kStride}, out);
         count_mismatches += counts.red != expected.red || counts.green != expected.green || counts.blue != expected.blue;
-        for (int row = 0; row < kRows; ++row) {
-            for (int col = 0; col < kWidth; ++col) {
+        for (int row = 0; row < rows; ++row) {
+            for (int col = 0; col < width; ++col) {
                 const int at = row * kStride + col;
                 const uint8_t c = classify_pixel(pixels[at]);
                 mismatches += classes[at] != c ? 1 : 0;
@@ -172,7 +174,7 @@ void check_every_colour_through_every_output() {
 
 TEST(Classify, GivesEveryOutputTheExactRuleOnEveryColourWithTheTable) {
     CHECK_TRUE(select_classify_kernel(ClassifyKernel::table));
-    check_every_colour_through_every_output();
+    check_every_colour_through_every_output(251);
 }
 
 TEST(Classify, GivesEveryOutputTheExactRuleOnEveryColourWithTheVectorKernel) {
@@ -183,7 +185,8 @@ TEST(Classify, GivesEveryOutputTheExactRuleOnEveryColourWithTheVectorKernel) {
         return;
     }
     CHECK_TRUE(select_classify_kernel(ClassifyKernel::ssse3));
-    check_every_colour_through_every_output();
+    check_every_colour_through_every_output(256);  // every colour in the vector steps
+    check_every_colour_through_every_output(251);  // and the tails
 }
 
 TEST(Classify, UsesTheVectorKernelWhereTheCpuHasIt) {

@@ -50,6 +50,8 @@ TEST_GROUP(NavPlanner) {
     void setup() override {
         g_sonar.clear();
         g_vision.clear();
+        (void)g_planner.use_avx2(true);  // the defaults, which a test may have changed
+        g_planner.skip_repeated_searches(true);
         g_planner.configure(PlannerConfig{});
         centre_on(5.05, 5.05);
     }
@@ -175,20 +177,18 @@ void plan_round_the_wall_three_times() {
 
 }  // namespace
 
-TEST(NavPlanner, DoesNotRunASearchThatWouldRepeatTheLastOneAndGivesItsResult) {
+TEST(NavPlanner, DoesNotRunASearchThatWouldRepeatTheLastOne) {
     plan_round_the_wall_three_times();
     LONGS_EQUAL(1, g_planner.searches_repeated());
-    double x = 0.0, y = 0.0;
-    CHECK_TRUE(g_planner.waypoint(5.05, 5.05, &x, &y));
-    CHECK_TRUE(y > 5.3);  // still up, towards the opening
-    CHECK_TRUE(g_planner.cost_to_goal(50, 50) > 600);
-    CHECK_TRUE(g_planner.settled_cells() > 0);  // the repeated search's count
+    // (What it leaves is a run search's: see
+    // LeavesWhatARunSearchWouldWhereItSkipsARepeatOnRandomGrids.)
 }
 
-TEST(NavPlanner, SearchesAgainWhenOneCellCostInTheRegionChanges) {
+TEST(NavPlanner, SearchesAgainWhenTheCostsInTheRegionChange) {
     plan_round_the_wall_three_times();
     const uint32_t before = g_planner.cost_to_goal(50, 50);
-    // A wall cell more, beside the path's way up: its band changes costs.
+    // The opening's lower wall cell moved beside the way up: both cells'
+    // bands change the costs round them.
     g_sonar.set(60, 68, 0);
     g_sonar.set(56, 60, 15);
     CHECK_TRUE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05));
@@ -1071,7 +1071,12 @@ int reference_cell_cost(const PlannerConfig& c, int ix, int iy, bool relaxed) {
 
 }  // namespace
 
-TEST(NavPlanner, ItsCostMapEqualsOneComputedFromScratchOnRandomGrids) {
+namespace {
+
+// The cost map's cells on random grids against reference_cell_cost(), with
+// the planner's AVX2 instructions or the baseline's.
+void check_cost_map_from_scratch(bool avx2) {
+    CHECK_EQUAL(avx2 && hal::cpu_has_avx2(), g_planner.use_avx2(avx2));
     TestRng rng{0x9E3779B97F4A7C15ull};
     for (int trial = 0; trial < 6; ++trial) {
         PlannerConfig config;
@@ -1088,6 +1093,79 @@ TEST(NavPlanner, ItsCostMapEqualsOneComputedFromScratchOnRandomGrids) {
             }
         }
     }
+}
+
+}  // namespace
+
+TEST(NavPlanner, ItsCostMapEqualsOneComputedFromScratchOnRandomGrids) {
+    check_cost_map_from_scratch(true);  // AVX2 where the CPU has it
+}
+
+TEST(NavPlanner, ItsCostMapEqualsOneComputedFromScratchOnRandomGridsWithTheBaselinesInstructions) {
+    check_cost_map_from_scratch(false);  // what a CPU without AVX2 runs
+}
+
+namespace {
+
+Planner g_every_search;  // the same plans as g_planner's, every search run
+
+// The two planners' plans agree: the outcome, the settled count, every
+// window cell's cost to the goal, and the waypoint.
+void check_same_plan(Planner::Outcome a, Planner::Outcome b, double robot_x_m, double robot_y_m) {
+    CHECK_EQUAL(b.planned, a.planned);
+    CHECK_EQUAL(b.relaxed, a.relaxed);
+    LONGS_EQUAL(g_every_search.settled_cells(), g_planner.settled_cells());
+    long differing = 0;
+    for (int iy = g_sonar.origin_iy(); iy < g_sonar.origin_iy() + 128; ++iy) {
+        for (int ix = g_sonar.origin_ix(); ix < g_sonar.origin_ix() + 128; ++ix) {
+            differing += g_every_search.cost_to_goal(ix, iy) != g_planner.cost_to_goal(ix, iy) ? 1 : 0;
+        }
+    }
+    LONGS_EQUAL(0, differing);
+    double ax = 0.0, ay = 0.0, bx = 0.0, by = 0.0;
+    CHECK_EQUAL(g_every_search.waypoint(robot_x_m, robot_y_m, &bx, &by), g_planner.waypoint(robot_x_m, robot_y_m, &ax, &ay));
+    DOUBLES_EQUAL(bx, ax, 0.0);
+    DOUBLES_EQUAL(by, ay, 0.0);
+}
+
+}  // namespace
+
+TEST(NavPlanner, LeavesWhatARunSearchWouldWhereItSkipsARepeatOnRandomGrids) {
+    // Each robot cell asked for three times (the hysteresis settles by the
+    // third), on clutter from open to closed: through all three tries
+    // (strict, whole window, relaxed), and as whole-window plans, whose
+    // region stays the window while the robot moves (only the search's
+    // stop cell changes) and whose connectivity check runs before each
+    // search (its settled count, not the search's, until a skip restores it).
+    g_every_search.skip_repeated_searches(false);
+    TestRng rng{0x5DEECE66Dull};
+    uint32_t repeated = 0;
+    for (int trial = 0; trial < 8; ++trial) {
+        g_planner.configure(PlannerConfig{});
+        g_every_search.configure(PlannerConfig{});
+        random_clutter(rng, 5.05, 5.05, 40 + 45 * trial, nullptr);
+        bool last_failed = true;
+        for (int step = 0; step < 24; ++step) {
+            const double x_m = 5.05 + 0.1 * (step % 12 / 3), y_m = 5.05;
+            Planner::Outcome a{false, false}, b{false, false};
+            if (step < 12) {
+                a = g_planner.plan_with_fallbacks(g_sonar, true, g_vision, true, x_m, y_m, 8.05, 7.05, nullptr,
+                                                  last_failed);
+                b = g_every_search.plan_with_fallbacks(g_sonar, true, g_vision, true, x_m, y_m, 8.05, 7.05, nullptr,
+                                                       last_failed);
+                last_failed = !a.planned || a.relaxed;
+            } else {
+                const bool relaxed = trial % 2 == 1;
+                a.planned = g_planner.plan(g_sonar, true, g_vision, true, x_m, y_m, 8.05, 7.05, relaxed, nullptr, true);
+                b.planned =
+                    g_every_search.plan(g_sonar, true, g_vision, true, x_m, y_m, 8.05, 7.05, relaxed, nullptr, true);
+            }
+            check_same_plan(a, b, x_m, y_m);
+        }
+        repeated += g_planner.searches_repeated();
+    }
+    CHECK(repeated > 20);  // the skips were taken
+    LONGS_EQUAL(0, g_every_search.searches_repeated());
 }
 
 TEST(NavPlanner, ItsCostMapEqualsOneComputedFromScratchInEveryCellOfARegionUpToItsEdges) {
