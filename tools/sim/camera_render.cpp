@@ -8,6 +8,10 @@
 
 #include "hal/cpu_features.hpp"
 
+#if defined(__x86_64__)
+#include <immintrin.h>  // AVX2's intrinsics (a compiler header), for the functions marked target("avx2")
+#endif
+
 namespace sim {
 namespace {
 
@@ -203,7 +207,7 @@ bool CameraRenderer::init(const World& world, const CameraRenderConfig& config, 
     }
     m_camera = app::vision::ThesisCamera(config.camera);
     m_samples = config.samples_per_axis;
-    (void)use_avx2_floor_cells(true);
+    (void)use_avx2(true);
     m_bounds = world.bounds;
     m_texture_levels = config.floor_texture_levels;
     for (int k = 0; k < kMaterialCount; ++k) {
@@ -725,13 +729,83 @@ void CameraRenderer::count_samples(const PixelContext& pixel, int row, int col, 
     }
 }
 
+#if defined(__x86_64__)
+namespace {
+
+// signed_extent() of four samples (px, py), one a lane: the same operations
+// in the same order (IEEE arithmetic, no fused multiply-add: each lane is
+// the scalar result to the bit; maxpd may differ from std::max only in the
+// sign of a zero, which `< 0` ignores). shape: cx, cy, ux, uy, half_u,
+// half_v, radius, each in all four lanes.
+template <bool kCircle>
+__attribute__((target("avx2"), always_inline)) inline __m256d extent_of_four(__m256d px, __m256d py,
+                                                                           const __m256d* shape) {
+    const __m256d dx = _mm256_sub_pd(px, shape[0]);
+    const __m256d dy = _mm256_sub_pd(py, shape[1]);
+    if (kCircle) {
+        return _mm256_sub_pd(_mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy))), shape[6]);
+    }
+    const __m256d magnitude = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7FFFFFFFFFFFFFFFll));
+    const __m256d a = _mm256_add_pd(_mm256_mul_pd(dx, shape[2]), _mm256_mul_pd(dy, shape[3]));
+    const __m256d b = _mm256_sub_pd(_mm256_mul_pd(dy, shape[2]), _mm256_mul_pd(dx, shape[3]));
+    return _mm256_max_pd(_mm256_sub_pd(_mm256_and_pd(a, magnitude), shape[4]),
+                         _mm256_sub_pd(_mm256_and_pd(b, magnitude), shape[5]));
+}
+
+constexpr int kBitsSet[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};  // of a 4-bit mask
+
+}  // namespace
+
+template <bool kCircle>
+__attribute__((target("avx2"))) int CameraRenderer::samples_inside_avx2(const Shape& shape, const PixelContext& pixel,
+                                                                        int row, int col) const {
+    const int s = m_samples;
+    const __m256d lanes[7] = {_mm256_set1_pd(shape.cx),     _mm256_set1_pd(shape.cy),     _mm256_set1_pd(shape.ux),
+                              _mm256_set1_pd(shape.uy),     _mm256_set1_pd(shape.half_u), _mm256_set1_pd(shape.half_v),
+                              _mm256_set1_pd(shape.radius)};
+    int inside = 0;
+    for (int a = 0; a < s; ++a) {
+        const size_t sr = static_cast<size_t>(row * s + a);
+        const double sb_x = pixel.x_m + m_sub_forward_m[sr] * pixel.cos_h;
+        const double sb_y = pixel.y_m + m_sub_forward_m[sr] * pixel.sin_h;
+        const double ss_x = -m_sub_lateral_m[sr] * pixel.sin_h;
+        const double ss_y = m_sub_lateral_m[sr] * pixel.cos_h;
+        const double* columns = &m_sub_column[static_cast<size_t>(col * s)];
+        int b = 0;
+        for (; b + 4 <= s; b += 4) {
+            const __m256d column = _mm256_loadu_pd(columns + b);
+            const __m256d px = _mm256_add_pd(_mm256_set1_pd(sb_x), _mm256_mul_pd(column, _mm256_set1_pd(ss_x)));
+            const __m256d py = _mm256_add_pd(_mm256_set1_pd(sb_y), _mm256_mul_pd(column, _mm256_set1_pd(ss_y)));
+            const __m256d below = _mm256_cmp_pd(extent_of_four<kCircle>(px, py, lanes), _mm256_setzero_pd(), _CMP_LT_OQ);
+            inside += kBitsSet[_mm256_movemask_pd(below)];
+        }
+        for (; b < s; ++b) {
+            const double px = sb_x + columns[b] * ss_x;
+            const double py = sb_y + columns[b] * ss_y;
+            inside += signed_extent(shape, px, py) < 0.0 ? 1 : 0;
+        }
+    }
+    return inside;
+}
+#endif
+
 void CameraRenderer::count_samples_one_shape(const PixelContext& pixel, int row, int col, int* counts) const {
     // classify() with one shape and no walls: a sample is the shape's or the
     // floor. Counted without a branch per sample (half of them fall either
-    // way, which no branch predictor guesses); the same decisions.
+    // way, which no branch predictor guesses); the same decisions. With AVX2
+    // (use_avx2()), a row of four samples at a time.
     FW_ASSERT(pixel.count == 1 && !pixel.walls);
     const Shape& shape = m_shapes[pixel.shapes[0]];
     const int s = m_samples;
+#if defined(__x86_64__)
+    if (m_avx2) {
+        const int inside = shape.circle ? samples_inside_avx2<true>(shape, pixel, row, col)
+                                        : samples_inside_avx2<false>(shape, pixel, row, col);
+        counts[static_cast<int>(shape.material)] += inside;
+        counts[static_cast<int>(Material::floor)] += s * s - inside;
+        return;
+    }
+#endif
     int inside = 0;
     for (int a = 0; a < s; ++a) {
         const size_t sr = static_cast<size_t>(row * s + a);
@@ -917,9 +991,9 @@ void CameraRenderer::floor_cells_avx2(const RowLine& line, double jc, int n, uin
     floor_cells_body(line, jc, n, cells);
 }
 
-bool CameraRenderer::use_avx2_floor_cells(bool on) {
-    m_cells_avx2 = on && hal::cpu_has_avx2();
-    return m_cells_avx2;
+bool CameraRenderer::use_avx2(bool on) {
+    m_avx2 = on && hal::cpu_has_avx2();
+    return m_avx2;
 }
 
 void CameraRenderer::render(double x_m, double y_m, double heading_rad, const app::vision::RgbView& out) {
@@ -975,7 +1049,7 @@ void CameraRenderer::render(double x_m, double y_m, double heading_rad, const ap
                         // instructions instead of 218 M.
                         uint16_t cells[kCols];
                         const int n = end - col;
-                        if (m_cells_avx2) {
+                        if (m_avx2) {
                             floor_cells_avx2(line, jc, n, cells);
                         } else {
                             floor_cells(line, jc, n, cells);

@@ -154,11 +154,12 @@ public:
 
     const app::vision::ThesisCamera& camera() const { return m_camera; }
     int samples_per_axis() const { return m_samples; }
-    //! Whether render()'s floor runs take AVX2's four lanes (the default
-    //! where the CPU has it) or SSE2's two; the same bytes either way. Asks
-    //! for `on`, and returns what it got (for the tests).
-    bool use_avx2_floor_cells(bool on);
-    bool avx2_floor_cells() const { return m_cells_avx2; }
+    //! Whether render() takes AVX2's four lanes (the default where the CPU
+    //! has it) or SSE2's two for the floor runs' cells and a one-shape edge
+    //! pixel's samples; the same bytes either way. Asks for `on`, and
+    //! returns what it got (for the tests).
+    bool use_avx2(bool on);
+    bool avx2() const { return m_avx2; }
     //! Pixels of the last frame that were supersampled (edge pixels).
     uint32_t last_edge_pixels() const { return m_edge_pixels; }
 
@@ -209,7 +210,7 @@ private:
     static void floor_cells_body(const RowLine& line, double jc, int n, uint16_t* cells);
     static void floor_cells(const RowLine& line, double jc, int n, uint16_t* cells);
     static void floor_cells_avx2(const RowLine& line, double jc, int n, uint16_t* cells);
-    bool m_cells_avx2 = false;  // floor_cells_avx2() for the floor runs (use_avx2_floor_cells())
+    bool m_avx2 = false;  // floor_cells_avx2() and samples_inside_avx2() (use_avx2())
     //! What a pixel's tests need: the pose, and the shapes to test in order.
     struct PixelContext {
         double x_m, y_m, cos_h, sin_h;
@@ -239,6 +240,8 @@ private:
     void edge_colour(const PixelContext& pixel, int row, int col, double cx, double cy, double* rgb) const;
     void count_samples(const PixelContext& pixel, int row, int col, int* counts) const;
     void count_samples_one_shape(const PixelContext& pixel, int row, int col, int* counts) const;
+    template <bool kCircle>
+    int samples_inside_avx2(const Shape& shape, const PixelContext& pixel, int row, int col) const;  // of the s * s
     void mix_samples(const int* counts, double cx, double cy, double* rgb) const;
     //! Light, noise (advancing the stream when on) and clamping.
     app::vision::Rgb finish_pixel(const double* rgb, float factor_f);

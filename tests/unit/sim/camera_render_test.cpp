@@ -596,17 +596,17 @@ void random_pose(const sim::World& w, sim::Rng* rng, double* x, double* y, doubl
 // Renders `poses` random poses with both methods from two renderers of the
 // same config (so that their noise streams run alike); the movers go to
 // random places along the way. Returns the number of edge pixels seen.
-// `avx2_floor`: render()'s floor runs with AVX2's four lanes (where the CPU
-// has it: the default) or SSE2's two.
+// `avx2`: render() with AVX2's four lanes where it has them (where the CPU
+// has AVX2: the default) or the baseline's code.
 uint64_t expect_identical_frames(const sim::World& world, const sim::CameraRenderConfig& config, int poses,
-                                 sim::Rng* rng, bool avx2_floor = true) {
+                                 sim::Rng* rng, bool avx2 = true) {
     char error[128] = {};
     sim::CameraRenderer fast;  // local: their tables are freed before the leak check
     sim::CameraRenderer reference;
     CHECK_TRUE(fast.init(world, config, error, sizeof error));
     CHECK_TRUE(reference.init(world, config, error, sizeof error));
-    if (!avx2_floor) {
-        fast.use_avx2_floor_cells(false);
+    if (!avx2) {
+        fast.use_avx2(false);
     }
     static Frame a;
     static Frame b;
@@ -665,7 +665,7 @@ TEST(CameraRender, RendersMovingObstaclesByteForByteAsThePerPixelReference) {
     }
 }
 
-TEST(CameraRender, RendersRandomRoomsByteForByteAsThePerPixelReferenceWithTheFloorInTwoLanes) {
+TEST(CameraRender, RendersRandomRoomsByteForByteAsThePerPixelReferenceWithoutAvx2) {
     // The path of a CPU without AVX2, on every CPU.
     sim::Rng rng(14);
     uint64_t edges = 0;
@@ -676,15 +676,15 @@ TEST(CameraRender, RendersRandomRoomsByteForByteAsThePerPixelReferenceWithTheFlo
     CHECK(edges > 5000);
 }
 
-TEST(CameraRender, TakesTheFloorInFourLanesWhereTheCpuHasAvx2) {
+TEST(CameraRender, TakesAvx2sFourLanesWhereTheCpuHasThem) {
 #if defined(__x86_64__)
     const bool cpu_has_avx2 = __builtin_cpu_supports("avx2") != 0;
 #else
     const bool cpu_has_avx2 = false;  // the lanes are x86-64's
 #endif
-    CHECK_EQUAL(cpu_has_avx2, renderer.avx2_floor_cells());  // init()'s choice
-    CHECK_EQUAL(cpu_has_avx2, renderer.use_avx2_floor_cells(true));
-    CHECK_FALSE(renderer.use_avx2_floor_cells(false));
+    CHECK_EQUAL(cpu_has_avx2, renderer.avx2());  // init()'s choice
+    CHECK_EQUAL(cpu_has_avx2, renderer.use_avx2(true));
+    CHECK_FALSE(renderer.use_avx2(false));
 }
 
 TEST(CameraRender, RendersRandomRoomsByteForByteAsThePerPixelReference) {
