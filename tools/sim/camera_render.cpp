@@ -712,18 +712,33 @@ inline void CameraRenderer::centre_colour(Material material, double cx, double c
     }
 }
 
+// (s is m_samples, the caller's copy: a member read here would be read again
+// after each count the caller stores, which might alias it.)
+inline CameraRenderer::SampleRow CameraRenderer::sample_row(const PixelContext& pixel, int row, int col, int a,
+                                                            int s) const {
+    const size_t sr = static_cast<size_t>(row * s + a);
+    return SampleRow{pixel.x_m + m_sub_forward_m[sr] * pixel.cos_h, pixel.y_m + m_sub_forward_m[sr] * pixel.sin_h,
+                     -m_sub_lateral_m[sr] * pixel.sin_h, m_sub_lateral_m[sr] * pixel.cos_h,
+                     &m_sub_column[static_cast<size_t>(col * s)]};
+}
+
+inline int CameraRenderer::samples_inside_of_row(const Shape& shape, const SampleRow& samples, int first, int s) {
+    int inside = 0;
+    for (int b = first; b < s; ++b) {
+        const double px = samples.base_x + samples.columns[b] * samples.step_x;
+        const double py = samples.base_y + samples.columns[b] * samples.step_y;
+        inside += signed_extent(shape, px, py) < 0.0 ? 1 : 0;
+    }
+    return inside;
+}
+
 void CameraRenderer::count_samples(const PixelContext& pixel, int row, int col, int* counts) const {
     const int s = m_samples;
     for (int a = 0; a < s; ++a) {
-        const size_t sr = static_cast<size_t>(row * s + a);
-        const double sb_x = pixel.x_m + m_sub_forward_m[sr] * pixel.cos_h;
-        const double sb_y = pixel.y_m + m_sub_forward_m[sr] * pixel.sin_h;
-        const double ss_x = -m_sub_lateral_m[sr] * pixel.sin_h;
-        const double ss_y = m_sub_lateral_m[sr] * pixel.cos_h;
-        const double* columns = &m_sub_column[static_cast<size_t>(col * s)];
+        const SampleRow samples = sample_row(pixel, row, col, a, s);
         for (int b = 0; b < s; ++b) {
-            const double px = sb_x + columns[b] * ss_x;
-            const double py = sb_y + columns[b] * ss_y;
+            const double px = samples.base_x + samples.columns[b] * samples.step_x;
+            const double py = samples.base_y + samples.columns[b] * samples.step_y;
             ++counts[static_cast<int>(classify(px, py, pixel.shapes, pixel.count, pixel.walls))];
         }
     }
@@ -765,25 +780,18 @@ __attribute__((target("avx2"))) int CameraRenderer::samples_inside_avx2(const Sh
                               _mm256_set1_pd(shape.radius)};
     int inside = 0;
     for (int a = 0; a < s; ++a) {
-        const size_t sr = static_cast<size_t>(row * s + a);
-        const double sb_x = pixel.x_m + m_sub_forward_m[sr] * pixel.cos_h;
-        const double sb_y = pixel.y_m + m_sub_forward_m[sr] * pixel.sin_h;
-        const double ss_x = -m_sub_lateral_m[sr] * pixel.sin_h;
-        const double ss_y = m_sub_lateral_m[sr] * pixel.cos_h;
-        const double* columns = &m_sub_column[static_cast<size_t>(col * s)];
+        const SampleRow samples = sample_row(pixel, row, col, a, s);
         int b = 0;
         for (; b + 4 <= s; b += 4) {
-            const __m256d column = _mm256_loadu_pd(columns + b);
-            const __m256d px = _mm256_add_pd(_mm256_set1_pd(sb_x), _mm256_mul_pd(column, _mm256_set1_pd(ss_x)));
-            const __m256d py = _mm256_add_pd(_mm256_set1_pd(sb_y), _mm256_mul_pd(column, _mm256_set1_pd(ss_y)));
+            const __m256d column = _mm256_loadu_pd(samples.columns + b);
+            const __m256d px =
+                _mm256_add_pd(_mm256_set1_pd(samples.base_x), _mm256_mul_pd(column, _mm256_set1_pd(samples.step_x)));
+            const __m256d py =
+                _mm256_add_pd(_mm256_set1_pd(samples.base_y), _mm256_mul_pd(column, _mm256_set1_pd(samples.step_y)));
             const __m256d below = _mm256_cmp_pd(extent_of_four<kCircle>(px, py, lanes), _mm256_setzero_pd(), _CMP_LT_OQ);
             inside += kBitsSet[_mm256_movemask_pd(below)];
         }
-        for (; b < s; ++b) {
-            const double px = sb_x + columns[b] * ss_x;
-            const double py = sb_y + columns[b] * ss_y;
-            inside += signed_extent(shape, px, py) < 0.0 ? 1 : 0;
-        }
+        inside += samples_inside_of_row(shape, samples, b, s);  // the lanes' tail
     }
     return inside;
 }
@@ -808,17 +816,7 @@ void CameraRenderer::count_samples_one_shape(const PixelContext& pixel, int row,
 #endif
     int inside = 0;
     for (int a = 0; a < s; ++a) {
-        const size_t sr = static_cast<size_t>(row * s + a);
-        const double sb_x = pixel.x_m + m_sub_forward_m[sr] * pixel.cos_h;
-        const double sb_y = pixel.y_m + m_sub_forward_m[sr] * pixel.sin_h;
-        const double ss_x = -m_sub_lateral_m[sr] * pixel.sin_h;
-        const double ss_y = m_sub_lateral_m[sr] * pixel.cos_h;
-        const double* columns = &m_sub_column[static_cast<size_t>(col * s)];
-        for (int b = 0; b < s; ++b) {
-            const double px = sb_x + columns[b] * ss_x;
-            const double py = sb_y + columns[b] * ss_y;
-            inside += signed_extent(shape, px, py) < 0.0 ? 1 : 0;
-        }
+        inside += samples_inside_of_row(shape, sample_row(pixel, row, col, a, s), 0, s);
     }
     counts[static_cast<int>(shape.material)] += inside;
     counts[static_cast<int>(Material::floor)] += s * s - inside;

@@ -238,6 +238,15 @@ private:
     void centre_colour(Material material, double cx, double cy, double* rgb) const;
     //! A pixel near an edge: its samples counted per material, then mixed.
     void edge_colour(const PixelContext& pixel, int row, int col, double cx, double cy, double* rgb) const;
+    //! Row a of a pixel's s x s samples: sample b lies at base + columns[b] * step.
+    struct SampleRow {
+        double base_x, base_y;
+        double step_x, step_y;
+        const double* columns;
+    };
+    SampleRow sample_row(const PixelContext& pixel, int row, int col, int a, int s) const;
+    //! How many of a row's samples from `first` to s - 1 lie inside the shape.
+    static int samples_inside_of_row(const Shape& shape, const SampleRow& samples, int first, int s);
     void count_samples(const PixelContext& pixel, int row, int col, int* counts) const;
     void count_samples_one_shape(const PixelContext& pixel, int row, int col, int* counts) const;
     template <bool kCircle>

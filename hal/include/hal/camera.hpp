@@ -19,8 +19,8 @@
 //!   there before it gives the one it holds back and dequeues;
 //! - a lent frame's pixels are read through camera_frame_pixels(). V4L2 and
 //!   PPM frames are in memory at dequeue; the simulator takes the picture at
-//!   dequeue (the scene and the pose at the timestamp) and renders it there,
-//!   so a frame given back unread costs it nothing.
+//!   dequeue (the scene and the pose at the timestamp) and renders it in
+//!   camera_frame_pixels(), so a frame given back unread costs it nothing.
 #pragma once
 
 #include "hal/status.hpp"

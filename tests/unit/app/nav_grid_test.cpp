@@ -232,20 +232,28 @@ TEST(NavGrid, CountsVisionPointsOnlyInsideTheActiveWindowByDefault) {
     LONGS_EQUAL(1, g_grid.at(27, 10));
 }
 
-TEST(NavGrid, DecrementsARunOfARowAsItsCellsOneByOneWouldAcrossTheWindowsEdgesAndItsWrap) {
-    // The window at (-54, -54)..(73, 73): runs that start or end outside it,
-    // rows outside it, and runs over the storage's wrap (world column 0 is
-    // not storage column 0 here), against decrement() cell by cell.
+namespace {
+
+// 300 random runs decremented at once (a row's run with decrement_run(), a
+// column's with decrement_column_run()) against decrement() cell by cell,
+// on a filled window: runs that start or end outside it, rows or columns
+// outside it, and runs over the storage's wrap.
+void check_runs_against_cells_one_by_one(uint32_t seed, bool along_columns) {
     static HistogramGrid expected;
-    Lcg random{12345u};
+    Lcg random{seed};
     fill_window(&g_grid, &random);
     expected = g_grid;
     int changed = 0;
     for (int k = 0; k < 300; ++k) {
-        const int iy = -60 + random.below(140), ix0 = -60 + random.below(140), ix1 = ix0 + random.below(40) - 5;
+        const int line = -60 + random.below(140), first = -60 + random.below(140), last = first + random.below(40) - 5;
         const uint8_t amount = static_cast<uint8_t>(1 + random.below(3));
-        g_grid.decrement_run(ix0, ix1, iy, amount);
-        for (int ix = ix0; ix <= ix1; ++ix) {
+        if (along_columns) {
+            g_grid.decrement_column_run(line, first, last, amount);
+        } else {
+            g_grid.decrement_run(first, last, line, amount);
+        }
+        for (int at = first; at <= last; ++at) {
+            const int ix = along_columns ? line : at, iy = along_columns ? at : line;
             changed += expected.at(ix, iy) > 0 ? 1 : 0;
             expected.decrement(ix, iy, amount);
         }
@@ -254,22 +262,15 @@ TEST(NavGrid, DecrementsARunOfARowAsItsCellsOneByOneWouldAcrossTheWindowsEdgesAn
     check_same_cells(expected, g_grid);
 }
 
+}  // namespace
+
+TEST(NavGrid, DecrementsARunOfARowAsItsCellsOneByOneWouldAcrossTheWindowsEdgesAndItsWrap) {
+    // The window at (-54, -54)..(73, 73): world column 0 is not storage
+    // column 0 here.
+    check_runs_against_cells_one_by_one(12345u, false);
+}
+
 TEST(NavGrid, DecrementsARunOfAColumnAsItsCellsOneByOneWouldAcrossTheWindowsEdgesAndItsWrap) {
     // decrement_run()'s test down the columns (the sonar cones along them).
-    static HistogramGrid expected;
-    Lcg random{54321u};
-    fill_window(&g_grid, &random);
-    expected = g_grid;
-    int changed = 0;
-    for (int k = 0; k < 300; ++k) {
-        const int ix = -60 + random.below(140), iy0 = -60 + random.below(140), iy1 = iy0 + random.below(40) - 5;
-        const uint8_t amount = static_cast<uint8_t>(1 + random.below(3));
-        g_grid.decrement_column_run(ix, iy0, iy1, amount);
-        for (int iy = iy0; iy <= iy1; ++iy) {
-            changed += expected.at(ix, iy) > 0 ? 1 : 0;
-            expected.decrement(ix, iy, amount);
-        }
-    }
-    CHECK_TRUE(changed > 1000);
-    check_same_cells(expected, g_grid);
+    check_runs_against_cells_one_by_one(54321u, true);
 }
