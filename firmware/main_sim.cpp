@@ -306,6 +306,9 @@ int main(int argc, char** argv) {
             return kExitUsageError;
         }
         hal::sim::attach_camera(&g_camera);
+        if (options.render_threads > 1) {
+            (void)g_camera.renderer().start_band_helper();  // false on a single CPU: one thread draws
+        }
     }
 
     const fw::FirmwareSetup setup{"sim:rflex", options.console_stdio ? "stdio" : nullptr,

@@ -39,7 +39,7 @@ bool flag_is(const char* argument, const char* name, const char** inline_value) 
 const char* sim_usage() {
     return "usage: b21r-sim WORLD [--config FILE] [--known-start] [--sensors sonar|vision|both]\n"
            "                [--method seed|best] [--trace CSV] [--max-time S] [--seed N]\n"
-           "                [--console stdio] [--out DIR] [--record FILE]\n"
+           "                [--console stdio] [--out DIR] [--record FILE] [--render-threads 1|2]\n"
            "\n"
            "The B21r firmware linked with the simulation HAL: a simulated robot, its sonar and\n"
            "rFLEX link, on a virtual clock that runs as fast as the CPU allows.\n"
@@ -57,6 +57,8 @@ const char* sim_usage() {
            "  --out DIR       write the run's telemetry, trace, histogram grids and the three\n"
            "                  plots (Figures 5.16-5.18, tools/plots/plot_run.py) to DIR\n"
            "  --record FILE   record the firmware's side of the run for b21r-replay FILE\n"
+           "  --render-threads N  threads that draw the simulated camera's frames: 2 (the\n"
+           "                  default, where the machine has a second CPU) or 1; the same frames\n"
            "  -h, --help      this text\n"
            "\n"
            "The last line of stdout is one JSON object with the result. Exit status: 0, 2 for a\n"
@@ -84,7 +86,8 @@ ParseResult parse_sim_options(int argc, const char* const* argv, SimOptions* opt
             continue;
         }
         static const char* const kValued[] = {"--config", "--sensors", "--method", "--trace",
-                                              "--max-time", "--seed", "--console", "--out", "--record"};
+                                              "--max-time", "--seed", "--console", "--out", "--record",
+                                              "--render-threads"};
         const char* flag = nullptr;
         for (const char* name : kValued) {
             if (flag_is(argument, name, &value)) {
@@ -143,6 +146,11 @@ ParseResult parse_sim_options(int argc, const char* const* argv, SimOptions* opt
                 return fail("--max-time '%s': expected seconds, more than 0 and at most 86400", value);
             }
             parsed.max_time_s = seconds;
+        } else if (std::strcmp(flag, "--render-threads") == 0) {
+            if (std::strcmp(value, "1") != 0 && std::strcmp(value, "2") != 0) {
+                return fail("--render-threads '%s': expected 1 or 2", value);
+            }
+            parsed.render_threads = value[0] - '0';
         } else if (std::strcmp(flag, "--seed") == 0) {
             char* end = nullptr;
             errno = 0;

@@ -2,7 +2,7 @@
 //! The command line of b21r-sim (../shared/CONTRACTS.md section 2):
 //!   b21r-sim WORLD [--config FILE] [--known-start] [--sensors sonar|vision|both]
 //!            [--method seed|best] [--trace CSV] [--max-time S] [--seed N]
-//!            [--console stdio] [--out DIR] [--record FILE]
+//!            [--console stdio] [--out DIR] [--record FILE] [--render-threads 1|2]
 //! Pure parsing, like fw_options: nothing is opened, and a bad command line
 //! changes nothing.
 #pragma once
@@ -30,6 +30,9 @@ struct SimOptions {
     uint64_t seed = 1;
     bool console_stdio = false;  //!< interactive: virtual time then follows the wall clock
     const char* out_dir = nullptr;
+    //! Threads that draw the simulated camera's frames (CameraRenderer's band
+    //! helper): the same frames either way, 2 faster where a CPU is free.
+    int render_threads = 2;
 };
 
 //! Parses argv[1..]. Flags as fw_options (value after a space or '=').

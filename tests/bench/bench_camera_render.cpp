@@ -82,7 +82,10 @@ sim::World clutter(uint64_t seed) {
 app::vision::FrameImage g_frame;
 volatile int g_sink;
 
-double frame_us(const sim::World& world, const double (&poses)[kPoses][3], bool noise, uint32_t* edge_pixels) {
+// helper: render() shares each frame's bands with the band helper's thread
+// (b21r-sim's default; only frames without noise are shared).
+double frame_us(const sim::World& world, const double (&poses)[kPoses][3], bool noise, uint32_t* edge_pixels,
+                bool helper = false) {
     sim::CameraRenderConfig config;
     config.light.gradient = 0.15;
     config.light.noise_sigma_levels = noise ? 3.0 : 0.0;
@@ -91,6 +94,9 @@ double frame_us(const sim::World& world, const double (&poses)[kPoses][3], bool 
     if (!renderer.init(world, config, error, sizeof error)) {
         std::fprintf(stderr, "bench camera: %s\n", error);
         return -1.0;
+    }
+    if (helper && !renderer.start_band_helper()) {
+        return -1.0;  // a single CPU: no row
     }
     int pose = 0;
     uint64_t edges = 0;
@@ -124,6 +130,12 @@ void bench_camera_render() {
     bench::report("camera frame 160x120, noise on (us)", us, "us", 1000.0, note);
     us = frame_us(lab(), lab_poses, false, &edges);
     bench::report("camera frame 160x120, no noise (us)", us, "us", 1000.0, "(lab)");
+    const double shared_us = frame_us(lab(), lab_poses, false, &edges, true);
+    if (shared_us > 0.0) {
+        std::snprintf(note, sizeof note, "(lab; the band helper draws beside the caller: %.2fx the one thread's)",
+                      us / shared_us);
+        bench::report("camera frame 160x120, no noise, two threads (us)", shared_us, "us", 1000.0, note);
+    }
     us = frame_us(clutter(42), clutter_poses, true, &edges);
     std::snprintf(note, sizeof note, "(300 obstacles in 400 m2; %u edge pixels a frame)", edges);
     bench::report("camera frame, 300 obstacles, noise on (us)", us, "us", 1000.0, note);

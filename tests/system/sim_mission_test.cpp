@@ -3,7 +3,8 @@
 // square: it localizes, reaches the goal with no collision, and its JSON
 // result line has every key of the contract (CONTRACTS.md section 2); the
 // same with only the sonar steering in the lab, and only the camera in a
-// world where the camera can see what is in the way.
+// world where the camera can see what is in the way. And the camera's
+// second render thread changes nothing the run does.
 #include <CppUTest/TestHarness.h>
 
 #include <cstdio>
@@ -84,4 +85,37 @@ TEST(SimMission, DoesTheSameWithOnlyTheCameraSteeringWhereTheCameraSeesTheObstac
     // The lab's desk is met beside the robot, where a forward camera cannot
     // see (tools/worlds/scenarios/tapes_camera_only.world says more).
     check_the_mission("tools/worlds/scenarios/tapes_camera_only.world", "vision", 31);
+}
+
+namespace {
+
+std::string file_text(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+}  // namespace
+
+TEST(SimMission, RunsTheSameTraceWithOneAndWithTwoRenderThreads) {
+    std::string trace[2];
+    std::string result[2];
+    for (int threads = 1; threads <= 2; ++threads) {
+        char path[] = "/tmp/b21r-trace-XXXXXX";
+        const int fd = mkstemp(path);
+        close(fd);
+        const support::CommandResult r =
+            support::run_command({support::bin_path("b21r-sim"), "tools/worlds/lab.world", "--render-threads",
+                                  std::to_string(threads), "--trace", path, "--max-time", "60"},
+                                 120000);
+        CHECK_TRUE_TEXT(r.exited && r.exit_code == 0, (r.out + r.err).c_str());
+        trace[threads - 1] = file_text(path);
+        result[threads - 1] = r.out;
+        unlink(path);
+    }
+    CHECK_TRUE(support::contains(result[0], "\"result\": \"goal\""));  // localized, then navigated
+    CHECK(trace[0].size() > 10000);
+    CHECK_TRUE(trace[0] == trace[1]);
+    STRCMP_EQUAL(result[0].c_str(), result[1].c_str());
 }

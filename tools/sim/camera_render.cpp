@@ -2,9 +2,13 @@
 #include "sim/camera_render.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <cstring>
+#include <mutex>
+#include <thread>
 
 #include "hal/cpu_features.hpp"
 
@@ -20,6 +24,7 @@ constexpr int kCols = app::vision::kFrameWidth;   // and 160 columns
 constexpr int kBandRows = 8;                      // rows culled together: 15 bands, a few shapes each
 constexpr int kBands = kRows / kBandRows;
 static_assert(kRows % kBandRows == 0, "the bands must tile the image");
+static_assert(kBands == CameraRenderer::kBandCount, "the header's band count");
 constexpr int kMaxSamplesPerAxis = 8;             // 64 samples a pixel: beyond that nothing visible changes
 constexpr double kMaxTextureLevels = 20.0;        // a speckle beyond +-20 levels is no longer "slight"
 constexpr double kSpeckleCell_m = 0.02;           // 2 cm flecks, a linoleum's grain
@@ -192,7 +197,19 @@ Illumination random_illumination(Rng* rng) {
     return light;
 }
 
+CameraRenderer::CameraRenderer() = default;
+CameraRenderer::~CameraRenderer() = default;
+
+void CameraRenderer::BandScratch::size_for(size_t shape_count) {
+    band_shapes.assign(shape_count, 0u);
+    row_shapes.assign(shape_count, 0u);
+    row_near.assign(shape_count, ColumnSpan{0, 0});
+    pixel_shapes.assign(shape_count, 0u);
+}
+
 bool CameraRenderer::init(const World& world, const CameraRenderConfig& config, char* error, size_t error_capacity) {
+    m_helper.reset();  // its scratch is sized for the last world: start_band_helper() again
+    m_frames = 0;
     if (config.camera.rows != kRows || config.camera.cols != kCols) {
         set_error(error, error_capacity, "camera: the renderer draws 160x120 frames only");
         return false;
@@ -357,10 +374,7 @@ bool CameraRenderer::init(const World& world, const CameraRenderConfig& config, 
                       0.5 * length + 0.5 * tape.width_m, 0.5 * tape.width_m);
     }
     m_frame_shapes.assign(m_shapes.size(), 0u);
-    m_band_shapes.assign(m_shapes.size(), 0u);
-    m_row_shapes.assign(m_shapes.size(), 0u);
-    m_row_near.assign(m_shapes.size(), ColumnSpan{0, 0});
-    m_pixel_shapes.assign(m_shapes.size(), 0u);
+    m_scratch.size_for(m_shapes.size());
 
     // The floor's speckle: fixed to the floor, so it moves with the view.
     Rng speckle_rng(derive_seed(config.seed, kSpeckleStream));
@@ -429,7 +443,7 @@ void CameraRenderer::update_light_tables() {
     }
     for (int m = 0; m < kMaterialCount; ++m) {
         const double rgb[3] = {m_colours[m].r, m_colours[m].g, m_colours[m].b};
-        m_material_levels[m] = finish_pixel(rgb, factor);
+        m_material_levels[m] = finish_pixel(rgb, factor, &m_noise);  // (flat light: no draw)
     }
     const SceneColour& floor = m_colours[static_cast<int>(Material::floor)];
     for (size_t index = 0; index < m_floor_levels.size(); ++index) {
@@ -440,7 +454,7 @@ void CameraRenderer::update_light_tables() {
             rgb[1] += v;
             rgb[2] += v;
         }
-        m_floor_levels[index] = finish_pixel(rgb, factor);
+        m_floor_levels[index] = finish_pixel(rgb, factor, &m_noise);
         std::memcpy(&m_floor_words[index], &m_floor_levels[index], sizeof(app::vision::Rgb));
     }
 }
@@ -659,12 +673,12 @@ bool CameraRenderer::leaves_room(const double* box) const {
     return box[0] < m_bounds.xmin_m || box[2] > m_bounds.xmax_m || box[1] < m_bounds.ymin_m || box[3] > m_bounds.ymax_m;
 }
 
-size_t CameraRenderer::cull_band(const double* box, size_t frame_count) {
+size_t CameraRenderer::cull_band(const double* box, size_t frame_count, uint32_t* shapes) const {
     size_t count = 0;
     for (size_t k = 0; k < frame_count; ++k) {
         const Shape& sh = m_shapes[m_frame_shapes[k]];
         if (sh.xmax >= box[0] && sh.xmin <= box[2] && sh.ymax >= box[1] && sh.ymin <= box[3]) {
-            m_band_shapes[count++] = m_frame_shapes[k];
+            shapes[count++] = m_frame_shapes[k];
         }
     }
     return count;
@@ -855,8 +869,8 @@ void CameraRenderer::edge_colour(const PixelContext& pixel, int row, int col, do
     mix_samples(counts, cx, cy, rgb);
 }
 
-inline app::vision::Rgb CameraRenderer::finish_pixel(const double* rgb, float factor_f) {
-    return finish_levels(rgb, factor_f, m_light.offset_levels, m_light.noise_sigma_levels, &m_noise);
+inline app::vision::Rgb CameraRenderer::finish_pixel(const double* rgb, float factor_f, Rng* noise) const {
+    return finish_levels(rgb, factor_f, m_light.offset_levels, m_light.noise_sigma_levels, noise);
 }
 
 void CameraRenderer::render_reference(double x_m, double y_m, double heading_rad, const app::vision::RgbView& out) {
@@ -869,9 +883,9 @@ void CameraRenderer::render_reference(double x_m, double y_m, double heading_rad
     uint32_t edge_pixels = 0;
     for (int band = 0; band < kBands; ++band) {
         const double* box = band_box[band];
-        const size_t count = cull_band(box, frame_count);
+        const size_t count = cull_band(box, frame_count, m_scratch.band_shapes.data());
         const bool walls = leaves_room(box);
-        const PixelContext pixel{x_m, y_m, cos_h, sin_h, m_band_shapes.data(), count, walls};
+        const PixelContext pixel{x_m, y_m, cos_h, sin_h, m_scratch.band_shapes.data(), count, walls};
         for (int row = band * kBandRows; row < (band + 1) * kBandRows; ++row) {
             const size_t r = static_cast<size_t>(row);
             const double radius = m_row_radius_m[r];
@@ -904,7 +918,7 @@ void CameraRenderer::render_reference(double x_m, double y_m, double heading_rad
 }
 
 void CameraRenderer::classify_row(const RowLine& line, double radius, bool walls, size_t band_count,
-                                  uint8_t* classes, RowShapes* row) {
+                                  BandScratch* scratch, uint8_t* classes, RowShapes* row) const {
     // A column no region claims shows the floor: kUnresolved is the floor's
     // class, and no region resolves a column to the floor.
     row->walls = walls;
@@ -932,7 +946,7 @@ void CameraRenderer::classify_row(const RowLine& line, double radius, bool walls
     }
     size_t count = 0;
     for (size_t k = 0; k < band_count; ++k) {
-        const uint32_t index = m_band_shapes[k];
+        const uint32_t index = scratch->band_shapes[k];
         const Shape& sh = m_shapes[index];
         ColumnSpan inside{};
         ColumnSpan near{};
@@ -940,8 +954,8 @@ void CameraRenderer::classify_row(const RowLine& line, double radius, bool walls
         if (near.hi <= near.lo) {
             continue;  // every centre of the row far outside it: no pixel's test or sample can meet it
         }
-        m_row_shapes[count] = index;
-        m_row_near[count] = near;
+        scratch->row_shapes[count] = index;
+        scratch->row_near[count] = near;
         ++count;
         for (int col = near.lo; col < near.hi; ++col) {
             if (classes[col] == kUnresolved) {
@@ -952,17 +966,17 @@ void CameraRenderer::classify_row(const RowLine& line, double radius, bool walls
     row->count = count;
 }
 
-void CameraRenderer::column_context(const RowShapes& row, int col, PixelContext* pixel) {
+void CameraRenderer::column_context(const RowShapes& row, int col, BandScratch* scratch, PixelContext* pixel) {
     // Outside a shape's near span the pixel and its samples lie wholly
     // outside the shape; inside the room span, wholly in the room: the
     // per-pixel test and the samples need neither, and their order is kept.
     size_t count = 0;
     for (size_t k = 0; k < row.count; ++k) {
-        if (m_row_near[k].contains(col)) {
-            m_pixel_shapes[count++] = m_row_shapes[k];
+        if (scratch->row_near[k].contains(col)) {
+            scratch->pixel_shapes[count++] = scratch->row_shapes[k];
         }
     }
-    pixel->shapes = m_pixel_shapes.data();
+    pixel->shapes = scratch->pixel_shapes.data();
     pixel->count = count;
     pixel->walls = row.walls && !row.room.contains(col);
 }
@@ -994,113 +1008,275 @@ bool CameraRenderer::use_avx2(bool on) {
     return m_avx2;
 }
 
-void CameraRenderer::render(double x_m, double y_m, double heading_rad, const app::vision::RgbView& out) {
-    FW_ASSERT(out.width == kCols && out.height == kRows);
-    const double cos_h = std::cos(heading_rad);
-    const double sin_h = std::sin(heading_rad);
-    double band_box[kBands][4];
-    const size_t frame_count = cull_frame(x_m, y_m, cos_h, sin_h, band_box);
-
+void CameraRenderer::render_band(FrameJob* job, int band, BandScratch* scratch, Rng* noise_stream) const {
+    const double x_m = job->x_m;
+    const double y_m = job->y_m;
+    const double cos_h = job->cos_h;
+    const double sin_h = job->sin_h;
+    const app::vision::RgbView& out = job->out;
     uint32_t edge_pixels = 0;
-    for (int band = 0; band < kBands; ++band) {
-        const double* box = band_box[band];
-        const size_t count = cull_band(box, frame_count);
-        const bool walls = leaves_room(box);
-        for (int row = band * kBandRows; row < (band + 1) * kBandRows; ++row) {
-            const size_t r = static_cast<size_t>(row);
-            const double radius = m_row_radius_m[r];
-            // The same expressions as render_reference(): the same centres to the last bit.
-            const RowLine line{x_m + m_row_forward_m[r] * cos_h, y_m + m_row_forward_m[r] * sin_h,
-                               -m_row_lateral_m[r] * sin_h, m_row_lateral_m[r] * cos_h};
-            uint8_t classes[kCols];
-            RowShapes row_shapes{};
-            classify_row(line, radius, walls, count, classes, &row_shapes);
-            app::vision::Rgb* dst = out.row_pointer(row);
-            const float* factor_row = &m_light_factor[static_cast<size_t>(row * kCols)];
-            int col = 0;
-            while (col < kCols) {
-                const uint8_t c = classes[col];
-                if (c != kExactPixel) {
-                    // A run of one region. jc counts in whole numbers: exactly
-                    // the reference's col + 1 - 80.
-                    const int end = run_end(classes, col);
-                    double jc = col + kFirstJc;
-                    if (!m_flat_light) {
-                        // Locals, not members: the byte stores could alias them.
-                        const Material material = static_cast<Material>(c);
-                        const double offset = m_light.offset_levels;
-                        const double sigma = m_light.noise_sigma_levels;
-                        Rng noise = m_noise;
-                        for (; col < end; ++col, jc += 1.0) {
-                            double rgb[3];
-                            centre_colour(material, line.base_x + jc * line.step_x, line.base_y + jc * line.step_y,
-                                          rgb);
-                            dst[col] = finish_levels(rgb, factor_row[col], offset, sigma, &noise);
-                        }
-                        m_noise = noise;
-                    } else if (c == static_cast<uint8_t>(Material::floor)) {
-                        // Uniform light without noise: the level tables hold the bytes.
-                        // The run's speckle cells first, in a loop of arithmetic
-                        // alone that the compiler turns into two-lane vector
-                        // instructions, then the table's bytes, stored a word a
-                        // pixel: the lab's mission rendered in 190 M
-                        // instructions instead of 218 M.
-                        uint16_t cells[kCols];
-                        const int n = end - col;
-                        if (m_avx2) {
-                            floor_cells_avx2(line, jc, n, cells);
-                        } else {
-                            floor_cells(line, jc, n, cells);
-                        }
-                        // Four bytes a pixel, left to right: each store's
-                        // fourth byte falls on the next pixel, which is written
-                        // after it; the run's last pixel takes its three alone.
-                        // (Unrolled: the loop's own count and test were a
-                        // third of its instructions.)
-                        uint8_t* const bytes = reinterpret_cast<uint8_t*>(dst + col);
-                        const uint32_t* const words = m_floor_words.data();
+    const double* box = job->band_box[band];
+    const size_t count = cull_band(box, job->frame_count, scratch->band_shapes.data());
+    const bool walls = leaves_room(box);
+    for (int row = band * kBandRows; row < (band + 1) * kBandRows; ++row) {
+        const size_t r = static_cast<size_t>(row);
+        const double radius = m_row_radius_m[r];
+        // The same expressions as render_reference(): the same centres to the last bit.
+        const RowLine line{x_m + m_row_forward_m[r] * cos_h, y_m + m_row_forward_m[r] * sin_h,
+                           -m_row_lateral_m[r] * sin_h, m_row_lateral_m[r] * cos_h};
+        uint8_t classes[kCols];
+        RowShapes row_shapes{};
+        classify_row(line, radius, walls, count, scratch, classes, &row_shapes);
+        app::vision::Rgb* dst = out.row_pointer(row);
+        const float* factor_row = &m_light_factor[static_cast<size_t>(row * kCols)];
+        int col = 0;
+        while (col < kCols) {
+            const uint8_t c = classes[col];
+            if (c != kExactPixel) {
+                // A run of one region. jc counts in whole numbers: exactly
+                // the reference's col + 1 - 80.
+                const int end = run_end(classes, col);
+                double jc = col + kFirstJc;
+                if (!m_flat_light) {
+                    // Locals, not members: the byte stores could alias them.
+                    const Material material = static_cast<Material>(c);
+                    const double offset = m_light.offset_levels;
+                    const double sigma = m_light.noise_sigma_levels;
+                    Rng noise = *noise_stream;
+                    for (; col < end; ++col, jc += 1.0) {
+                        double rgb[3];
+                        centre_colour(material, line.base_x + jc * line.step_x, line.base_y + jc * line.step_y,
+                                      rgb);
+                        dst[col] = finish_levels(rgb, factor_row[col], offset, sigma, &noise);
+                    }
+                    *noise_stream = noise;
+                } else if (c == static_cast<uint8_t>(Material::floor)) {
+                    // Uniform light without noise: the level tables hold the bytes.
+                    // The run's speckle cells first, in a loop of arithmetic
+                    // alone that the compiler turns into two-lane vector
+                    // instructions, then the table's bytes, stored a word a
+                    // pixel: the lab's mission rendered in 190 M
+                    // instructions instead of 218 M.
+                    uint16_t cells[kCols];
+                    const int n = end - col;
+                    if (m_avx2) {
+                        floor_cells_avx2(line, jc, n, cells);
+                    } else {
+                        floor_cells(line, jc, n, cells);
+                    }
+                    // Four bytes a pixel, left to right: each store's
+                    // fourth byte falls on the next pixel, which is written
+                    // after it; the run's last pixel takes its three alone.
+                    // (Unrolled: the loop's own count and test were a
+                    // third of its instructions.)
+                    uint8_t* const bytes = reinterpret_cast<uint8_t*>(dst + col);
+                    const uint32_t* const words = m_floor_words.data();
 #pragma GCC unroll 4
-                        for (int k = 0; k + 1 < n; ++k) {
-                            std::memcpy(bytes + 3 * k, &words[cells[k]], sizeof(uint32_t));
-                        }
-                        dst[end - 1] = m_floor_levels[cells[n - 1]];
-                        col = end;
-                    } else {
-                        const app::vision::Rgb level = m_material_levels[c];
-                        for (; col < end; ++col) {
-                            dst[col] = level;
-                        }
+                    for (int k = 0; k + 1 < n; ++k) {
+                        std::memcpy(bytes + 3 * k, &words[cells[k]], sizeof(uint32_t));
                     }
-                    continue;
-                }
-                const double jc = col + 1.0 - kCols / 2.0;
-                const double cx = line.base_x + jc * line.step_x;
-                const double cy = line.base_y + jc * line.step_y;
-                // Near an edge: the per-pixel test, then the samples if it is one.
-                bool edge = false;
-                PixelContext pixel{x_m, y_m, cos_h, sin_h, nullptr, 0, false};
-                column_context(row_shapes, col, &pixel);
-                const Material material =
-                    centre_material(cx, cy, radius, pixel.shapes, pixel.count, pixel.walls, &edge);
-                double rgb[3];
-                if (!edge) {
-                    centre_colour(material, cx, cy, rgb);
+                    dst[end - 1] = m_floor_levels[cells[n - 1]];
+                    col = end;
                 } else {
-                    ++edge_pixels;
-                    int counts[kMaterialCount] = {};
-                    if (pixel.count == 1 && !pixel.walls) {
-                        count_samples_one_shape(pixel, row, col, counts);
-                    } else {
-                        count_samples(pixel, row, col, counts);
+                    const app::vision::Rgb level = m_material_levels[c];
+                    for (; col < end; ++col) {
+                        dst[col] = level;
                     }
-                    mix_samples(counts, cx, cy, rgb);
                 }
-                dst[col] = finish_pixel(rgb, factor_row[col]);
-                ++col;
+                continue;
             }
+            const double jc = col + 1.0 - kCols / 2.0;
+            const double cx = line.base_x + jc * line.step_x;
+            const double cy = line.base_y + jc * line.step_y;
+            // Near an edge: the per-pixel test, then the samples if it is one.
+            bool edge = false;
+            PixelContext pixel{x_m, y_m, cos_h, sin_h, nullptr, 0, false};
+            column_context(row_shapes, col, scratch, &pixel);
+            const Material material =
+                centre_material(cx, cy, radius, pixel.shapes, pixel.count, pixel.walls, &edge);
+            double rgb[3];
+            if (!edge) {
+                centre_colour(material, cx, cy, rgb);
+            } else {
+                ++edge_pixels;
+                int counts[kMaterialCount] = {};
+                if (pixel.count == 1 && !pixel.walls) {
+                    count_samples_one_shape(pixel, row, col, counts);
+                } else {
+                    count_samples(pixel, row, col, counts);
+                }
+                mix_samples(counts, cx, cy, rgb);
+            }
+            dst[col] = finish_pixel(rgb, factor_row[col], noise_stream);
+            ++col;
         }
     }
+    job->band_edge_pixels[band] = edge_pixels;
+}
+
+// The band helper: a second thread that takes bands of the frame render()
+// is drawing, one at a time, from the same counter as the calling thread.
+// - The calling thread never waits for the helper to start: it claims bands
+//   itself from the first, so a helper that is asleep, descheduled or slow
+//   costs nothing but its share; it waits only for a band the helper has
+//   claimed and is drawing.
+// - A band is a pure function of the frame's job (the pose, its boxes and
+//   shapes, the renderer's tables) and writes only its own rows, its own
+//   edge count and its thread's scratch, so the frame is the same bytes
+//   whichever thread draws which band. Only frames without noise are
+//   shared: with noise, each pixel's draw follows the one before.
+// - Ordering: the caller writes the job, then opens the counter (release);
+//   a thread that claims a band (acquire) sees the job; each finished band
+//   is counted (release), and the caller reads the frame once all are
+//   (acquire).
+// - Between frames the helper spins (a load of the counter and a pause),
+//   because at the simulator's 1000x a frame follows within about 0.1 ms
+//   and a sleeping thread's wake-up takes 10-50 us on a virtual machine;
+//   after kSpinsBeforeSleep idle spins (0.1-0.5 ms) it sleeps on a
+//   condition variable, which the caller signals when it opens a frame.
+class CameraRenderer::BandHelper {
+public:
+    explicit BandHelper(const CameraRenderer& renderer) : m_renderer(renderer) {
+        m_scratch.size_for(renderer.m_shapes.size());
+        m_thread = std::thread([this] { run(); });
+    }
+    ~BandHelper() {
+        {
+            const std::lock_guard<std::mutex> lock(m_mutex);
+            m_stop.store(true, std::memory_order_seq_cst);
+        }
+        m_wake.notify_one();
+        m_thread.join();
+    }
+    BandHelper(const BandHelper&) = delete;
+    BandHelper& operator=(const BandHelper&) = delete;
+
+    // The calling thread's part: open the job's bands, draw what it can
+    // claim, wait for the rest.
+    void render_frame(FrameJob* job, BandScratch* scratch, Rng* noise) {
+        m_job = job;
+        m_done.store(0, std::memory_order_relaxed);
+        m_next.store(0, std::memory_order_seq_cst);  // (seq_cst: the sleeper check below)
+        if (m_sleeping.load(std::memory_order_seq_cst)) {
+            const std::lock_guard<std::mutex> lock(m_mutex);
+            m_wake.notify_one();
+        }
+        int mine = 0;
+        while (!m_leave_bands) {
+            const int band = m_next.fetch_add(1, std::memory_order_acquire);
+            if (band >= kBands) {
+                break;
+            }
+            m_renderer.render_band(job, band, scratch, noise);
+            ++mine;
+        }
+        m_done.fetch_add(mine, std::memory_order_release);
+        for (int spins = 0; m_done.load(std::memory_order_acquire) < kBands; ++spins) {
+            pause_or_yield(spins);
+        }
+    }
+    uint32_t bands_drawn() const { return m_bands_drawn.load(std::memory_order_relaxed); }
+    void leave_bands(bool on) { m_leave_bands = on; }
+
+private:
+    static constexpr int kSpinsBeforeSleep = 4096;
+    static constexpr int kSpinsBeforeYield = 1024;  // waiting for a band the helper draws
+
+    static void pause_or_yield(int spins) {
+        if (spins < kSpinsBeforeYield) {
+            cpu_relax();
+        } else {
+            std::this_thread::yield();  // the helper may be off the CPU (a single free CPU)
+        }
+    }
+    static void cpu_relax() {
+#if defined(__x86_64__)
+        _mm_pause();
+#endif
+    }
+    bool work_open() const { return m_next.load(std::memory_order_seq_cst) < kBands; }
+
+    void run() {
+        int idle = 0;
+        while (!m_stop.load(std::memory_order_relaxed)) {
+            if (work_open()) {
+                const int band = m_next.fetch_add(1, std::memory_order_acquire);
+                if (band < kBands) {
+                    Rng unused_noise;  // frames with noise are never shared
+                    m_renderer.render_band(m_job, band, &m_scratch, &unused_noise);
+                    m_bands_drawn.fetch_add(1, std::memory_order_relaxed);
+                    m_done.fetch_add(1, std::memory_order_release);
+                }
+                idle = 0;
+                continue;
+            }
+            if (++idle < kSpinsBeforeSleep) {
+                cpu_relax();
+                continue;
+            }
+            std::unique_lock<std::mutex> lock(m_mutex);
+            m_sleeping.store(true, std::memory_order_seq_cst);
+            m_wake.wait(lock, [this] { return m_stop.load(std::memory_order_seq_cst) || work_open(); });
+            m_sleeping.store(false, std::memory_order_relaxed);
+            idle = 0;
+        }
+    }
+
+    const CameraRenderer& m_renderer;
+    BandScratch m_scratch;
+    FrameJob* m_job = nullptr;  // written before m_next opens, read after a claim
+    bool m_leave_bands = false;  // the caller's own (tests: every band the helper's)
+    std::atomic<int> m_next{kBands};
+    std::atomic<int> m_done{0};
+    std::atomic<bool> m_stop{false};
+    std::atomic<bool> m_sleeping{false};
+    std::atomic<uint32_t> m_bands_drawn{0};
+    std::mutex m_mutex;
+    std::condition_variable m_wake;
+    std::thread m_thread;
+};
+
+bool CameraRenderer::start_band_helper() {
+    if (m_helper != nullptr) {
+        return true;
+    }
+    if (m_row_forward_m.empty() || std::thread::hardware_concurrency() < 2) {
+        return false;
+    }
+    m_helper = std::make_unique<BandHelper>(*this);
+    return true;
+}
+
+uint32_t CameraRenderer::helper_bands() const { return m_helper != nullptr ? m_helper->bands_drawn() : 0u; }
+
+void CameraRenderer::leave_bands_to_helper(bool on) {
+    if (m_helper != nullptr) {
+        m_helper->leave_bands(on);
+    }
+}
+
+void CameraRenderer::render(double x_m, double y_m, double heading_rad, const app::vision::RgbView& out) {
+    FW_ASSERT(out.width == kCols && out.height == kRows);
+    FrameJob& job = m_job;
+    job.x_m = x_m;
+    job.y_m = y_m;
+    job.cos_h = std::cos(heading_rad);
+    job.sin_h = std::sin(heading_rad);
+    job.out = out;
+    job.frame_count = cull_frame(x_m, y_m, job.cos_h, job.sin_h, job.band_box);
+    if (m_helper != nullptr && !draws_noise()) {
+        m_helper->render_frame(&job, &m_scratch, &m_noise);
+    } else {
+        for (int band = 0; band < kBands; ++band) {
+            render_band(&job, band, &m_scratch, &m_noise);  // the noise stream runs band after band
+        }
+    }
+    uint32_t edge_pixels = 0;
+    for (int band = 0; band < kBands; ++band) {
+        edge_pixels += job.band_edge_pixels[band];
+    }
     m_edge_pixels = edge_pixels;
+    ++m_frames;
 }
 
 }  // namespace sim

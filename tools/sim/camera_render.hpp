@@ -63,10 +63,15 @@
 //! Every byte, every noise draw (in the same order) and the edge count are
 //! those of the per-pixel method, render_reference(), which the tests compare
 //! render() with. init() allocates (std::vector); render() never does.
+//! Threads: one, the caller's, unless start_band_helper() starts a second
+//! that draws some of each frame's 15 bands of rows (frames without noise;
+//! each band is a pure function of the pose and the tables, so the bytes are
+//! the same); the renderer is otherwise used from one thread at a time.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "sim/sim_math.hpp"
@@ -121,6 +126,13 @@ struct CameraRenderConfig {
 
 class CameraRenderer {
 public:
+    //! The frame's bands of rows (120 rows in bands of 8), drawn one at a time.
+    static constexpr int kBandCount = 15;
+    CameraRenderer();
+    ~CameraRenderer();  // stops the band helper (start_band_helper())
+    CameraRenderer(const CameraRenderer&) = delete;
+    CameraRenderer& operator=(const CameraRenderer&) = delete;
+
     //! Prepares the sample tables and the world's shapes. Allocates; false
     //! (with a message) for an invalid config.
     bool init(const World& world, const CameraRenderConfig& config, char* error, size_t error_capacity);
@@ -162,6 +174,21 @@ public:
     bool avx2() const { return m_avx2; }
     //! Pixels of the last frame that were supersampled (edge pixels).
     uint32_t last_edge_pixels() const { return m_edge_pixels; }
+    //! Starts a second thread that renders bands of rows of each frame
+    //! render() draws without noise, beside the calling thread: the same
+    //! bytes, in about half the time where a second CPU is free. Call after
+    //! init() (it allocates the thread and its scratch); false, and no
+    //! thread, when the process has a single CPU or init() has not run.
+    //! The helper spins for a while after each frame (the next one follows
+    //! within ~0.1 ms at the simulator's speed), then sleeps until the next.
+    bool start_band_helper();
+    bool band_helper_running() const { return m_helper != nullptr; }
+    //! Frames drawn since init() and, of their bands, those the helper drew (tests, bench).
+    uint32_t frames_rendered() const { return m_frames; }
+    uint32_t helper_bands() const;
+    //! Tests' back door: the calling thread draws no band itself, so the
+    //! helper draws every band of a frame without noise.
+    void leave_bands_to_helper(bool on);
 
     //! The world point seen at the thesis' (fractional) row i and column j
     //! from a pose: the camera model, then the pose (tests and tools).
@@ -230,7 +257,8 @@ private:
                             ColumnSpan* near);
     size_t cull_frame(double x_m, double y_m, double cos_h, double sin_h, double (*band_box)[4]);
     bool leaves_room(const double* box) const;  // a band box (x0, y0, x1, y1) reaches past the bounds
-    size_t cull_band(const double* box, size_t frame_count);
+    //! The shapes of the frame's (cull_frame()) that may meet the band box, into `shapes`.
+    size_t cull_band(const double* box, size_t frame_count, uint32_t* shapes) const;
     //! The per-pixel test at a pixel centre: the material of a pixel wholly
     //! in one region, or *edge when the pixel may cross an edge.
     Material centre_material(double cx, double cy, double radius, const uint32_t* shapes, size_t count, bool walls,
@@ -252,20 +280,43 @@ private:
     template <bool kCircle>
     int samples_inside_avx2(const Shape& shape, const PixelContext& pixel, int row, int col) const;  // of the s * s
     void mix_samples(const int* counts, double cx, double cy, double* rgb) const;
-    //! Light, noise (advancing the stream when on) and clamping.
-    app::vision::Rgb finish_pixel(const double* rgb, float factor_f);
-    //! A row's shapes (m_row_shapes, m_row_near: those not wholly outside
-    //! every pixel of the row, in order), and where walls need no test.
+    //! Light, noise (advancing `noise` when on) and clamping.
+    app::vision::Rgb finish_pixel(const double* rgb, float factor_f, Rng* noise) const;
+    //! The per-band scratch: one for the calling thread, one for the band
+    //! helper, so that two bands can be drawn at once.
+    struct BandScratch {
+        std::vector<uint32_t> band_shapes;  //!< those of the frame's shapes near the band of rows
+        std::vector<uint32_t> row_shapes;   //!< those near the current row
+        std::vector<ColumnSpan> row_near;   //!< their near spans
+        std::vector<uint32_t> pixel_shapes; //!< those near the current pixel
+        void size_for(size_t shape_count);
+    };
+    //! A row's shapes (row_shapes, row_near of the scratch: those not wholly
+    //! outside every pixel of the row, in order), and where walls need no test.
     struct RowShapes {
         size_t count;
         bool walls;
         ColumnSpan room;
     };
     //! Per column of a row: a certain material, or kExactPixel.
-    void classify_row(const RowLine& line, double radius, bool walls, size_t band_count, uint8_t* classes,
-                      RowShapes* row);
+    void classify_row(const RowLine& line, double radius, bool walls, size_t band_count, BandScratch* scratch,
+                      uint8_t* classes, RowShapes* row) const;
     //! The shapes a pixel near an edge (and its samples) must be tested against.
-    void column_context(const RowShapes& row, int col, PixelContext* pixel);
+    static void column_context(const RowShapes& row, int col, BandScratch* scratch, PixelContext* pixel);
+    //! What render() draws a frame from: the pose, the bands' boxes and the
+    //! frame's shapes (cull_frame()), read by both threads, and each band's
+    //! edge pixels, written by whichever thread draws the band.
+    struct FrameJob {
+        double x_m, y_m, cos_h, sin_h;
+        double band_box[kBandCount][4];
+        size_t frame_count;
+        app::vision::RgbView out;
+        uint32_t band_edge_pixels[kBandCount];
+    };
+    //! One band's rows of render(); const but for the band's scratch and noise.
+    void render_band(FrameJob* job, int band, BandScratch* scratch, Rng* noise) const;
+    class BandHelper;  // the second thread (camera_render.cpp)
+    friend class BandHelper;
 
     app::vision::ThesisCamera m_camera;
     int m_samples = 4;
@@ -296,10 +347,10 @@ private:
     std::vector<uint32_t> m_mover_shapes;
     static constexpr uint32_t kNotDrawn = 0xFFFFFFFFu;
     std::vector<uint32_t> m_frame_shapes;    //!< scratch: the shapes near the view this frame
-    std::vector<uint32_t> m_band_shapes;     //!< scratch: those near the current band of rows
-    std::vector<uint32_t> m_row_shapes;      //!< scratch: those near the current row
-    std::vector<ColumnSpan> m_row_near;      //!< scratch: their near spans
-    std::vector<uint32_t> m_pixel_shapes;    //!< scratch: those near the current pixel
+    BandScratch m_scratch;                   //!< the calling thread's
+    FrameJob m_job = {};                     //!< the frame render() draws now
+    uint32_t m_frames = 0;
+    std::unique_ptr<BandHelper> m_helper;
     //! Uniform light, no noise (m_flat_light): the output bytes of a pixel
     //! wholly in one region, per material and per floor speckle cell.
     bool m_flat_light = false;

@@ -155,6 +155,10 @@ void bench_sim_speed() {
                  "tools/worlds/lab.world --known-start --sensors sonar --max-time 300", 15);
     report_speed("b21r-sim, camera, the lab's mission (the default run: localize, then navigate)",
                  "tools/worlds/lab.world --max-time 300", 9);
+    // The same with the camera's frames drawn by one thread (the default
+    // draws each frame's bands on two: CameraRenderer::start_band_helper()).
+    report_speed("b21r-sim, camera, the lab's mission, one render thread (--render-threads 1)",
+                 "tools/worlds/lab.world --max-time 300 --render-threads 1", 9);
     report_speed("b21r-sim, camera, walled lab (localize, then navigate)", walled + " --max-time 300", 5);
     report_speed("b21r-sim, camera, walled lab (--known-start, sensors both)", walled + " --known-start --max-time 300",
                  5);

@@ -32,6 +32,7 @@ TEST(SimOptions, NeedsOnlyAWorldAndDefaultsTheRest) {
     DOUBLES_EQUAL(300.0, p.options.max_time_s, 0.0);
     UNSIGNED_LONGLONGS_EQUAL(1, p.options.seed);
     CHECK_FALSE(p.options.console_stdio);
+    CHECK_EQUAL(2, p.options.render_threads);
 }
 
 TEST(SimOptions, TakesEveryContractFlag) {
@@ -96,4 +97,22 @@ TEST(SimOptions, HelpAsksForUsage) {
     const char* const args[] = {"b21r-sim", "--help"};
     CHECK(parse(args).result.outcome == fw::ParseOutcome::help);
     STRCMP_CONTAINS("--known-start", fw::sim_usage());
+}
+
+TEST(SimOptions, TakesOneOrTwoRenderThreads) {
+    const char* const one[] = {"b21r-sim", "lab.world", "--render-threads", "1"};
+    const Parsed p = parse(one);
+    CHECK(p.result.outcome == fw::ParseOutcome::run);
+    CHECK_EQUAL(1, p.options.render_threads);
+    const char* const two[] = {"b21r-sim", "lab.world", "--render-threads=2"};
+    CHECK_EQUAL(2, parse(two).options.render_threads);
+}
+
+TEST(SimOptions, ARenderThreadCountOtherThanOneOrTwoIsAUsageError) {
+    for (const char* value : {"0", "3", "2x", "-1"}) {
+        const char* const args[] = {"b21r-sim", "lab.world", "--render-threads", value};
+        const Parsed p = parse(args);
+        CHECK(p.result.outcome == fw::ParseOutcome::usage_error);
+        STRCMP_CONTAINS("--render-threads", p.result.message);
+    }
 }

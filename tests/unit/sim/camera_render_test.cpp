@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <thread>
 #include <vector>
 
 #include "sim/camera_render.hpp"
@@ -597,9 +598,15 @@ void random_pose(const sim::World& w, sim::Rng* rng, double* x, double* y, doubl
 // same config (so that their noise streams run alike); the movers go to
 // random places along the way. Returns the number of edge pixels seen.
 // `avx2`: render() with AVX2's four lanes where it has them (where the CPU
-// has AVX2: the default) or the baseline's code.
+// has AVX2: the default) or the baseline's code. `bands`: who draws render()'s
+// bands of rows: the calling thread alone, it and the band helper, or the
+// helper alone (the tests' back door).
+enum class Bands { caller, shared, helper };
+
+bool two_cpus() { return std::thread::hardware_concurrency() >= 2; }
+
 uint64_t expect_identical_frames(const sim::World& world, const sim::CameraRenderConfig& config, int poses,
-                                 sim::Rng* rng, bool avx2 = true) {
+                                 sim::Rng* rng, bool avx2 = true, Bands bands = Bands::caller) {
     char error[128] = {};
     sim::CameraRenderer fast;  // local: their tables are freed before the leak check
     sim::CameraRenderer reference;
@@ -607,6 +614,10 @@ uint64_t expect_identical_frames(const sim::World& world, const sim::CameraRende
     CHECK_TRUE(reference.init(world, config, error, sizeof error));
     if (!avx2) {
         fast.use_avx2(false);
+    }
+    if (bands != Bands::caller) {
+        CHECK_TRUE(fast.start_band_helper());
+        fast.leave_bands_to_helper(bands == Bands::helper);
     }
     static Frame a;
     static Frame b;
@@ -629,6 +640,12 @@ uint64_t expect_identical_frames(const sim::World& world, const sim::CameraRende
         MEMCMP_EQUAL(b.image.pixels, a.image.pixels, sizeof a.image.pixels);
         CHECK_EQUAL(reference.last_edge_pixels(), fast.last_edge_pixels());
         edges += fast.last_edge_pixels();
+    }
+    if (bands == Bands::helper) {
+        // Every band of every frame without noise was the helper's; frames
+        // with noise are drawn by the calling thread alone.
+        const uint32_t shared = config.light.noise_sigma_levels > 0.0 ? 0u : static_cast<uint32_t>(poses);
+        CHECK_EQUAL(shared * sim::CameraRenderer::kBandCount, fast.helper_bands());
     }
     return edges;
 }
@@ -695,4 +712,53 @@ TEST(CameraRender, RendersRandomRoomsByteForByteAsThePerPixelReference) {
         edges += expect_identical_frames(w, comparison_config(room, &rng), 12, &rng);
     }
     CHECK(edges > 10000);
+}
+
+TEST(CameraRender, DrawsEveryBandAsThePerPixelReferenceWhenTheBandHelperDrawsThemAll) {
+    if (!two_cpus()) {
+        UT_PRINT("a single CPU: start_band_helper() starts no thread (its own test below)");
+        return;
+    }
+    sim::Rng rng(15);
+    uint64_t edges = 0;
+    for (int room = 0; room < 12; ++room) {
+        const sim::World w = random_world(&rng);
+        edges += expect_identical_frames(w, comparison_config(room, &rng), 12, &rng, true, Bands::helper);
+    }
+    CHECK(edges > 5000);
+}
+
+TEST(CameraRender, RendersTheLabFileByteForByteAsThePerPixelReferenceWithTheBandHelper) {
+    if (!two_cpus()) {
+        UT_PRINT("a single CPU: start_band_helper() starts no thread (its own test below)");
+        return;
+    }
+    sim::World lab_file;
+    sim::WorldError world_error;
+    CHECK_TRUE(sim::load_world_file("tools/worlds/lab.world", &lab_file, &world_error));
+    sim::Rng rng(16);
+    uint64_t edges = 0;
+    for (int variant = 0; variant < 6; ++variant) {
+        edges += expect_identical_frames(lab_file, comparison_config(variant, &rng), 40, &rng, true, Bands::shared);
+    }
+    CHECK(edges > 10000);
+}
+
+TEST(CameraRender, StartsTheBandHelperOnlyAfterInitAndWhereThereIsASecondCpu) {
+    sim::CameraRenderer fresh;
+    CHECK_FALSE(fresh.start_band_helper());  // no tables yet
+    CHECK_FALSE(fresh.band_helper_running());
+    CHECK_EQUAL(two_cpus(), renderer.start_band_helper());
+    CHECK_EQUAL(two_cpus(), renderer.band_helper_running());
+}
+
+TEST(CameraRender, InitAgainStopsTheBandHelper) {
+    if (!two_cpus()) {
+        UT_PRINT("a single CPU: no band helper to stop");
+        return;
+    }
+    CHECK_TRUE(renderer.start_band_helper());
+    CHECK_TRUE(renderer.init(world, sim::CameraRenderConfig{}, error, sizeof error));
+    CHECK_FALSE(renderer.band_helper_running());  // its scratch was sized for the last world's shapes
+    CHECK_EQUAL(0u, renderer.helper_bands());
 }
