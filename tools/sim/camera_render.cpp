@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
@@ -198,7 +199,9 @@ Illumination random_illumination(Rng* rng) {
 }
 
 CameraRenderer::CameraRenderer() = default;
-CameraRenderer::~CameraRenderer() = default;
+CameraRenderer::~CameraRenderer() {
+    m_helper.reset();  // first: the helper may still be drawing a band from the tables below
+}
 
 void CameraRenderer::BandScratch::size_for(size_t shape_count) {
     band_shapes.assign(shape_count, 0u);
@@ -394,6 +397,7 @@ void CameraRenderer::set_mover_position(size_t k, double x_m, double y_m) {
     if (k >= m_mover_shapes.size() || m_mover_shapes[k] == kNotDrawn) {
         return;
     }
+    quiesce_helper();
     Shape& shape = m_shapes[m_mover_shapes[k]];
     const double dx = x_m - shape.cx;
     const double dy = y_m - shape.cy;
@@ -411,6 +415,7 @@ void CameraRenderer::reseed(uint64_t seed) {
 }
 
 void CameraRenderer::set_illumination(const Illumination& light) {
+    quiesce_helper();
     m_light = light;
     update_light_tables();
 }
@@ -635,7 +640,8 @@ void CameraRenderer::shape_spans(const Shape& s, const RowLine& line, double rad
     }
 }
 
-size_t CameraRenderer::cull_frame(double x_m, double y_m, double cos_h, double sin_h, double (*band_box)[4]) {
+size_t CameraRenderer::cull_frame(double x_m, double y_m, double cos_h, double sin_h, double (*band_box)[4],
+                                  uint32_t* frame_shapes) const {
     // The bands' world bounding boxes, and the view's.
     double view_box[4] = {1e300, 1e300, -1e300, -1e300};
     for (int band = 0; band < kBands; ++band) {
@@ -662,7 +668,7 @@ size_t CameraRenderer::cull_frame(double x_m, double y_m, double cos_h, double s
     for (size_t k = 0; k < m_shapes.size(); ++k) {
         const Shape& sh = m_shapes[k];
         if (sh.xmax >= view_box[0] && sh.xmin <= view_box[2] && sh.ymax >= view_box[1] && sh.ymin <= view_box[3]) {
-            m_frame_shapes[frame_count++] = static_cast<uint32_t>(k);
+            frame_shapes[frame_count++] = static_cast<uint32_t>(k);
         }
     }
     return frame_count;
@@ -673,12 +679,13 @@ bool CameraRenderer::leaves_room(const double* box) const {
     return box[0] < m_bounds.xmin_m || box[2] > m_bounds.xmax_m || box[1] < m_bounds.ymin_m || box[3] > m_bounds.ymax_m;
 }
 
-size_t CameraRenderer::cull_band(const double* box, size_t frame_count, uint32_t* shapes) const {
+size_t CameraRenderer::cull_band(const double* box, const uint32_t* frame_shapes, size_t frame_count,
+                                 uint32_t* shapes) const {
     size_t count = 0;
     for (size_t k = 0; k < frame_count; ++k) {
-        const Shape& sh = m_shapes[m_frame_shapes[k]];
+        const Shape& sh = m_shapes[frame_shapes[k]];
         if (sh.xmax >= box[0] && sh.xmin <= box[2] && sh.ymax >= box[1] && sh.ymin <= box[3]) {
-            shapes[count++] = m_frame_shapes[k];
+            shapes[count++] = frame_shapes[k];
         }
     }
     return count;
@@ -878,12 +885,12 @@ void CameraRenderer::render_reference(double x_m, double y_m, double heading_rad
     const double cos_h = std::cos(heading_rad);
     const double sin_h = std::sin(heading_rad);
     double band_box[kBands][4];
-    const size_t frame_count = cull_frame(x_m, y_m, cos_h, sin_h, band_box);
+    const size_t frame_count = cull_frame(x_m, y_m, cos_h, sin_h, band_box, m_frame_shapes.data());
 
     uint32_t edge_pixels = 0;
     for (int band = 0; band < kBands; ++band) {
         const double* box = band_box[band];
-        const size_t count = cull_band(box, frame_count, m_scratch.band_shapes.data());
+        const size_t count = cull_band(box, m_frame_shapes.data(), frame_count, m_scratch.band_shapes.data());
         const bool walls = leaves_room(box);
         const PixelContext pixel{x_m, y_m, cos_h, sin_h, m_scratch.band_shapes.data(), count, walls};
         for (int row = band * kBandRows; row < (band + 1) * kBandRows; ++row) {
@@ -1004,11 +1011,12 @@ void CameraRenderer::floor_cells_avx2(const RowLine& line, double jc, int n, uin
 }
 
 bool CameraRenderer::use_avx2(bool on) {
+    quiesce_helper();
     m_avx2 = on && hal::cpu_has_avx2();
     return m_avx2;
 }
 
-void CameraRenderer::render_band(FrameJob* job, int band, BandScratch* scratch, Rng* noise_stream) const {
+uint32_t CameraRenderer::render_band(const FrameJob* job, int band, BandScratch* scratch, Rng* noise_stream) const {
     const double x_m = job->x_m;
     const double y_m = job->y_m;
     const double cos_h = job->cos_h;
@@ -1016,7 +1024,7 @@ void CameraRenderer::render_band(FrameJob* job, int band, BandScratch* scratch, 
     const app::vision::RgbView& out = job->out;
     uint32_t edge_pixels = 0;
     const double* box = job->band_box[band];
-    const size_t count = cull_band(box, job->frame_count, scratch->band_shapes.data());
+    const size_t count = cull_band(box, job->frame_shapes, job->frame_count, scratch->band_shapes.data());
     const bool walls = leaves_room(box);
     for (int row = band * kBandRows; row < (band + 1) * kBandRows; ++row) {
         const size_t r = static_cast<size_t>(row);
@@ -1111,33 +1119,49 @@ void CameraRenderer::render_band(FrameJob* job, int band, BandScratch* scratch, 
             ++col;
         }
     }
-    job->band_edge_pixels[band] = edge_pixels;
+    return edge_pixels;
 }
 
-// The band helper: a second thread that takes bands of the frame render()
-// is drawing, one at a time, from the same counter as the calling thread.
-// - The calling thread never waits for the helper to start: it claims bands
-//   itself from the first, so a helper that is asleep, descheduled or slow
-//   costs nothing but its share; it waits only for a band the helper has
-//   claimed and is drawing.
-// - A band is a pure function of the frame's job (the pose, its boxes and
-//   shapes, the renderer's tables) and writes only its own rows, its own
-//   edge count and its thread's scratch, so the frame is the same bytes
-//   whichever thread draws which band. Only frames without noise are
-//   shared: with noise, each pixel's draw follows the one before.
-// - Ordering: the caller writes the job, then opens the counter (release);
-//   a thread that claims a band (acquire) sees the job; each finished band
-//   is counted (release), and the caller reads the frame once all are
-//   (acquire).
-// - Between frames the helper spins (a load of the counter and a pause),
-//   because at the simulator's 1000x a frame follows within about 0.1 ms
-//   and a sleeping thread's wake-up takes 10-50 us on a virtual machine;
-//   after kSpinsBeforeSleep idle spins (0.1-0.5 ms) it sleeps on a
-//   condition variable, which the caller signals when it opens a frame.
+// The band helper: a second thread that draws bands of the frame render()
+// is drawing, from the bottom band up while the caller goes from the top
+// down, so that they meet in between.
+// - The caller never waits for the helper. The helper draws a band into
+//   its own frame buffer and then marks it ready; the caller copies a ready
+//   band into the frame, and draws a band the helper has claimed but not
+//   finished itself (it takes the claim back: the helper's copy is then
+//   thrown away). So a helper that is asleep, slow or off the CPU (another
+//   program's load) costs the caller nothing but the share it did not draw.
+// - A band is a pure function of the frame's job (the pose, the bands'
+//   boxes, the frame's shapes and the renderer's tables): the frame is the
+//   same bytes whichever thread draws which band. Only frames without
+//   noise are shared (with noise, each pixel's draw follows the one before).
+// - The jobs live in kSlots slots, one per frame in turn, so the caller
+//   fills the next frame's slot while the helper may still be drawing a
+//   band (thrown away) of an older one. The caller waits only where the
+//   helper is still inside the slot it wants to fill, kSlots frames later
+//   (`m_writing` and `m_inside`: each thread stores its own, then loads the
+//   other's, sequentially consistent, so at least one of them sees the
+//   other), and before it moves a mover (the shapes are shared), until the
+//   helper leaves the band it draws.
+// - Between frames the helper polls (a load and a pause), because at the
+//   simulator's 1000x a frame follows within about 0.1 ms and a sleeping
+//   thread's wake-up takes 10-50 us on a virtual machine; and every
+//   kPausesPerYield looks it yields the CPU. The yield matters on a busy
+//   machine, where the helper can share the caller's CPU: with both CPUs
+//   loaded by other programs, the lab's mission ran at 0.65x the one
+//   thread's speed when the helper polled by pauses alone, 0.97x with a
+//   yield every 1024. More yields cost on a quiet machine (polling by
+//   yields alone: 1.04x against 1.10-1.14x).
+//   After kSpinsBeforeSleep idle looks it sleeps on a condition variable,
+//   which the caller signals when it opens a frame.
 class CameraRenderer::BandHelper {
 public:
     explicit BandHelper(const CameraRenderer& renderer) : m_renderer(renderer) {
         m_scratch.size_for(renderer.m_shapes.size());
+        for (Slot& slot : m_slots) {
+            slot.frame_shapes.assign(renderer.m_shapes.size(), 0u);
+        }
+        m_pixels.assign(static_cast<size_t>(kRows * kCols), app::vision::Rgb{});
         m_thread = std::thread([this] { run(); });
     }
     ~BandHelper() {
@@ -1151,42 +1175,120 @@ public:
     BandHelper(const BandHelper&) = delete;
     BandHelper& operator=(const BandHelper&) = delete;
 
-    // The calling thread's part: open the job's bands, draw what it can
-    // claim, wait for the rest.
-    void render_frame(FrameJob* job, BandScratch* scratch, Rng* noise) {
-        m_job = job;
-        m_done.store(0, std::memory_order_relaxed);
-        m_next.store(0, std::memory_order_seq_cst);  // (seq_cst: the sleeper check below)
+    // The caller's side: the frame at (x, y, heading) into `out`, shared
+    // with the helper. Returns the frame's edge pixels.
+    uint32_t render_frame(double x_m, double y_m, double cos_h, double sin_h, const app::vision::RgbView& out,
+                          BandScratch* scratch, Rng* noise) {
+        const uint64_t serial = ++m_serial;
+        Slot& slot = m_slots[serial % kSlots];
+        m_writing.store(serial, std::memory_order_seq_cst);
+        for (int spins = 0;; ++spins) {
+            const uint64_t inside = m_inside.load(std::memory_order_seq_cst);
+            if (inside == kOutside || inside % kSlots != serial % kSlots) {
+                break;
+            }
+            pause_or_yield(spins);  // the helper is still in this slot's last frame (kSlots frames ago)
+        }
+        FrameJob& job = slot.job;
+        job.x_m = x_m;
+        job.y_m = y_m;
+        job.cos_h = cos_h;
+        job.sin_h = sin_h;
+        job.out = out;
+        job.frame_shapes = slot.frame_shapes.data();
+        job.frame_count = m_renderer.cull_frame(x_m, y_m, cos_h, sin_h, job.band_box, slot.frame_shapes.data());
+        for (std::atomic<uint8_t>& band : slot.band) {
+            band.store(kFree, std::memory_order_relaxed);
+        }
+        m_open.store(serial, std::memory_order_seq_cst);  // (seq_cst: the sleeper check below)
         if (m_sleeping.load(std::memory_order_seq_cst)) {
             const std::lock_guard<std::mutex> lock(m_mutex);
             m_wake.notify_one();
         }
-        int mine = 0;
-        while (!m_leave_bands) {
-            const int band = m_next.fetch_add(1, std::memory_order_acquire);
-            if (band >= kBands) {
-                break;
-            }
-            m_renderer.render_band(job, band, scratch, noise);
-            ++mine;
+        // From the top band down, claiming each free one; where the helper
+        // holds one, the rest below are its own (it claims from the bottom up).
+        uint32_t edge_pixels = 0;
+        int band = 0;
+        for (; band < kBands && !m_leave_bands && claim(&slot.band[band], kCaller); ++band) {  // (back door: none)
+            edge_pixels += m_renderer.render_band(&job, band, scratch, noise);
         }
-        m_done.fetch_add(mine, std::memory_order_release);
-        for (int spins = 0; m_done.load(std::memory_order_acquire) < kBands; ++spins) {
+        for (; band < kBands; ++band) {
+            edge_pixels += finish_helper_band(slot, band, scratch, noise);
+        }
+        return edge_pixels;
+    }
+
+    // Before the shapes change (a mover): wait until the helper draws no
+    // band. After a finished frame it cannot start one: every band is claimed.
+    void quiesce() const {
+        for (int spins = 0; m_drawing.load(std::memory_order_seq_cst); ++spins) {
             pause_or_yield(spins);
         }
     }
     uint32_t bands_drawn() const { return m_bands_drawn.load(std::memory_order_relaxed); }
+    uint32_t bands_taken_back() const { return m_bands_taken_back.load(std::memory_order_relaxed); }
     void leave_bands(bool on) { m_leave_bands = on; }
+    void delay_bands(int us) {
+        quiesce();
+        m_band_delay_us = us;
+    }
 
 private:
-    static constexpr int kSpinsBeforeSleep = 4096;
-    static constexpr int kSpinsBeforeYield = 1024;  // waiting for a band the helper draws
+    static constexpr int kSlots = 4;
+    static constexpr uint64_t kOutside = 0;  // m_inside: in no frame
+    static constexpr uint8_t kFree = 0, kCaller = 1, kHelper = 2, kReady = 3;  // a band's state
+    static constexpr int kSpinsBeforeSleep = 8192;  // looks between frames before sleeping: 0.3-0.6 ms
+    static constexpr int kPausesPerYield = 1024;    // 20-60 us of pauses, then a yield
+    static constexpr int kPausesForAHelperBand = 128;  // 3-6 us: a band takes 2-3 us
+    static constexpr int kSpinsBeforeYield = 1024;  // a wait: the helper may be off the CPU
+
+    struct Slot {
+        FrameJob job;
+        std::vector<uint32_t> frame_shapes;
+        std::atomic<uint8_t> band[kBands];
+    };
+
+    static bool claim(std::atomic<uint8_t>* band, uint8_t who) {
+        uint8_t expected = kFree;
+        return band->compare_exchange_strong(expected, who, std::memory_order_acq_rel);
+    }
+    // A band the caller did not claim at first, free or the helper's: copy
+    // it if the helper has finished it, else take it and draw it (the
+    // helper's copy is then thrown away). Its edge pixels.
+    uint32_t finish_helper_band(Slot& slot, int band, BandScratch* scratch, Rng* noise) {
+        std::atomic<uint8_t>& state = slot.band[band];
+        uint8_t seen = state.load(std::memory_order_acquire);
+        for (int spins = 0; seen != kReady; ++spins) {
+            // The helper's band is as often as not half drawn: wait about
+            // a band's time for it before drawing it again (and always, by
+            // the tests' back door).
+            if (m_leave_bands || (seen == kHelper && spins < kPausesForAHelperBand)) {
+                pause_or_yield(spins);
+                seen = state.load(std::memory_order_acquire);
+                continue;
+            }
+            if (state.compare_exchange_weak(seen, kCaller, std::memory_order_acq_rel)) {  // from free or kHelper
+                if (seen == kHelper) {
+                    m_bands_taken_back.fetch_add(1, std::memory_order_relaxed);
+                }
+                return m_renderer.render_band(&slot.job, band, scratch, noise);
+            }
+            // (a failed exchange loads the state anew into `seen`)
+        }
+        const app::vision::RgbView& out = slot.job.out;
+        for (int row = band * kBandRows; row < (band + 1) * kBandRows; ++row) {
+            std::memcpy(out.row_pointer(row), &m_pixels[static_cast<size_t>(row * kCols)],
+                        sizeof(app::vision::Rgb) * kCols);
+        }
+        m_bands_drawn.fetch_add(1, std::memory_order_relaxed);
+        return m_edge_pixels[band];
+    }
 
     static void pause_or_yield(int spins) {
         if (spins < kSpinsBeforeYield) {
             cpu_relax();
         } else {
-            std::this_thread::yield();  // the helper may be off the CPU (a single free CPU)
+            std::this_thread::yield();
         }
     }
     static void cpu_relax() {
@@ -1194,43 +1296,84 @@ private:
         _mm_pause();
 #endif
     }
-    bool work_open() const { return m_next.load(std::memory_order_seq_cst) < kBands; }
+
+    // The helper's side: the bands of frame `serial` from the bottom up,
+    // until the caller has the next one.
+    void draw_frame(uint64_t serial) {
+        m_inside.store(serial, std::memory_order_seq_cst);
+        if (m_writing.load(std::memory_order_seq_cst) >= serial + kSlots) {
+            m_inside.store(kOutside, std::memory_order_release);  // the caller refills its slot: long gone
+            return;
+        }
+        Slot& slot = m_slots[serial % kSlots];
+        FrameJob job = slot.job;  // its own copy, drawn into its own frame buffer
+        job.out = app::vision::RgbView{m_pixels.data(), kCols, kRows, kCols};
+        for (int band = kBands - 1; band >= 0; --band) {
+            m_drawing.store(true, std::memory_order_seq_cst);
+            if (!claim(&slot.band[band], kHelper)) {
+                m_drawing.store(false, std::memory_order_release);
+                break;  // the caller has come down to here
+            }
+            Rng unused_noise;  // frames with noise are never shared
+            m_edge_pixels[band] = m_renderer.render_band(&job, band, &m_scratch, &unused_noise);
+            if (m_band_delay_us > 0) {
+                std::this_thread::sleep_for(std::chrono::microseconds(m_band_delay_us));  // tests: a slow helper
+            }
+            uint8_t expected = kHelper;
+            const bool kept = slot.band[band].compare_exchange_strong(expected, kReady, std::memory_order_acq_rel);
+            m_drawing.store(false, std::memory_order_release);
+            if (!kept) {
+                break;  // taken back: the caller has finished the frame
+            }
+        }
+        m_inside.store(kOutside, std::memory_order_release);
+    }
 
     void run() {
+        uint64_t last = 0;
         int idle = 0;
         while (!m_stop.load(std::memory_order_relaxed)) {
-            if (work_open()) {
-                const int band = m_next.fetch_add(1, std::memory_order_acquire);
-                if (band < kBands) {
-                    Rng unused_noise;  // frames with noise are never shared
-                    m_renderer.render_band(m_job, band, &m_scratch, &unused_noise);
-                    m_bands_drawn.fetch_add(1, std::memory_order_relaxed);
-                    m_done.fetch_add(1, std::memory_order_release);
-                }
+            const uint64_t open = m_open.load(std::memory_order_seq_cst);
+            if (open != last) {
+                last = open;
+                draw_frame(open);
                 idle = 0;
                 continue;
             }
             if (++idle < kSpinsBeforeSleep) {
-                cpu_relax();
+                if (idle % kPausesPerYield == 0) {
+                    std::this_thread::yield();
+                } else {
+                    cpu_relax();
+                }
                 continue;
             }
             std::unique_lock<std::mutex> lock(m_mutex);
             m_sleeping.store(true, std::memory_order_seq_cst);
-            m_wake.wait(lock, [this] { return m_stop.load(std::memory_order_seq_cst) || work_open(); });
+            m_wake.wait(lock, [this, last] {
+                return m_stop.load(std::memory_order_seq_cst) || m_open.load(std::memory_order_seq_cst) != last;
+            });
             m_sleeping.store(false, std::memory_order_relaxed);
             idle = 0;
         }
     }
 
     const CameraRenderer& m_renderer;
-    BandScratch m_scratch;
-    FrameJob* m_job = nullptr;  // written before m_next opens, read after a claim
-    bool m_leave_bands = false;  // the caller's own (tests: every band the helper's)
-    std::atomic<int> m_next{kBands};
-    std::atomic<int> m_done{0};
+    BandScratch m_scratch;                   // the helper's
+    std::vector<app::vision::Rgb> m_pixels;  // the helper's frame buffer: its bands before they are copied
+    uint32_t m_edge_pixels[kBands] = {};     // its bands' edge pixels
+    Slot m_slots[kSlots];
+    uint64_t m_serial = 0;                   // the caller's frames
+    bool m_leave_bands = false;              // tests: the caller waits for each band the helper claims
+    std::atomic<uint64_t> m_open{0};         // the newest frame opened to the helper
+    std::atomic<uint64_t> m_writing{0};      // the frame whose slot the caller fills
+    std::atomic<uint64_t> m_inside{kOutside};  // the frame whose slot the helper reads
+    std::atomic<bool> m_drawing{false};      // the helper is in render_band()
     std::atomic<bool> m_stop{false};
     std::atomic<bool> m_sleeping{false};
-    std::atomic<uint32_t> m_bands_drawn{0};
+    std::atomic<uint32_t> m_bands_drawn{0};  // bands of the helper's that were copied
+    std::atomic<uint32_t> m_bands_taken_back{0};  // claimed by the helper, drawn by the caller
+    int m_band_delay_us = 0;                 // tests: the helper sleeps after each band
     std::mutex m_mutex;
     std::condition_variable m_wake;
     std::thread m_thread;
@@ -1247,7 +1390,17 @@ bool CameraRenderer::start_band_helper() {
     return true;
 }
 
+void CameraRenderer::quiesce_helper() const {
+    if (m_helper != nullptr) {
+        m_helper->quiesce();  // it may still draw a band (taken back) of the last frame
+    }
+}
+
 uint32_t CameraRenderer::helper_bands() const { return m_helper != nullptr ? m_helper->bands_drawn() : 0u; }
+
+uint32_t CameraRenderer::helper_bands_taken_back() const {
+    return m_helper != nullptr ? m_helper->bands_taken_back() : 0u;
+}
 
 void CameraRenderer::leave_bands_to_helper(bool on) {
     if (m_helper != nullptr) {
@@ -1255,27 +1408,33 @@ void CameraRenderer::leave_bands_to_helper(bool on) {
     }
 }
 
+void CameraRenderer::delay_helper_bands(int delay_us) {
+    if (m_helper != nullptr) {
+        m_helper->delay_bands(delay_us);
+    }
+}
+
 void CameraRenderer::render(double x_m, double y_m, double heading_rad, const app::vision::RgbView& out) {
     FW_ASSERT(out.width == kCols && out.height == kRows);
-    FrameJob& job = m_job;
-    job.x_m = x_m;
-    job.y_m = y_m;
-    job.cos_h = std::cos(heading_rad);
-    job.sin_h = std::sin(heading_rad);
-    job.out = out;
-    job.frame_count = cull_frame(x_m, y_m, job.cos_h, job.sin_h, job.band_box);
+    const double cos_h = std::cos(heading_rad);
+    const double sin_h = std::sin(heading_rad);
     if (m_helper != nullptr && !draws_noise()) {
-        m_helper->render_frame(&job, &m_scratch, &m_noise);
+        m_edge_pixels = m_helper->render_frame(x_m, y_m, cos_h, sin_h, out, &m_scratch, &m_noise);
     } else {
+        FrameJob& job = m_job;
+        job.x_m = x_m;
+        job.y_m = y_m;
+        job.cos_h = cos_h;
+        job.sin_h = sin_h;
+        job.out = out;
+        job.frame_shapes = m_frame_shapes.data();
+        job.frame_count = cull_frame(x_m, y_m, cos_h, sin_h, job.band_box, m_frame_shapes.data());
+        uint32_t edge_pixels = 0;
         for (int band = 0; band < kBands; ++band) {
-            render_band(&job, band, &m_scratch, &m_noise);  // the noise stream runs band after band
+            edge_pixels += render_band(&job, band, &m_scratch, &m_noise);  // the noise stream runs band after band
         }
+        m_edge_pixels = edge_pixels;
     }
-    uint32_t edge_pixels = 0;
-    for (int band = 0; band < kBands; ++band) {
-        edge_pixels += job.band_edge_pixels[band];
-    }
-    m_edge_pixels = edge_pixels;
     ++m_frames;
 }
 

@@ -183,12 +183,16 @@ public:
     //! within ~0.1 ms at the simulator's speed), then sleeps until the next.
     bool start_band_helper();
     bool band_helper_running() const { return m_helper != nullptr; }
-    //! Frames drawn since init() and, of their bands, those the helper drew (tests, bench).
+    //! Frames drawn since init(); of their bands, those the helper drew, and
+    //! those it had claimed but the caller drew (taken back) (tests, bench).
     uint32_t frames_rendered() const { return m_frames; }
     uint32_t helper_bands() const;
-    //! Tests' back door: the calling thread draws no band itself, so the
-    //! helper draws every band of a frame without noise.
+    uint32_t helper_bands_taken_back() const;
+    //! Tests' back doors: the calling thread draws no band itself and waits
+    //! for the helper's (so it draws every band of a frame without noise);
+    //! the helper sleeps `delay_us` after each band (a helper off the CPU).
     void leave_bands_to_helper(bool on);
+    void delay_helper_bands(int delay_us);
 
     //! The world point seen at the thesis' (fractional) row i and column j
     //! from a pose: the camera model, then the pose (tests and tools).
@@ -255,10 +259,12 @@ private:
     //! outside it, every sample included.
     static void shape_spans(const Shape& s, const RowLine& line, double radius, ColumnSpan* inside,
                             ColumnSpan* near);
-    size_t cull_frame(double x_m, double y_m, double cos_h, double sin_h, double (*band_box)[4]);
+    //! The bands' world boxes, and the shapes near the view into `frame_shapes` (their count).
+    size_t cull_frame(double x_m, double y_m, double cos_h, double sin_h, double (*band_box)[4],
+                      uint32_t* frame_shapes) const;
     bool leaves_room(const double* box) const;  // a band box (x0, y0, x1, y1) reaches past the bounds
-    //! The shapes of the frame's (cull_frame()) that may meet the band box, into `shapes`.
-    size_t cull_band(const double* box, size_t frame_count, uint32_t* shapes) const;
+    //! Those of the frame's shapes (cull_frame()) that may meet the band box, into `shapes`.
+    size_t cull_band(const double* box, const uint32_t* frame_shapes, size_t frame_count, uint32_t* shapes) const;
     //! The per-pixel test at a pixel centre: the material of a pixel wholly
     //! in one region, or *edge when the pixel may cross an edge.
     Material centre_material(double cx, double cy, double radius, const uint32_t* shapes, size_t count, bool walls,
@@ -304,18 +310,20 @@ private:
     //! The shapes a pixel near an edge (and its samples) must be tested against.
     static void column_context(const RowShapes& row, int col, BandScratch* scratch, PixelContext* pixel);
     //! What render() draws a frame from: the pose, the bands' boxes and the
-    //! frame's shapes (cull_frame()), read by both threads, and each band's
-    //! edge pixels, written by whichever thread draws the band.
+    //! frame's shapes (cull_frame()); read by both threads, written by the
+    //! caller only before the frame is opened to the helper.
     struct FrameJob {
         double x_m, y_m, cos_h, sin_h;
         double band_box[kBandCount][4];
+        const uint32_t* frame_shapes;
         size_t frame_count;
         app::vision::RgbView out;
-        uint32_t band_edge_pixels[kBandCount];
     };
     //! One band's rows of render(); const but for the band's scratch and noise.
-    void render_band(FrameJob* job, int band, BandScratch* scratch, Rng* noise) const;
+    uint32_t render_band(const FrameJob* job, int band, BandScratch* scratch, Rng* noise) const;  // its edge pixels
     class BandHelper;  // the second thread (camera_render.cpp)
+    //! Before the tables or shapes change: waits until the helper draws no band.
+    void quiesce_helper() const;
     friend class BandHelper;
 
     app::vision::ThesisCamera m_camera;

@@ -744,6 +744,36 @@ TEST(CameraRender, RendersTheLabFileByteForByteAsThePerPixelReferenceWithTheBand
     CHECK(edges > 10000);
 }
 
+TEST(CameraRender, DrawsTheBandsItTakesBackFromASlowBandHelperAsThePerPixelReference) {
+    if (!two_cpus()) {
+        UT_PRINT("a single CPU: start_band_helper() starts no thread (its own test below)");
+        return;
+    }
+    sim::Rng rng(17);
+    const sim::World w = random_world(&rng);
+    sim::CameraRenderConfig config = comparison_config(0, &rng);  // nominal light: frames are shared
+    char message[128] = {};
+    sim::CameraRenderer slow;
+    sim::CameraRenderer reference;
+    CHECK_TRUE(slow.init(w, config, message, sizeof message));
+    CHECK_TRUE(reference.init(w, config, message, sizeof message));
+    CHECK_TRUE(slow.start_band_helper());
+    slow.delay_helper_bands(2000);  // 2 ms after each band: the caller is long done with the frame
+    static Frame a;
+    static Frame b;
+    for (int p = 0; p < 20; ++p) {
+        double x = 0.0;
+        double y = 0.0;
+        double h = 0.0;
+        random_pose(w, &rng, &x, &y, &h);
+        slow.render(x, y, h, a.image.view());
+        reference.render_reference(x, y, h, b.image.view());
+        MEMCMP_EQUAL(b.image.pixels, a.image.pixels, sizeof a.image.pixels);
+        CHECK_EQUAL(reference.last_edge_pixels(), slow.last_edge_pixels());
+    }
+    CHECK(slow.helper_bands_taken_back() > 0);  // the path under test was taken
+}
+
 TEST(CameraRender, StartsTheBandHelperOnlyAfterInitAndWhereThereIsASecondCpu) {
     sim::CameraRenderer fresh;
     CHECK_FALSE(fresh.start_band_helper());  // no tables yet
