@@ -5,13 +5,15 @@
 
 #include "hal/cpu_features.hpp"
 
-// The SSSE3 kernel (below) is x86-64's; elsewhere only the table's runs.
-// (A compiler header, not the operating system's.)
+// The SSSE3 and AVX2 kernels (below) are x86-64's; elsewhere only the
+// table's runs. (A compiler header, not the operating system's; the build
+// has no -mavx2, so each vector function names its own target and the
+// binary runs on CPUs without AVX2.)
 #if defined(__x86_64__)
-#include <tmmintrin.h>
-#define B21R_CLASSIFY_SSSE3 1
+#include <immintrin.h>
+#define B21R_CLASSIFY_X86 1
 #else
-#define B21R_CLASSIFY_SSSE3 0
+#define B21R_CLASSIFY_X86 0
 #endif
 
 namespace app {
@@ -140,12 +142,13 @@ void classify_row_by_table(const Rgb* in, int width, uint8_t* classes) {
     }
 }
 
-#if B21R_CLASSIFY_SSSE3
+#if B21R_CLASSIFY_X86
 // Step 1 of a row (the SSSE3 kernel): the thesis' inequalities themselves,
 // 16 pixels an iteration, about 6 instructions a pixel where the table's
 // takes 15 (two thirds of them cutting the table's index out of the bytes).
 // The bytes are the same, to the last pixel: the exhaustive tests run every
-// colour through both kernels.
+// colour through every kernel. (The AVX2 kernel, further down, is the same
+// steps on 32 pixels.)
 // - The 48 bytes of 16 pixels are gathered into one register per channel
 //   (pshufb), then interleaved into pairs (r, g), (r, b), (g, b).
 // - Each ratio rule is one linear form of a pair, a R + b G > 0 and the
@@ -178,13 +181,44 @@ struct ChannelGather {
 };
 constexpr ChannelGather kGather{};
 
-// The coefficients (first, second) of a pair's linear form, repeated for
-// pmaddubsw's eight pairs.
-__attribute__((target("ssse3"))) inline __m128i pair_coefficients(int first, int second) {
-    // The two's-complement bytes, the first in the low one (the pair's first byte).
-    const unsigned pair = static_cast<unsigned>(static_cast<uint8_t>(second)) << 8 | static_cast<uint8_t>(first);
-    return _mm_set1_epi16(static_cast<short>(pair));
+// The six ratio rules as linear forms first * p + second * q of a channel
+// pair (p, q), each > 0 where its rule holds: classify_pixel()'s integers.
+// One table for both vector kernels.
+enum Form : int { kRedOverGreen, kRedOverBlue, kGreenOverRed, kGreenOverBlue, kBlueOverRed, kBlueOverGreen, kFormCount };
+struct PairForm {
+    int first;
+    int second;
+};
+constexpr PairForm kForms[kFormCount] = {
+    {10, -18},    // (r, g): eq. 4.1, 10 R > 18 G
+    {10, -17},    // (r, b): eq. 4.1, 10 R > 17 B
+    {-13, 10},    // (r, g): eq. 4.2, 10 G > 13 R
+    {10, -13},    // (g, b): eq. 4.2, 10 G > 13 B
+    {-128, 100},  // (r, b): eq. 5.12, 100 B > 128 R
+    {-110, 100},  // (g, b): eq. 5.12, 100 B > 110 G
+};
+
+// pmaddubsw's sums are exact only if each form's coefficients are signed
+// bytes of opposite signs (|sum| <= 128 * 255, below its saturation).
+constexpr bool forms_fit_pmaddubsw() {
+    for (const PairForm& f : kForms) {
+        if (f.first < -128 || f.first > 127 || f.second < -128 || f.second > 127 || (f.first < 0) == (f.second < 0)) {
+            return false;
+        }
+    }
+    return true;
 }
+static_assert(forms_fit_pmaddubsw(), "a ratio rule's coefficients would make pmaddubsw saturate");
+
+// A form's coefficients as one of pmaddubsw's 16-bit pairs: the two's-
+// complement bytes, the first in the low one (the pair's first byte).
+constexpr short pair_word(Form form) {
+    return static_cast<short>(static_cast<uint16_t>(static_cast<unsigned>(static_cast<uint8_t>(kForms[form].second)) << 8 |
+                                                    static_cast<uint8_t>(kForms[form].first)));
+}
+
+// A form's coefficients repeated for pmaddubsw's eight pairs.
+__attribute__((target("ssse3"))) inline __m128i pair_coefficients(Form form) { return _mm_set1_epi16(pair_word(form)); }
 
 // 0xFF in each byte whose pixel's form first * p + second * q is > 0, for
 // 16 pixels whose (p, q) pairs are `low` (pixels 0-7) and `high` (8-15).
@@ -208,13 +242,13 @@ __attribute__((target("ssse3"))) void classify_row_ssse3(const Rgb* in, int widt
             pick[channel][load] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(kGather.pick[channel][load]));
         }
     }
-    // The forms, each > 0 where its rule holds (classify_pixel()'s integers).
-    const __m128i red_over_green = pair_coefficients(10, -18);    // (r, g): eq. 4.1, 10 R > 18 G
-    const __m128i red_over_blue = pair_coefficients(10, -17);     // (r, b): eq. 4.1, 10 R > 17 B
-    const __m128i green_over_red = pair_coefficients(-13, 10);    // (r, g): eq. 4.2, 10 G > 13 R
-    const __m128i green_over_blue = pair_coefficients(10, -13);   // (g, b): eq. 4.2, 10 G > 13 B
-    const __m128i blue_over_red = pair_coefficients(-128, 100);   // (r, b): eq. 5.12, 100 B > 128 R
-    const __m128i blue_over_green = pair_coefficients(-110, 100); // (g, b): eq. 5.12, 100 B > 110 G
+    // The forms (kForms: eqs. 4.1, 4.2, 5.12), each > 0 where its rule holds.
+    const __m128i red_over_green = pair_coefficients(kRedOverGreen);
+    const __m128i red_over_blue = pair_coefficients(kRedOverBlue);
+    const __m128i green_over_red = pair_coefficients(kGreenOverRed);
+    const __m128i green_over_blue = pair_coefficients(kGreenOverBlue);
+    const __m128i blue_over_red = pair_coefficients(kBlueOverRed);
+    const __m128i blue_over_green = pair_coefficients(kBlueOverGreen);
     int col = 0;
     for (; col + 16 <= width; col += 16) {
         const __m128i* src = reinterpret_cast<const __m128i*>(bytes + 3 * col);
@@ -256,7 +290,7 @@ __attribute__((target("ssse3"))) void classify_row_ssse3(const Rgb* in, int widt
 ClassifyKernel g_kernel = hal::cpu_has_ssse3() ? ClassifyKernel::ssse3 : ClassifyKernel::table;
 
 inline void classify_row(const Rgb* in, int width, uint8_t* classes) {
-#if B21R_CLASSIFY_SSSE3
+#if B21R_CLASSIFY_X86
     if (g_kernel == ClassifyKernel::ssse3) {
         classify_row_ssse3(in, width, classes);
         return;
