@@ -184,7 +184,15 @@ constexpr ChannelGather kGather{};
 // The six ratio rules as linear forms first * p + second * q of a channel
 // pair (p, q), each > 0 where its rule holds: classify_pixel()'s integers.
 // One table for both vector kernels.
-enum Form : int { kRedOverGreen, kRedOverBlue, kGreenOverRed, kGreenOverBlue, kBlueOverRed, kBlueOverGreen, kFormCount };
+enum Form : int {
+    kRedOverGreen,
+    kRedOverBlue,
+    kGreenOverRed,
+    kGreenOverBlue,
+    kBlueOverRed,
+    kBlueOverGreen,
+    kFormCount,
+};
 struct PairForm {
     int first;
     int second;
@@ -213,8 +221,9 @@ static_assert(forms_fit_pmaddubsw(), "a ratio rule's coefficients would make pma
 // A form's coefficients as one of pmaddubsw's 16-bit pairs: the two's-
 // complement bytes, the first in the low one (the pair's first byte).
 constexpr short pair_word(Form form) {
-    return static_cast<short>(static_cast<uint16_t>(static_cast<unsigned>(static_cast<uint8_t>(kForms[form].second)) << 8 |
-                                                    static_cast<uint8_t>(kForms[form].first)));
+    const unsigned first = static_cast<uint8_t>(kForms[form].first);
+    const unsigned second = static_cast<uint8_t>(kForms[form].second);
+    return static_cast<short>(static_cast<uint16_t>(second << 8 | first));
 }
 
 // A form's coefficients repeated for pmaddubsw's eight pairs.
@@ -283,14 +292,111 @@ __attribute__((target("ssse3"))) void classify_row_ssse3(const Rgb* in, int widt
     }
 }
 
+// Step 1 of a row (the AVX2 kernel): the SSSE3 kernel's steps on 32 pixels
+// an iteration, the same forms (kForms), picks (kGather) and compares.
+// AVX2's vpshufb, vpunpck*, vpmaddubsw and vpacksswb each work within a
+// 128-bit half of the register, so pixels 0-15 go in the low half and 16-31
+// in the high: each half then holds exactly what one SSSE3 iteration's
+// register would, and the lane-wise unpacks and packs keep the pixel order,
+// so the 32 class bytes store in order. The helpers are written out again
+// for 256 bits rather than one template over the register width: a
+// function's target cannot depend on a template parameter, and GCC does not
+// inline target("avx2") code into a function compiled without it.
+
+// The three 256-bit loads of 32 pixels (96 bytes): load k holds the SSSE3
+// kernel's load k of pixels 0-15 in its low half and of pixels 16-31 (48
+// bytes on) in its high.
+__attribute__((target("avx2"), always_inline)) inline __m256i load_halves(const __m128i* low, const __m128i* high) {
+    return _mm256_inserti128_si256(_mm256_castsi128_si256(_mm_loadu_si128(low)), _mm_loadu_si128(high), 1);
+}
+
+__attribute__((target("avx2"))) inline __m256i pair_coefficients_avx2(Form form) {
+    return _mm256_set1_epi16(pair_word(form));
+}
+
+// form_positive() for 32 pixels: `low` holds the pairs of pixels 0-7 and
+// 16-23, `high` those of 8-15 and 24-31 (the lane-wise unpacks' halves).
+__attribute__((target("avx2"), always_inline)) inline __m256i form_positive_avx2(__m256i low, __m256i high,
+                                                                               __m256i coefficients) {
+    const __m256i sums =
+        _mm256_packs_epi16(_mm256_maddubs_epi16(low, coefficients), _mm256_maddubs_epi16(high, coefficients));
+    return _mm256_cmpgt_epi8(sums, _mm256_setzero_si256());
+}
+
+// above() for 32 bytes.
+__attribute__((target("avx2"), always_inline)) inline __m256i above_avx2(__m256i channel, int level) {
+    const __m256i flip = _mm256_set1_epi8(static_cast<char>(0x80));
+    return _mm256_cmpgt_epi8(_mm256_xor_si256(channel, flip), _mm256_set1_epi8(static_cast<char>(level ^ 0x80)));
+}
+
+__attribute__((target("avx2"))) void classify_row_avx2(const Rgb* in, int width, uint8_t* classes) {
+    const uint8_t* bytes = reinterpret_cast<const uint8_t*>(in);
+    __m256i pick[3][3];  // kGather's picks in both halves
+    for (int channel = 0; channel < 3; ++channel) {
+        for (int load = 0; load < 3; ++load) {
+            const __m128i picks = _mm_loadu_si128(reinterpret_cast<const __m128i*>(kGather.pick[channel][load]));
+            pick[channel][load] = _mm256_broadcastsi128_si256(picks);
+        }
+    }
+    // The forms (kForms: eqs. 4.1, 4.2, 5.12), each > 0 where its rule holds.
+    const __m256i red_over_green = pair_coefficients_avx2(kRedOverGreen);
+    const __m256i red_over_blue = pair_coefficients_avx2(kRedOverBlue);
+    const __m256i green_over_red = pair_coefficients_avx2(kGreenOverRed);
+    const __m256i green_over_blue = pair_coefficients_avx2(kGreenOverBlue);
+    const __m256i blue_over_red = pair_coefficients_avx2(kBlueOverRed);
+    const __m256i blue_over_green = pair_coefficients_avx2(kBlueOverGreen);
+    int col = 0;
+    for (; col + 32 <= width; col += 32) {
+        const __m128i* src = reinterpret_cast<const __m128i*>(bytes + 3 * col);
+        const __m256i load[3] = {load_halves(src, src + 3), load_halves(src + 1, src + 4),
+                                 load_halves(src + 2, src + 5)};
+        __m256i channel[3];
+        for (int c = 0; c < 3; ++c) {
+            channel[c] = _mm256_or_si256(_mm256_or_si256(_mm256_shuffle_epi8(load[0], pick[c][0]),
+                                                         _mm256_shuffle_epi8(load[1], pick[c][1])),
+                                         _mm256_shuffle_epi8(load[2], pick[c][2]));
+        }
+        const __m256i r = channel[0], g = channel[1], b = channel[2];
+        const __m256i rg_low = _mm256_unpacklo_epi8(r, g), rg_high = _mm256_unpackhi_epi8(r, g);
+        const __m256i rb_low = _mm256_unpacklo_epi8(r, b), rb_high = _mm256_unpackhi_epi8(r, b);
+        const __m256i gb_low = _mm256_unpacklo_epi8(g, b), gb_high = _mm256_unpackhi_epi8(g, b);
+        const __m256i red = _mm256_and_si256(_mm256_and_si256(above_avx2(r, kMinTapeLevel),
+                                                              form_positive_avx2(rg_low, rg_high, red_over_green)),
+                                             form_positive_avx2(rb_low, rb_high, red_over_blue));
+        const __m256i green = _mm256_and_si256(_mm256_and_si256(above_avx2(g, kMinTapeLevel),
+                                                                form_positive_avx2(rg_low, rg_high, green_over_red)),
+                                               form_positive_avx2(gb_low, gb_high, green_over_blue));
+        const __m256i blue = _mm256_and_si256(_mm256_and_si256(above_avx2(b, kMinBlueLevel),
+                                                               form_positive_avx2(rb_low, rb_high, blue_over_red)),
+                                              form_positive_avx2(gb_low, gb_high, blue_over_green));
+        const __m256i class_bits =
+            _mm256_or_si256(_mm256_or_si256(_mm256_and_si256(red, _mm256_set1_epi8(kClassRed)),
+                                            _mm256_and_si256(green, _mm256_set1_epi8(kClassGreen))),
+                            _mm256_and_si256(blue, _mm256_set1_epi8(kClassBlue)));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(classes + col), class_bits);
+    }
+    // The last 0-31 pixels (none in a 160- or 640-pixel row): the SSSE3
+    // kernel's 16-pixel step where 16 remain, classify_pixel() for the rest.
+    if (col < width) {
+        classify_row_ssse3(in + col, width - col, classes + col);
+    }
+}
+
 #endif
 
-// The kernel classify() uses: chosen once, from what the CPU has, before
-// main(); select_classify_kernel() changes it for the tests and the bench.
-ClassifyKernel g_kernel = hal::cpu_has_ssse3() ? ClassifyKernel::ssse3 : ClassifyKernel::table;
+// The kernel classify() uses: chosen once, from what the CPU has (the
+// fastest: AVX2, SSSE3, the table), before main(); select_classify_kernel()
+// changes it for the tests and the bench.
+ClassifyKernel g_kernel = hal::cpu_has_avx2()    ? ClassifyKernel::avx2
+                          : hal::cpu_has_ssse3() ? ClassifyKernel::ssse3
+                                                 : ClassifyKernel::table;
 
 inline void classify_row(const Rgb* in, int width, uint8_t* classes) {
 #if B21R_CLASSIFY_X86
+    if (g_kernel == ClassifyKernel::avx2) {
+        classify_row_avx2(in, width, classes);
+        return;
+    }
     if (g_kernel == ClassifyKernel::ssse3) {
         classify_row_ssse3(in, width, classes);
         return;
@@ -371,7 +477,13 @@ void check_output(const GrayView& view, const ConstRgbView& frame) {
 uint8_t class_table_entry(Rgb p) { return kTable.bins[table_index(p)]; }
 
 bool classify_kernel_available(ClassifyKernel kernel) {
-    return kernel == ClassifyKernel::table || (kernel == ClassifyKernel::ssse3 && hal::cpu_has_ssse3());
+    switch (kernel) {
+        case ClassifyKernel::table: return true;
+        case ClassifyKernel::ssse3: return hal::cpu_has_ssse3();
+        // (Its tail is the SSSE3 kernel's; every AVX2 CPU has SSSE3.)
+        case ClassifyKernel::avx2: return hal::cpu_has_avx2() && hal::cpu_has_ssse3();
+    }
+    return false;
 }
 
 bool select_classify_kernel(ClassifyKernel kernel) {

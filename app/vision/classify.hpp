@@ -24,12 +24,16 @@
 //! About 0.9 ns a pixel (17 us a 160x120 frame; the per-pixel test of every
 //! output was 42 us).
 //!
-//! On x86-64 CPUs with SSSE3 (chosen once, before main()) step one is instead
-//! the inequalities themselves in vector arithmetic, 16 pixels at a time
-//! (pmaddubsw gives each ratio rule's two products and their sum in one
-//! instruction, exactly): the same class bytes, the whole pass about twice
-//! as fast (see `make bench`'s classify rows). The table stays for every
-//! other CPU, and as the tests' second kernel.
+//! On x86-64 CPUs with SSSE3 step one is instead the inequalities themselves
+//! in vector arithmetic, 16 pixels at a time (pmaddubsw gives each ratio
+//! rule's two products and their sum in one instruction, exactly): the same
+//! class bytes, the whole pass about twice as fast (see `make bench`'s
+//! classify rows). Where the CPU also has AVX2 the same arithmetic takes 32
+//! pixels at a time (pixels 0-15 in the low 128-bit half of each register,
+//! 16-31 in the high, since AVX2's shuffles and packs stay within a half).
+//! The fastest kernel the CPU has is chosen once, before main(); the build
+//! has no -mavx2, so the binary still runs without AVX2. The table stays for
+//! every other CPU, and in the tests beside the vector kernels.
 //!
 //! Calling rate: once per frame. Memory: none of its own beyond the table
 //! (and one row of class bytes on the stack when no class image is asked
@@ -80,6 +84,7 @@ uint8_t class_table_entry(Rgb p);
 enum class ClassifyKernel : uint8_t {
     table,  //!< the lookup table, four pixels at a time (any CPU)
     ssse3,  //!< the inequalities in vector arithmetic, 16 pixels at a time (x86-64 with SSSE3)
+    avx2,   //!< the same arithmetic, 32 pixels at a time (x86-64 with AVX2)
 };
 //! Whether this CPU can run `kernel`.
 bool classify_kernel_available(ClassifyKernel kernel);

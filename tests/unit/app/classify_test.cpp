@@ -126,9 +126,10 @@ namespace {
 // All 2^24 colours through all three outputs and the counts at once, with
 // the kernel classify() has selected, in rows of `width` pixels inside a
 // 256-pixel stride, one image per red level (every (g, b) of it). At width
-// 256 the vector kernel takes every pixel in its 16-pixel steps; at 251
-// every row has its 11-pixel tail and the table's four-pixel, single-pixel
-// and eight-byte tails.
+// 256 the vector kernels take every pixel in their 16- or 32-pixel steps;
+// at 251 every row has the SSSE3 kernel's 11-pixel tail, the AVX2 kernel's
+// 27 pixels (one 16-pixel SSSE3 step, then 11 single pixels) and the
+// table's four-pixel, single-pixel and eight-byte tails.
 void check_every_colour_through_every_output(int width) {
     CHECK(width >= 251 && width <= 256);
     constexpr int kStride = 256;
@@ -189,11 +190,26 @@ TEST(Classify, GivesEveryOutputTheExactRuleOnEveryColourWithTheVectorKernel) {
     check_every_colour_through_every_output(251);  // and the tails
 }
 
+TEST(Classify, GivesEveryOutputTheExactRuleOnEveryColourWithTheAvx2Kernel) {
+    if (!classify_kernel_available(ClassifyKernel::avx2)) {
+        // Not an x86-64 CPU with AVX2: the kernel is refused, the one before kept.
+        const ClassifyKernel before = selected_classify_kernel();
+        CHECK_FALSE(select_classify_kernel(ClassifyKernel::avx2));
+        CHECK_TRUE(selected_classify_kernel() == before);
+        UT_PRINT("skipped: this CPU has no AVX2, so the AVX2 colour-class kernel was not tested");
+        return;
+    }
+    CHECK_TRUE(select_classify_kernel(ClassifyKernel::avx2));
+    check_every_colour_through_every_output(256);  // every colour in the 32-pixel steps
+    check_every_colour_through_every_output(251);  // and the tails
+}
+
 TEST(Classify, UsesTheVectorKernelWhereTheCpuHasIt) {
     // The kernel chosen before main() (the teardown puts it back after each
-    // test); on a CPU without SSSE3 it must be the table.
-    const ClassifyKernel expected =
-        classify_kernel_available(ClassifyKernel::ssse3) ? ClassifyKernel::ssse3 : ClassifyKernel::table;
+    // test): the fastest the CPU has, AVX2, else SSSE3, else the table.
+    const ClassifyKernel expected = classify_kernel_available(ClassifyKernel::avx2)    ? ClassifyKernel::avx2
+                                    : classify_kernel_available(ClassifyKernel::ssse3) ? ClassifyKernel::ssse3
+                                                                                       : ClassifyKernel::table;
     CHECK_TRUE(kernel_before == expected);
     CHECK_TRUE(classify_kernel_available(ClassifyKernel::table));
 }
