@@ -105,8 +105,9 @@ void bench_pipeline() {
     const double classify_us = bench::median_ns_per_call(kRepeats, kCalls, [&] { counts = g_finder.stage_classify(g_frame.view()); }) / 1000.0;
     // The same stage with each kernel the CPU has (the table's runs on every CPU).
     const app::vision::ClassifyKernel fastest = app::vision::selected_classify_kernel();
-    double kernel_us[2] = {-1.0, -1.0};  // table, ssse3
-    for (int k = 0; k < 2; ++k) {
+    constexpr int kKernels = 3;  // table, ssse3, avx2 (ClassifyKernel's order)
+    double kernel_us[kKernels] = {-1.0, -1.0, -1.0};
+    for (int k = 0; k < kKernels; ++k) {
         if (app::vision::select_classify_kernel(static_cast<app::vision::ClassifyKernel>(k))) {
             kernel_us[k] = bench::median_ns_per_call(kRepeats, kCalls, [&] { counts = g_finder.stage_classify(g_frame.view()); }) / 1000.0;
         }
@@ -125,12 +126,14 @@ void bench_pipeline() {
     static app::vision::FrameTopViewTable table;
     (void)app::vision::build_topview_table(app::vision::ThesisCamera{}, &table);
     const double opencv_us = opencv_pipeline_us(table);
-    static const char* const kKernelNotes[2] = {"(the table's kernel)", "(the SSSE3 kernel)"};
+    static const char* const kKernelNotes[kKernels] = {"(the table's kernel)", "(the SSSE3 kernel)",
+                                                       "(the AVX2 kernel)"};
     bench::report("localization pipeline: classify (us)", classify_us, "us", -1.0,
                   kKernelNotes[static_cast<int>(fastest)]);
-    static const char* const kKernelRows[2] = {"localization pipeline: classify, the table's kernel (us)",
-                                               "localization pipeline: classify, the SSSE3 kernel (us)"};
-    for (int k = 0; k < 2; ++k) {
+    static const char* const kKernelRows[kKernels] = {"localization pipeline: classify, the table's kernel (us)",
+                                                      "localization pipeline: classify, the SSSE3 kernel (us)",
+                                                      "localization pipeline: classify, the AVX2 kernel (us)"};
+    for (int k = 0; k < kKernels; ++k) {
         if (kernel_us[k] >= 0.0) bench::report(kKernelRows[k], kernel_us[k], "us");
     }
     bench::report("localization pipeline: dilate (us)", dilate_us, "us");
