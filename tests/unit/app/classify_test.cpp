@@ -46,7 +46,10 @@ TEST(Classify, LeavesDarkPixelsWithoutAClassWhateverTheirRatio) {
 }
 
 TEST(Classify, TableAgreesWithTheExactRuleOnEveryColour) {
-    // All 2^24 colours through classify(): one 256x256 image per red level.
+    // All 2^24 colours through classify() with the table's kernel (the
+    // default is a vector kernel where the CPU has one): one 256x256 image
+    // per red level.
+    CHECK_TRUE(select_classify_kernel(ClassifyKernel::table));
     static Rgb pixels[256 * 256];
     static uint8_t classes[256 * 256];
     long mismatches = 0;
