@@ -413,6 +413,50 @@ inline int lane_sum(uint64_t lanes) {
 
 constexpr uint64_t kLowBits = 0x0101010101010101ull;
 
+#if B21R_CLASSIFY_X86
+__attribute__((target("avx2"))) inline int sum_of_lanes_avx2(__m256i sums) {
+    alignas(32) uint64_t lanes[4];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(lanes), sums);
+    return static_cast<int>(lanes[0] + lanes[1] + lanes[2] + lanes[3]);
+}
+
+// Step 2 of a row (below) 32 class bytes at a time, beside the AVX2 kernel:
+// the same bits, masks and counts (psadbw sums each eight bytes of 0/1 bits
+// into a 64-bit lane). Adds the counts of the columns it takes; returns the
+// first column it left for the 8-byte steps and the tail.
+template <bool kTape, bool kBlue>
+__attribute__((target("avx2"))) int split_classes_avx2(const uint8_t* classes, int width, uint8_t* tape,
+                                                       uint8_t* blue, ClassCounts* counts) {
+    const __m256i low_bits = _mm256_set1_epi8(1);
+    const __m256i zero = _mm256_setzero_si256();
+    __m256i red_sums = zero;
+    __m256i green_sums = zero;
+    __m256i blue_sums = zero;
+    int col = 0;
+    for (; col + 32 <= width; col += 32) {
+        const __m256i c = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(classes + col));
+        // (16-bit shifts: a byte's bits come from itself, its neighbour's
+        // shifted in land above bit 5, and the masks keep bit 0 only.)
+        const __m256i green_bits = _mm256_and_si256(_mm256_srli_epi16(c, 1), low_bits);
+        const __m256i blue_bits = _mm256_and_si256(_mm256_srli_epi16(c, 2), low_bits);
+        const __m256i red_bits = _mm256_and_si256(c, low_bits);
+        red_sums = _mm256_add_epi64(red_sums, _mm256_sad_epu8(red_bits, zero));
+        green_sums = _mm256_add_epi64(green_sums, _mm256_sad_epu8(green_bits, zero));
+        blue_sums = _mm256_add_epi64(blue_sums, _mm256_sad_epu8(blue_bits, zero));
+        if (kTape) {
+            _mm256_storeu_si256(reinterpret_cast<__m256i*>(tape + col), _mm256_or_si256(red_bits, green_bits));
+        }
+        if (kBlue) {
+            _mm256_storeu_si256(reinterpret_cast<__m256i*>(blue + col), blue_bits);
+        }
+    }
+    counts->red += sum_of_lanes_avx2(red_sums);
+    counts->green += sum_of_lanes_avx2(green_sums);
+    counts->blue += sum_of_lanes_avx2(blue_sums);
+    return col;
+}
+#endif
+
 // The pass, specialised on which outputs are wanted so the inner loops have
 // no per-pixel test of that. Step 2 of a row works on its class bytes eight
 // at a time: bit 0 of each byte is red, bit 1 green, bit 2 blue, so the tape
@@ -436,6 +480,15 @@ ClassCounts classify_pass(ConstRgbView frame, const ClassifyOutputs& out) {
         uint64_t green_lanes = 0;
         uint64_t blue_lanes = 0;
         int col = 0;
+#if B21R_CLASSIFY_X86
+        if (g_kernel == ClassifyKernel::avx2) {
+            ClassCounts row_counts{0, 0, 0};
+            col = split_classes_avx2<kTape, kBlue>(classes, width, tape, blue, &row_counts);
+            red += row_counts.red;
+            green += row_counts.green;
+            blue_count += row_counts.blue;
+        }
+#endif
         for (; col + 8 <= width; col += 8) {
             const uint64_t c = load8(classes + col);
             const uint64_t blue_bits = (c >> 2) & kLowBits;
