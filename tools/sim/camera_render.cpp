@@ -30,6 +30,7 @@ constexpr int kMaxSamplesPerAxis = 8;             // 64 samples a pixel: beyond 
 constexpr double kMaxTextureLevels = 20.0;        // a speckle beyond +-20 levels is no longer "slight"
 constexpr double kSpeckleCell_m = 0.02;           // 2 cm flecks, a linoleum's grain
 constexpr int kSpeckleSize = 64;                  // the speckle repeats every 64 cells (1.28 m)
+static_assert(kSpeckleSize == 1 << 6, "floor_run_avx2() shifts by 6");
 constexpr double kSpeckleScale = 1.0 / 127.0;     // table entries are -127..127
 constexpr double kSpeckleShift = 1048576.0;       // 2^20 cells: see floor_speckle()
 constexpr uint64_t kNoiseStream = 1;              // derive_seed streams: the sensor noise,
@@ -1010,6 +1011,58 @@ void CameraRenderer::floor_cells_avx2(const RowLine& line, double jc, int n, uin
     floor_cells_body(line, jc, n, cells);
 }
 
+#if defined(__x86_64__)
+namespace {
+
+// speckle_index()'s cell numbers of four pixels j (one a lane) of a row,
+// before the table's wrap: the same operations in the same order (no fused
+// multiply-add; the truncation is cvttpd2dq's, as the 32-bit cast's).
+__attribute__((target("avx2"), always_inline)) inline void cells_of_four(__m256d j, const __m256d* line,
+                                                                        __m128i* cx, __m128i* cy) {
+    const __m256d per_cell = _mm256_set1_pd(1.0 / kSpeckleCell_m);
+    const __m256d shift = _mm256_set1_pd(kSpeckleShift);
+    const __m256d x = _mm256_add_pd(line[0], _mm256_mul_pd(j, line[2]));
+    const __m256d y = _mm256_add_pd(line[1], _mm256_mul_pd(j, line[3]));
+    *cx = _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(x, per_cell), shift));
+    *cy = _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(y, per_cell), shift));
+}
+
+}  // namespace
+
+__attribute__((target("avx2"))) int CameraRenderer::floor_run_avx2(const RowLine& line, double jc, int n,
+                                                                   const uint32_t* words, app::vision::Rgb* dst) {
+    const __m256d lanes[4] = {_mm256_set1_pd(line.base_x), _mm256_set1_pd(line.base_y), _mm256_set1_pd(line.step_x),
+                              _mm256_set1_pd(line.step_y)};
+    const __m256i wrap = _mm256_set1_epi32(kSpeckleSize - 1);
+    // Each 128-bit half: its four words' first three bytes, then four zeros.
+    const __m256i rgb_bytes = _mm256_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1,  //
+                                               0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
+    // The pixels' jc, whole numbers: adding 4 and 8 is exact.
+    __m256d j = _mm256_add_pd(_mm256_set1_pd(jc), _mm256_setr_pd(0.0, 1.0, 2.0, 3.0));
+    uint8_t* const bytes = reinterpret_cast<uint8_t*>(dst);
+    int k = 0;
+    // Eight pixels a step; each half's store writes four bytes past its
+    // twelve, on pixels the next store (or the caller) writes after it: so
+    // two pixels of the run are always left.
+    for (; k + 10 <= n; k += 8) {
+        __m128i cx_low, cy_low, cx_high, cy_high;
+        cells_of_four(j, lanes, &cx_low, &cy_low);
+        cells_of_four(_mm256_add_pd(j, _mm256_set1_pd(4.0)), lanes, &cx_high, &cy_high);
+        const __m256i cx = _mm256_and_si256(_mm256_set_m128i(cx_high, cx_low), wrap);
+        const __m256i cy = _mm256_and_si256(_mm256_set_m128i(cy_high, cy_low), wrap);
+        const __m256i cells = _mm256_add_epi32(_mm256_slli_epi32(cy, 6), cx);  // cy * kSpeckleSize + cx
+        const __m256i pixels =
+            _mm256_shuffle_epi8(_mm256_i32gather_epi32(reinterpret_cast<const int*>(words), cells, 4), rgb_bytes);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(bytes + 3 * k), _mm256_castsi256_si128(pixels));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(bytes + 3 * k + 12), _mm256_extracti128_si256(pixels, 1));
+        j = _mm256_add_pd(j, _mm256_set1_pd(8.0));
+    }
+    return k;
+}
+#else
+int CameraRenderer::floor_run_avx2(const RowLine&, double, int, const uint32_t*, app::vision::Rgb*) { return 0; }
+#endif
+
 bool CameraRenderer::use_avx2(bool on) {
     quiesce_helper();
     m_avx2 = on && hal::cpu_has_avx2();
@@ -1065,9 +1118,19 @@ uint32_t CameraRenderer::render_band(const FrameJob* job, int band, BandScratch*
                     // instructions, then the table's bytes, stored a word a
                     // pixel: the lab's mission rendered in 190 M
                     // instructions instead of 218 M.
+                    // With AVX2, the run's first pixels eight at a time in
+                    // one loop (floor_run_avx2(): the cells, a gather of
+                    // their words, the stores), the last 2-9 as below: the
+                    // lab's mission 320.0 M -> 306.4 M instructions, but
+                    // only about 1 % in time (the gather is slow).
                     uint16_t cells[kCols];
-                    const int n = end - col;
+                    const uint32_t* const words = m_floor_words.data();
+                    int n = end - col;
                     if (m_avx2) {
+                        const int done = floor_run_avx2(line, jc, n, words, dst + col);
+                        col += done;
+                        jc += done;  // whole numbers: exact
+                        n -= done;
                         floor_cells_avx2(line, jc, n, cells);
                     } else {
                         floor_cells(line, jc, n, cells);
@@ -1078,7 +1141,6 @@ uint32_t CameraRenderer::render_band(const FrameJob* job, int band, BandScratch*
                     // (Unrolled: the loop's own count and test were a
                     // third of its instructions.)
                     uint8_t* const bytes = reinterpret_cast<uint8_t*>(dst + col);
-                    const uint32_t* const words = m_floor_words.data();
 #pragma GCC unroll 4
                     for (int k = 0; k + 1 < n; ++k) {
                         std::memcpy(bytes + 3 * k, &words[cells[k]], sizeof(uint32_t));

@@ -241,6 +241,9 @@ private:
     static void floor_cells_body(const RowLine& line, double jc, int n, uint16_t* cells);
     static void floor_cells(const RowLine& line, double jc, int n, uint16_t* cells);
     static void floor_cells_avx2(const RowLine& line, double jc, int n, uint16_t* cells);
+    //! A floor run's first pixels with AVX2 (all but the last 2-9): their
+    //! cells' words from the table, stored; the pixels written.
+    static int floor_run_avx2(const RowLine& line, double jc, int n, const uint32_t* words, app::vision::Rgb* dst);
     bool m_avx2 = false;  // floor_cells_avx2() and samples_inside_avx2() (use_avx2())
     //! What a pixel's tests need: the pose, and the shapes to test in order.
     struct PixelContext {

@@ -100,8 +100,16 @@ DriveStep SynchroDrive::plan(double dt_s) {
         true_r += m_config.slip_drift_rad_per_sqrt_m * std::sqrt(std::fabs(s.wheel_distance_m)) * m_rng.normal();
     }
     const double mid = m_heading + 0.5 * true_r;  // midpoint heading for the translation
-    s.new_x_m = m_x + true_d * std::cos(mid);
-    s.new_y_m = m_y + true_d * std::sin(mid);
+    if (true_d == 0.0 && m_x != 0.0 && m_y != 0.0) {
+        // No translation (turning in place, as while localizing): x + 0 * cos
+        // is x exactly for x other than a zero (whose sign the sum could
+        // change), so the sine and cosine, a tenth of the step, are skipped.
+        s.new_x_m = m_x;
+        s.new_y_m = m_y;
+    } else {
+        s.new_x_m = m_x + true_d * std::cos(mid);
+        s.new_y_m = m_y + true_d * std::sin(mid);
+    }
     s.new_heading_rad = wrap_angle_rad(m_heading + true_r);
     s.rotation_true_rad = true_r;
     return s;
