@@ -94,6 +94,9 @@ def main():
     args = parse_args()
     worlds_dir = os.path.join(args.out, "worlds")
     os.makedirs(worlds_dir, exist_ok=True)
+    # Runs side by side fill the cores already: the camera's second render
+    # thread would only take a share of another run's.
+    threads = ["--render-threads", "1"] if args.jobs > 1 else []
     runs = []
     for group, name, line in crossings():
         path = os.path.join(worlds_dir, name + ".world")
@@ -101,7 +104,7 @@ def main():
             f.write("world v1\n# tools/mover_sweep.py: " + group + "\n" + ROOM + line)
         for method in args.methods.split(","):
             cmd = [os.path.join(args.bin, "b21r-sim"), path, "--known-start", "--method", method,
-                   "--max-time", str(args.max_time)] + args.extra.split()
+                   "--max-time", str(args.max_time)] + threads + args.extra.split()
             runs.append((group, name, method, cmd))
     results = []
     with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:

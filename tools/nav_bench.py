@@ -116,11 +116,15 @@ def main():
             f.write(f"nav.opt.{option} = true\n")
         variants.append((f"seed+{option}", "seed", ["--config", conf]))
     methods = [label for label, _, _ in variants]
+    # Runs side by side fill the cores already: the camera's second render
+    # thread would only take a share of another run's.
+    threads = ["--render-threads", "1"] if args.jobs > 1 else []
     jobs = []
     for label, method, flags in variants:
         for family, w in worlds:
             max_time = args.max_time if args.max_time is not None else (100.0 if family == "caves" else 200.0)
-            cmd = [sim, w, "--known-start", "--method", method, "--max-time", str(max_time)] + flags + args.extra.split()
+            cmd = ([sim, w, "--known-start", "--method", method, "--max-time", str(max_time)] + threads + flags +
+                   args.extra.split())
             jobs.append((label, family, w, cmd))
 
     rows = []
