@@ -11,15 +11,10 @@
 
 #include "hal/files.hpp"
 #include "hal/telemetry_sink.hpp"
+#include "support/run_command.hpp"
 
 namespace {
 
-std::string read_file(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 bool write(const char* text) {
     const std::string s(text);
@@ -50,7 +45,7 @@ TEST(TelemetryFiles, ANewFileIsEmptyAndTakesTheRows) {
     CHECK_TRUE(was_empty);
     CHECK_TRUE(write("t_s,x_m\n0.1,2\n"));
     hal::telemetry_sink_close();
-    STRCMP_EQUAL("t_s,x_m\n0.1,2\n", read_file(path).c_str());
+    STRCMP_EQUAL("t_s,x_m\n0.1,2\n", support::file_text(path).c_str());
 }
 
 TEST(TelemetryFiles, AppendingKeepsTheEarlierRunAndSaysTheFileWasNotEmpty) {
@@ -61,7 +56,7 @@ TEST(TelemetryFiles, AppendingKeepsTheEarlierRunAndSaysTheFileWasNotEmpty) {
     CHECK_FALSE(was_empty);
     CHECK_TRUE(write("run 2\n"));
     hal::telemetry_sink_close();
-    STRCMP_EQUAL("run 1\nrun 2\n", read_file(path).c_str());
+    STRCMP_EQUAL("run 1\nrun 2\n", support::file_text(path).c_str());
 }
 
 TEST(TelemetryFiles, TruncatingEmptiesTheFileFirst) {
@@ -72,7 +67,7 @@ TEST(TelemetryFiles, TruncatingEmptiesTheFileFirst) {
     CHECK_TRUE(was_empty);
     CHECK_TRUE(write("new\n"));
     hal::telemetry_sink_close();
-    STRCMP_EQUAL("new\n", read_file(path).c_str());
+    STRCMP_EQUAL("new\n", support::file_text(path).c_str());
 }
 
 TEST(TelemetryFiles, AFileInAMissingDirectoryIsAnErrorWithItsErrno) {
@@ -99,7 +94,7 @@ TEST(TelemetryFiles, AWholeFileIsWrittenAndReplacedAtOnce) {
     const std::string file = std::string(dir) + "/g.pgm";
     CHECK_TRUE(hal::file_write_whole(file.c_str(), "first version", 13).status == hal::Status::ok);
     CHECK_TRUE(hal::file_write_whole(file.c_str(), "P5", 2).status == hal::Status::ok);
-    STRCMP_EQUAL("P5", read_file(file).c_str());
+    STRCMP_EQUAL("P5", support::file_text(file).c_str());
     struct stat info {};
     CHECK_EQUAL(0, stat(file.c_str(), &info));
     const mode_t mask = umask(0);

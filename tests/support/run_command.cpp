@@ -2,6 +2,8 @@
 #include "support/run_command.hpp"
 
 #include <cerrno>
+#include <fstream>
+#include <sstream>
 #include <csignal>
 #include <cstdlib>
 #include <fcntl.h>
@@ -32,6 +34,13 @@ long monotonic_ms() {
 
 bool contains(const std::string& haystack, const std::string& needle) {
     return haystack.find(needle) != std::string::npos;
+}
+
+std::string file_text(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
 }
 
 CommandResult run_command(const std::vector<std::string>& argv, int timeout_ms, const std::string& input) {

@@ -30,6 +30,9 @@ std::string test_bin_path(const std::string& name);
 
 bool contains(const std::string& haystack, const std::string& needle);
 
+//! A file's bytes ("" when it cannot be read).
+std::string file_text(const std::string& path);
+
 //! The number after `"key": ` in a JSON line (the binaries' result lines),
 //! or `missing` when the key is not there.
 double json_number(const std::string& text, const std::string& key, double missing);

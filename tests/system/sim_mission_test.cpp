@@ -87,17 +87,6 @@ TEST(SimMission, DoesTheSameWithOnlyTheCameraSteeringWhereTheCameraSeesTheObstac
     check_the_mission("tools/worlds/scenarios/tapes_camera_only.world", "vision", 31);
 }
 
-namespace {
-
-std::string file_text(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
-}  // namespace
-
 TEST(SimMission, RunsTheSameTraceWithOneAndWithTwoRenderThreads) {
     std::string trace[2];
     std::string result[2];
@@ -110,7 +99,7 @@ TEST(SimMission, RunsTheSameTraceWithOneAndWithTwoRenderThreads) {
                                   std::to_string(threads), "--trace", path, "--max-time", "60"},
                                  120000);
         CHECK_TRUE_TEXT(r.exited && r.exit_code == 0, (r.out + r.err).c_str());
-        trace[threads - 1] = file_text(path);
+        trace[threads - 1] = support::file_text(path);
         result[threads - 1] = r.out;
         unlink(path);
     }

@@ -199,10 +199,7 @@ TEST(SimNavigation, GoesThroughADoorwayOnceTheObstacleSeenInItHasMovedAway) {
     DOUBLES_EQUAL(0.0, json_number(r.out, "struck"), 0.0);
     // The same world with a cart that never leaves: the doorway is the only
     // way, so the goal was reached because the grids cleared where it stood.
-    std::ifstream in(world);
-    std::stringstream text;
-    text << in.rdbuf();
-    std::string blocked = text.str();
+    std::string blocked = support::file_text(world);
     const size_t at = blocked.find("delay=2 ");
     CHECK_TRUE(at != std::string::npos);
     blocked.replace(at, 8, "delay=1000 ");

@@ -48,12 +48,6 @@ struct TempDir {
     }
 };
 
-std::string read_file(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 std::vector<std::string> lines_of(const std::string& text) {
     std::vector<std::string> lines;
@@ -77,7 +71,7 @@ double json_number(const std::string& text, const std::string& key) {
 
 // A PNG: its eight-byte signature and more than a header's worth of image.
 bool is_png(const std::string& path) {
-    const std::string data = read_file(path);
+    const std::string data = support::file_text(path);
     return data.size() > 10000 && data.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0;
 }
 
@@ -108,7 +102,7 @@ TEST(SimTelemetry, TheTraceHasTheContractsColumnsAndOneRowPerControlCycle) {
     CHECK_TRUE_TEXT(r.exited && r.exit_code == 0, r.err.c_str());
     std::vector<std::string> rows;
     std::string header;
-    for (const std::string& line : lines_of(read_file(dir / "trace.csv"))) {
+    for (const std::string& line : lines_of(support::file_text(dir / "trace.csv"))) {
         if (line.empty() || line[0] == '#') continue;
         if (header.empty()) {
             header = line;
@@ -162,16 +156,16 @@ TEST(SimTelemetry, OutWritesTheTelemetryTheTraceBothGridsAndThreePlots) {
     STRCMP_CONTAINS("\"result\": ", lines_of(r.out).back().c_str());  // the result line stays last
     for (const char* name : {"telemetry.csv", "trace.csv", "grid_sonar.pgm", "grid_sonar.yaml", "grid_vision.pgm",
                              "grid_vision.yaml"}) {
-        CHECK_TRUE_TEXT(read_file(out + "/" + name).size() > 100, name);
+        CHECK_TRUE_TEXT(support::file_text(out + "/" + name).size() > 100, name);
     }
     for (const char* name : {"trajectory.png", "navigation.png", "histogram_grid.png"}) {
         CHECK_TRUE_TEXT(is_png(out + "/" + name), name);
     }
-    const std::string telemetry = read_file(out + "/telemetry.csv");
+    const std::string telemetry = support::file_text(out + "/telemetry.csv");
     STRCMP_CONTAINS(kContractColumns, telemetry.c_str());
     STRCMP_CONTAINS("state: idle -> navigating", telemetry.c_str());
-    STRCMP_CONTAINS("image: grid_sonar.pgm\n", read_file(out + "/grid_sonar.yaml").c_str());
-    CHECK_EQUAL(0, read_file(out + "/grid_sonar.pgm").find("P5\n128 128\n255\n"));
+    STRCMP_CONTAINS("image: grid_sonar.pgm\n", support::file_text(out + "/grid_sonar.yaml").c_str());
+    CHECK_EQUAL(0, support::file_text(out + "/grid_sonar.pgm").find("P5\n128 128\n255\n"));
 }
 
 TEST(SimTelemetry, ThePlotScriptTurnsAShortRunsTraceIntoThreePngs) {
@@ -233,14 +227,14 @@ TEST(SimTelemetry, FirmwareRecordsTelemetryAndSavesGridsFromItsConsoleIntoRealFi
     STRCMP_CONTAINS(("ok: telemetry on, to " + csv).c_str(), r.out.c_str());
     STRCMP_CONTAINS(("ok: grids saved: " + (dir / "g_sonar.pgm")).c_str(), r.out.c_str());
     STRCMP_CONTAINS("telemetry=on telemetry_dropped=0", r.out.c_str());
-    const std::string text = read_file(csv);
+    const std::string text = support::file_text(csv);
     CHECK_EQUAL(0, text.find("# b21r telemetry v1"));
     STRCMP_CONTAINS(kContractColumns, text.c_str());
     STRCMP_CONTAINS("log: off\n", text.c_str());
     STRCMP_CONTAINS("log: on\n", text.c_str());
     STRCMP_CONTAINS("log: end (", text.c_str());
     for (const char* name : {"g_sonar.pgm", "g_sonar.yaml", "g_vision.pgm", "g_vision.yaml"}) {
-        CHECK_TRUE_TEXT(read_file(dir / name).size() > 100, name);
+        CHECK_TRUE_TEXT(support::file_text(dir / name).size() > 100, name);
     }
 }
 

@@ -605,6 +605,16 @@ enum class Bands { caller, shared, helper };
 
 bool two_cpus() { return std::thread::hardware_concurrency() >= 2; }
 
+// The band helper's tests: on a single CPU start_band_helper() starts no
+// thread (StartsTheBandHelperOnlyAfterInit... checks that), so they say so
+// and pass.
+bool second_cpu_or_say_so() {
+    if (!two_cpus()) {
+        UT_PRINT("a single CPU: start_band_helper() starts no thread, nothing to draw beside the caller");
+    }
+    return two_cpus();
+}
+
 uint64_t expect_identical_frames(const sim::World& world, const sim::CameraRenderConfig& config, int poses,
                                  sim::Rng* rng, bool avx2 = true, Bands bands = Bands::caller) {
     char error[128] = {};
@@ -715,8 +725,7 @@ TEST(CameraRender, RendersRandomRoomsByteForByteAsThePerPixelReference) {
 }
 
 TEST(CameraRender, DrawsEveryBandAsThePerPixelReferenceWhenTheBandHelperDrawsThemAll) {
-    if (!two_cpus()) {
-        UT_PRINT("a single CPU: start_band_helper() starts no thread (its own test below)");
+    if (!second_cpu_or_say_so()) {
         return;
     }
     sim::Rng rng(15);
@@ -729,8 +738,7 @@ TEST(CameraRender, DrawsEveryBandAsThePerPixelReferenceWhenTheBandHelperDrawsThe
 }
 
 TEST(CameraRender, RendersTheLabFileByteForByteAsThePerPixelReferenceWithTheBandHelper) {
-    if (!two_cpus()) {
-        UT_PRINT("a single CPU: start_band_helper() starts no thread (its own test below)");
+    if (!second_cpu_or_say_so()) {
         return;
     }
     sim::World lab_file;
@@ -745,8 +753,7 @@ TEST(CameraRender, RendersTheLabFileByteForByteAsThePerPixelReferenceWithTheBand
 }
 
 TEST(CameraRender, DrawsTheBandsItTakesBackFromASlowBandHelperAsThePerPixelReference) {
-    if (!two_cpus()) {
-        UT_PRINT("a single CPU: start_band_helper() starts no thread (its own test below)");
+    if (!second_cpu_or_say_so()) {
         return;
     }
     sim::Rng rng(17);
