@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
             alone.set_mover_position(k, 2.0 + 0.01 * i, 2.0 + 0.005 * static_cast<double>(k));
         }
         if (i == kFrames / 2) {
-            shared.delay_helper_bands(50);  // from here on the caller takes bands back
+            shared.delay_helper_bands(2000);  // from here on the caller takes bands back (2 ms a band)
         }
         const double x = 1.0 + 0.01 * i;
         const double heading = 0.02 * i;

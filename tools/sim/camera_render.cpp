@@ -213,7 +213,6 @@ void CameraRenderer::BandScratch::size_for(size_t shape_count) {
 
 bool CameraRenderer::init(const World& world, const CameraRenderConfig& config, char* error, size_t error_capacity) {
     m_helper.reset();  // its scratch is sized for the last world: start_band_helper() again
-    m_frames = 0;
     if (config.camera.rows != kRows || config.camera.cols != kCols) {
         set_error(error, error_capacity, "camera: the renderer draws 160x120 frames only");
         return false;
@@ -1267,6 +1266,12 @@ public:
             const std::lock_guard<std::mutex> lock(m_mutex);
             m_wake.notify_one();
         }
+        // The tests' slowed helper (delay_bands()): wait for its claim of the
+        // bottom band, so that a band is taken back whatever the scheduler does.
+        for (int spins = 0; m_band_delay_us > 0 && slot.band[kBands - 1].load(std::memory_order_acquire) == kFree;
+             ++spins) {
+            pause_or_yield(spins);
+        }
         // From the top band down, claiming each free one; where the helper
         // holds one, the rest below are its own (it claims from the bottom up).
         uint32_t edge_pixels = 0;
@@ -1435,7 +1440,8 @@ private:
     std::atomic<bool> m_sleeping{false};
     std::atomic<uint32_t> m_bands_drawn{0};  // bands of the helper's that were copied
     std::atomic<uint32_t> m_bands_taken_back{0};  // claimed by the helper, drawn by the caller
-    int m_band_delay_us = 0;                 // tests: the helper sleeps after each band
+    int m_band_delay_us = 0;                 // tests: the helper sleeps after each band, the caller
+                                             // waits for its first claim of each frame
     std::mutex m_mutex;
     std::condition_variable m_wake;
     std::thread m_thread;
@@ -1497,7 +1503,6 @@ void CameraRenderer::render(double x_m, double y_m, double heading_rad, const ap
         }
         m_edge_pixels = edge_pixels;
     }
-    ++m_frames;
 }
 
 }  // namespace sim

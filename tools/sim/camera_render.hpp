@@ -179,18 +179,20 @@ public:
     //! bytes, in about half the time where a second CPU is free. Call after
     //! init() (it allocates the thread and its scratch); false, and no
     //! thread, when the process has a single CPU or init() has not run.
-    //! The helper spins for a while after each frame (the next one follows
-    //! within ~0.1 ms at the simulator's speed), then sleeps until the next.
+    //! Between frames the helper polls (pauses, and a yield every 1024: the
+    //! next frame follows within ~0.1 ms at the simulator's speed), then
+    //! after about half a millisecond sleeps until the next.
     bool start_band_helper();
     bool band_helper_running() const { return m_helper != nullptr; }
-    //! Frames drawn since init(); of their bands, those the helper drew, and
-    //! those it had claimed but the caller drew (taken back) (tests, bench).
-    uint32_t frames_rendered() const { return m_frames; }
+    //! Of the frames' bands since start_band_helper(), those the helper drew,
+    //! and those it had claimed but the caller drew (taken back) (tests).
     uint32_t helper_bands() const;
     uint32_t helper_bands_taken_back() const;
     //! Tests' back doors: the calling thread draws no band itself and waits
     //! for the helper's (so it draws every band of a frame without noise);
-    //! the helper sleeps `delay_us` after each band (a helper off the CPU).
+    //! the helper sleeps `delay_us` after each band (a helper off the CPU),
+    //! and the caller waits for its claim of each frame's bottom band first
+    //! (so that one is taken back every frame, however the threads run).
     void leave_bands_to_helper(bool on);
     void delay_helper_bands(int delay_us);
 
@@ -359,8 +361,7 @@ private:
     static constexpr uint32_t kNotDrawn = 0xFFFFFFFFu;
     std::vector<uint32_t> m_frame_shapes;    //!< scratch: the shapes near the view this frame
     BandScratch m_scratch;                   //!< the calling thread's
-    FrameJob m_job = {};                     //!< the frame render() draws now
-    uint32_t m_frames = 0;
+    FrameJob m_job = {};                     //!< the frame render() draws now (one thread)
     std::unique_ptr<BandHelper> m_helper;
     //! Uniform light, no noise (m_flat_light): the output bytes of a pixel
     //! wholly in one region, per material and per floor speckle cell.
