@@ -1489,7 +1489,7 @@ void CameraRenderer::render(double x_m, double y_m, double heading_rad, const ap
     if (m_helper != nullptr && !draws_noise()) {
         m_edge_pixels = m_helper->render_frame(x_m, y_m, cos_h, sin_h, out, &m_scratch, &m_noise);
     } else {
-        FrameJob& job = m_job;
+        FrameJob job;
         job.x_m = x_m;
         job.y_m = y_m;
         job.cos_h = cos_h;

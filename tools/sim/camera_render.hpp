@@ -361,7 +361,6 @@ private:
     static constexpr uint32_t kNotDrawn = 0xFFFFFFFFu;
     std::vector<uint32_t> m_frame_shapes;    //!< scratch: the shapes near the view this frame
     BandScratch m_scratch;                   //!< the calling thread's
-    FrameJob m_job = {};                     //!< the frame render() draws now (one thread)
     std::unique_ptr<BandHelper> m_helper;
     //! Uniform light, no noise (m_flat_light): the output bytes of a pixel
     //! wholly in one region, per material and per floor speckle cell.

@@ -181,7 +181,7 @@ TEST(Classify, GivesEveryOutputTheExactRuleOnEveryColourWithTheTable) {
     check_every_colour_through_every_output(251);
 }
 
-TEST(Classify, GivesEveryOutputTheExactRuleOnEveryColourWithTheVectorKernel) {
+TEST(Classify, GivesEveryOutputTheExactRuleOnEveryColourWithTheSsse3Kernel) {
     if (!classify_kernel_available(ClassifyKernel::ssse3)) {
         // Not an x86-64 CPU with SSSE3: the kernel is refused, the table kept.
         CHECK_FALSE(select_classify_kernel(ClassifyKernel::ssse3));
