@@ -192,23 +192,41 @@ $(FIRMWARE): $(FIRMWARE_OBJ) $(BUDGET_LD) tools/budget-report.sh
 # ---- the simulator: the same firmware on the simulation HAL ----------------------
 # hal/sim replaces the serial port and the clock; the console, log, panic and
 # signals stay the Linux ones. The simulated robot (tools/sim) is linked in.
-SIMULATOR_OBJ := $(call fw_obj,$(SIM_MAIN_SRC) $(FW_GUARD_SRC) $(PORTABLE_SRC) $(HAL_SIM_SRC) $(HAL_LINUX_HOST_SRC) $(SIM_SRC) \
-                          $(HAL_RECORD_SRC))
+# b21r-sim's firmware, simulated robot and main are compiled a second time
+# for link-time optimization (their own objects, under obj/lto: the other
+# binaries link the plain ones), which inlines across the files: the lab's
+# mission 1.087x faster (paired runs), the same traces and recordings (the
+# same IEEE operations: -ffp-contract=off holds per function). The HAL, the
+# recording tap and the heap guard stay plain objects: the tap interposes
+# the HAL with -Wl,--wrap, which sees only calls between object files, and
+# inside one link-time-optimized unit the firmware's calls of the simulation
+# HAL bypassed it (the recording diverged at its second record).
+lto_obj = $(patsubst %.cpp,$(BUILD)/obj/lto/%.o,$(1))
+SIM_LTO_SRC := $(SIM_MAIN_SRC) $(PORTABLE_SRC) $(SIM_SRC)
+SIMULATOR_OBJ := $(call lto_obj,$(SIM_LTO_SRC)) \
+                 $(call fw_obj,$(FW_GUARD_SRC) $(HAL_SIM_SRC) $(HAL_LINUX_HOST_SRC) $(HAL_RECORD_SRC))
+# (2: the machines' cores; the link's partitions are compiled in parallel.)
+LTO_FLAGS := -flto=2
+$(BUILD)/obj/lto/%.o: %.cpp | deps
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  CXX     $< (lto)")
+	$(Q)$(CXX) $(FW_CXXFLAGS) $(LTO_FLAGS) -c $< -o $@
 
 $(BUILD)/obj/fw/firmware/main_sim.o $(BUILD)/obj/fw/firmware/main_sim_outputs.o: FW_CXXFLAGS += -Ihal/sim
+$(call lto_obj,$(SIM_MAIN_SRC)): FW_CXXFLAGS += -Ihal/sim
 
 # The navigation, the drivers and the simulated robot at -O3 (in every binary
 # that links them): their loops (the plan's search and cost map, the sonar's
 # cones, the rays) take 5 % fewer instructions than at -O2 (the walled lab's
 # run, callgrind: 332.0 M to 315.0 M), with the same results (no
 # -ffast-math: the same IEEE operations, the traces byte-identical).
-$(call fw_obj,$(APP_SRC) $(DRIVERS_SRC) $(SIM_SRC)): FW_CXXFLAGS += -O3
+$(call fw_obj,$(APP_SRC) $(DRIVERS_SRC) $(SIM_SRC)) $(call lto_obj,$(APP_SRC) $(DRIVERS_SRC) $(SIM_SRC)): FW_CXXFLAGS += -O3
 
 # Linked statically: a run of b21r-sim is often a few hundredths of a
 # second (nav_bench's hundreds of them, b21r-bench-mission's speed rows), and
 # the dynamic loader's relocations of libstdc++ were a third of the 10 ms its
 # start took (measured: 10 ms of CPU time to 5).
-SIM_LDFLAGS := -static
+SIM_LDFLAGS := -static $(LTO_FLAGS) -O3
 # 2 MiB segment alignment: the pools' 2 MiB boundary (budget-sim.ld) then
 # stays inside the one read-write segment (a segment of its own, with no
 # file bytes, made valgrind drop the binary's symbols).
