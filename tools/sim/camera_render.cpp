@@ -11,6 +11,9 @@
 #include <mutex>
 #include <thread>
 
+#include <pthread.h>  // the helper's CPU (place_apart())
+#include <sched.h>
+
 #include "hal/cpu_features.hpp"
 
 #if defined(__x86_64__)
@@ -1223,7 +1226,10 @@ public:
             slot.frame_shapes.assign(renderer.m_shapes.size(), 0u);
         }
         m_pixels.assign(static_cast<size_t>(kRows * kCols), app::vision::Rgb{});
+        const int caller_cpu = sched_getcpu();
         m_thread = std::thread([this] { run(); });
+        m_native_thread = m_thread.native_handle();
+        m_kept_off_cpu = place_apart(caller_cpu);
     }
     ~BandHelper() {
         {
@@ -1292,6 +1298,13 @@ public:
             pause_or_yield(spins);
         }
     }
+    int kept_off_cpu() const { return m_kept_off_cpu; }
+    bool may_run_on(int cpu) const {
+        cpu_set_t allowed;
+        CPU_ZERO(&allowed);
+        return cpu >= 0 && pthread_getaffinity_np(m_native_thread, sizeof allowed, &allowed) == 0 &&
+               CPU_ISSET(static_cast<size_t>(cpu), &allowed);
+    }
     uint32_t bands_drawn() const { return m_bands_drawn.load(std::memory_order_relaxed); }
     uint32_t bands_taken_back() const { return m_bands_taken_back.load(std::memory_order_relaxed); }
     void leave_bands(bool on) { m_leave_bands = on; }
@@ -1349,6 +1362,26 @@ private:
         }
         m_bands_drawn.fetch_add(1, std::memory_order_relaxed);
         return m_edge_pixels[band];
+    }
+
+    // The helper may run on any of the process's CPUs but the one its
+    // caller (the firmware's thread) was on when it started: left to the
+    // scheduler, a new thread often starts on its creator's CPU, where the
+    // two take turns until the load balancer moves one (measured: of the
+    // lab mission's 289 frames, 20 runs, the helper missed 0 to 281, half
+    // on average; kept apart, 11 to 42, in its first few milliseconds).
+    // Nothing when the process has one CPU (taskset: the threads then take
+    // turns, as the race check wants) or the caller's is unknown. The CPU
+    // kept off, or -1.
+    int place_apart(int caller_cpu) {
+        cpu_set_t allowed;
+        CPU_ZERO(&allowed);
+        if (caller_cpu < 0 || sched_getaffinity(0, sizeof allowed, &allowed) != 0 || CPU_COUNT(&allowed) < 2 ||
+            !CPU_ISSET(static_cast<size_t>(caller_cpu), &allowed)) {
+            return -1;
+        }
+        CPU_CLR(static_cast<size_t>(caller_cpu), &allowed);
+        return pthread_setaffinity_np(m_native_thread, sizeof allowed, &allowed) == 0 ? caller_cpu : -1;
     }
 
     static void pause_or_yield(int spins) {
@@ -1440,6 +1473,8 @@ private:
     std::atomic<bool> m_sleeping{false};
     std::atomic<uint32_t> m_bands_drawn{0};  // bands of the helper's that were copied
     std::atomic<uint32_t> m_bands_taken_back{0};  // claimed by the helper, drawn by the caller
+    pthread_t m_native_thread{};             // m_thread's
+    int m_kept_off_cpu = -1;                 // place_apart()'s
     int m_band_delay_us = 0;                 // tests: the helper sleeps after each band, the caller
                                              // waits for its first claim of each frame
     std::mutex m_mutex;
@@ -1465,6 +1500,10 @@ void CameraRenderer::quiesce_helper() const {
 }
 
 uint32_t CameraRenderer::helper_bands() const { return m_helper != nullptr ? m_helper->bands_drawn() : 0u; }
+
+int CameraRenderer::helper_kept_off_cpu() const { return m_helper != nullptr ? m_helper->kept_off_cpu() : -1; }
+
+bool CameraRenderer::helper_may_run_on(int cpu) const { return m_helper != nullptr && m_helper->may_run_on(cpu); }
 
 uint32_t CameraRenderer::helper_bands_taken_back() const {
     return m_helper != nullptr ? m_helper->bands_taken_back() : 0u;

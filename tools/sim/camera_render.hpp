@@ -181,13 +181,18 @@ public:
     //! thread, when the process has a single CPU or init() has not run.
     //! Between frames the helper polls (pauses, and a yield every 1024: the
     //! next frame follows within ~0.1 ms at the simulator's speed), then
-    //! after about half a millisecond sleeps until the next.
+    //! after about half a millisecond sleeps until the next. The helper runs
+    //! on the process's CPUs but the caller's (where it has two or more).
     bool start_band_helper();
     bool band_helper_running() const { return m_helper != nullptr; }
     //! Of the frames' bands since start_band_helper(), those the helper drew,
     //! and those it had claimed but the caller drew (taken back) (tests).
     uint32_t helper_bands() const;
     uint32_t helper_bands_taken_back() const;
+    //! The CPU the helper was kept off (its caller's at the start), or -1;
+    //! whether the helper may run on `cpu` now (tests).
+    int helper_kept_off_cpu() const;
+    bool helper_may_run_on(int cpu) const;
     //! Tests' back doors: the calling thread draws no band itself and waits
     //! for the helper's (so it draws every band of a frame without noise);
     //! the helper sleeps `delay_us` after each band (a helper off the CPU),

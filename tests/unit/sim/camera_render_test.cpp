@@ -11,6 +11,8 @@
 #include <thread>
 #include <vector>
 
+#include <sched.h>  // the process's CPUs (the band helper's placement)
+
 #include "sim/camera_render.hpp"
 #include "sim/sim_math.hpp"
 #include "sim/world.hpp"
@@ -787,6 +789,33 @@ TEST(CameraRender, StartsTheBandHelperOnlyAfterInitAndWhereThereIsASecondCpu) {
     CHECK_FALSE(fresh.band_helper_running());
     CHECK_EQUAL(two_cpus(), renderer.start_band_helper());
     CHECK_EQUAL(two_cpus(), renderer.band_helper_running());
+}
+
+TEST(CameraRender, RunsTheBandHelperOnTheProcessesCpusButTheCallersWhereItHasTwoOrMore) {
+    if (!second_cpu_or_say_so()) {
+        return;
+    }
+    cpu_set_t allowed;
+    CPU_ZERO(&allowed);
+    CHECK_EQUAL(0, sched_getaffinity(0, sizeof allowed, &allowed));
+    CHECK_TRUE(renderer.start_band_helper());
+    const int kept_off = renderer.helper_kept_off_cpu();
+    int others = 0;
+    for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
+        if (CPU_ISSET(cpu, &allowed) && cpu != kept_off) {
+            CHECK_TRUE(renderer.helper_may_run_on(cpu));
+            ++others;
+        }
+    }
+    if (CPU_COUNT(&allowed) < 2) {
+        // (taskset to one CPU: the two threads take turns on it)
+        CHECK_EQUAL(-1, kept_off);
+        CHECK_EQUAL(1, others);
+        return;
+    }
+    CHECK_TRUE(CPU_ISSET(kept_off, &allowed));
+    CHECK_FALSE(renderer.helper_may_run_on(kept_off));
+    CHECK_EQUAL(CPU_COUNT(&allowed) - 1, others);
 }
 
 TEST(CameraRender, InitAgainStopsTheBandHelper) {
