@@ -4,8 +4,11 @@
 // the whole 12.8 m window, the robot and the goal 8 m apart. Each row's note
 // says whether the plan found a way. Reported: the
 // plan in its region (what the navigator does every re-plan), the plan over
-// the whole window (its second try), and a failing plan (a closed wall: the
-// search runs out of cells, the worst case), median and worst of many.
+// the whole window (its second try), a failing plan (a closed wall of camera
+// cells: the search runs out of cells, the worst case) and a relaxed plan
+// through a closed wall of sonar cells (the walled lab's plan: the wall's
+// crossable cells cost 200 each, so the search settles most of the window
+// before it reaches the robot), median and worst of many.
 // Issue 8's budget: the VFH update, planner included, within the control
 // task's budget (2 ms) and the superloop's (issue 7: under 1 ms a cycle).
 #include <algorithm>
@@ -29,7 +32,9 @@ app::nav::HistogramGrid g_sonar;
 app::nav::HistogramGrid g_vision;
 app::nav::Planner g_planner;
 
-void clutter(bool closed_wall) {
+enum class Wall { none, camera, sonar };
+
+void clutter(Wall wall) {
     g_sonar.clear();
     g_vision.clear();
     g_sonar.recenter(6.4, 6.4);
@@ -48,9 +53,10 @@ void clutter(bool closed_wall) {
             }
         }
     }
-    if (closed_wall) {
+    if (wall != Wall::none) {
+        app::nav::HistogramGrid& grid = wall == Wall::camera ? g_vision : g_sonar;
         for (int y = 0; y < app::nav::kGridCells; ++y) {
-            g_vision.set(x0 + 64, y0 + y, 10);
+            grid.set(x0 + 64, y0 + y, 10);
         }
     }
 }
@@ -62,13 +68,13 @@ struct Timing {
     bool found;  // the plan reached the robot
 };
 
-Timing time_plans(bool whole_window) {
+Timing time_plans(bool whole_window, bool relaxed = false) {
     static double samples[kRuns];
     int settled = 0;
     bool found = false;
     for (int r = 0; r < kRuns; ++r) {
         const auto start = std::chrono::steady_clock::now();
-        const bool planned = g_planner.plan(g_sonar, true, g_vision, true, 2.25, 6.45, 10.25, 6.45, false, nullptr,
+        const bool planned = g_planner.plan(g_sonar, true, g_vision, true, 2.25, 6.45, 10.25, 6.45, relaxed, nullptr,
                                             whole_window);
         const auto end = std::chrono::steady_clock::now();
         samples[r] = std::chrono::duration<double, std::micro>(end - start).count();
@@ -81,11 +87,17 @@ Timing time_plans(bool whole_window) {
 
 void bench_planner() {
     g_planner.configure(app::nav::PlannerConfig{});
-    clutter(false);
+    // Every plan searches: on the same grids each plan but the first would
+    // repeat the last search exactly and skip it (Planner::search_repeats()),
+    // and the rows would time the cost map alone.
+    g_planner.skip_repeated_searches(false);
+    clutter(Wall::none);
     const Timing region = time_plans(false);
     const Timing window = time_plans(true);
-    clutter(true);
+    clutter(Wall::camera);
     const Timing failing = time_plans(true);
+    clutter(Wall::sonar);
+    const Timing relaxed = time_plans(true, true);
     char note[112];
     (void)std::snprintf(note, sizeof note, "worst %.0f us, %d cells settled, %s", region.worst_us, region.settled,
                         region.found ? "a way found" : "no way");
@@ -96,6 +108,10 @@ void bench_planner() {
     (void)std::snprintf(note, sizeof note, "worst %.0f us, %d cells settled, %s", failing.worst_us, failing.settled,
                         failing.found ? "a way found" : "no way");
     bench::report("nav/planner: a plan that finds no way (whole window)", failing.median_us, "us", 2000.0, note);
+    (void)std::snprintf(note, sizeof note, "worst %.0f us, %d cells settled, %s", relaxed.worst_us, relaxed.settled,
+                        relaxed.found ? "a way found" : "no way");
+    bench::report("nav/planner: a relaxed plan through a wall of sonar cells (whole window)", relaxed.median_us, "us",
+                  -1.0, note);
 }
 
 }  // namespace
