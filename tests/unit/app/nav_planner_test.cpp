@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <string>
+#include <utility>
 
 #include "nav/histogram_grid.hpp"
 #include "nav/navigator.hpp"
@@ -1385,32 +1387,70 @@ struct ReferenceSearch {
     }
 };
 
+// The cheapest way's cost from the goal's cell to every cell of a box
+// (Dijkstra's, no heuristic, run to the end), on the planner's last cost
+// map: what the search's settled cells must cost, whatever its order of
+// equal priorities.
+void cheapest_costs(const Planner& planner, int x0, int y0, int x1, int y1, int goal, uint32_t* cost) {
+    const int ox = g_sonar.origin_ix(), oy = g_sonar.origin_iy();
+    for (int i = 0; i < 128 * 128; ++i) cost[i] = kUnreached;
+    auto impassable = [&](int local) { return planner.cell_cost(ox + local % 128, oy + local / 128) == 255; };
+    std::set<std::pair<uint32_t, int>> open;  // local: freed before the test's leak check
+    cost[goal] = 0;
+    open.insert({0u, goal});
+    static const int steps[8][3] = {{1, 0, 10}, {-1, 0, 10}, {0, 1, 10},  {0, -1, 10},
+                                    {1, 1, 14}, {1, -1, 14}, {-1, 1, 14}, {-1, -1, 14}};
+    while (!open.empty()) {
+        const int current = open.begin()->second;
+        open.erase(open.begin());
+        const int cx = current % 128, cy = current / 128;
+        for (const auto& st : steps) {
+            const int nx = cx + st[0], ny = cy + st[1];
+            if (nx < x0 || nx > x1 || ny < y0 || ny > y1) continue;
+            const int next = ny * 128 + nx;
+            if (impassable(next)) continue;
+            if (st[0] != 0 && st[1] != 0 && (impassable(cy * 128 + nx) || impassable(ny * 128 + cx))) continue;
+            const uint32_t candidate =
+                cost[current] + static_cast<uint32_t>(st[2]) + planner.cell_cost(ox + nx, oy + ny);
+            if (candidate >= cost[next]) continue;
+            open.erase({cost[next], next});
+            cost[next] = candidate;
+            open.insert({candidate, next});
+        }
+    }
+}
+
 }  // namespace
 
 TEST(NavPlanner, ItsSearchLeavesEveryCellTheCostTheFirstWrittenSearchGaveOnRandomGrids) {
     // One planner through a run of plans (regions of several sizes, whole
-    // windows that ask first whether a way exists, ways found and none), so
-    // that each search starts from what the last left: the fast path inside
-    // the region, the reset of only the last region, and the flood's
-    // borrowed queues must leave every cell's cost as the reference's, the
-    // frontier's tentative costs included (the heap's order of equal keys
-    // decides them, and the waypoint's descent reads them).
+    // windows that ask first whether a way exists, ways found and none,
+    // relaxed plans whose crossable cells cost 200), so that each search
+    // starts from what the last left: the fast path inside the region, the
+    // reset of only the last region, and the flood's borrowed queues must
+    // leave every cell's cost as the reference's, the frontier's tentative
+    // costs included (the heap's order of equal keys decides them, and the
+    // waypoint's descent reads them).
     TestRng rng{31337};
     static ReferenceSearch reference;
+    static HistogramGrid floor;
     PlannerConfig config;
     g_planner.configure(config);
-    int searched = 0, found = 0;
-    for (int trial = 0; trial < 40; ++trial) {
-        random_clutter(rng, 5.05, 5.05, 40 + 6 * trial, nullptr);
+    int searched = 0, found = 0, relaxed_found = 0;
+    for (int trial = 0; trial < 60; ++trial) {
+        const bool relaxed = trial % 3 == 1;  // over the floor seen bare: crossable sonar cells
+        random_clutter(rng, 5.05, 5.05, 40 + 4 * trial, relaxed ? &floor : nullptr);
         const int ox = g_sonar.origin_ix(), oy = g_sonar.origin_iy();
         const int gx = 3 + rng.below(122), gy = 3 + rng.below(122);  // the goal's window cell
         const double goal_x = kCellSize_m * (ox + gx + 0.5), goal_y = kCellSize_m * (oy + gy + 0.5);
-        const bool whole = trial % 3 == 2;
-        const bool planned = g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, goal_x, goal_y, false, nullptr, whole);
+        const bool whole = trial % 3 != 0;
+        const bool planned = g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, goal_x, goal_y, relaxed,
+                                            relaxed ? &floor : nullptr, whole);
         const int rx = 50 - ox, ry = 50 - oy;  // the robot's window cell
         if (g_planner.cell_cost(ox + rx, oy + ry) == 255 || (whole && !planned)) {
             continue;  // the search started elsewhere, or did not run
         }
+        relaxed_found += relaxed && planned ? 1 : 0;
         const int margin = whole ? 128 : 30;
         const int x0 = std::max(0, std::min(rx, gx) - margin), x1 = std::min(127, std::max(rx, gx) + margin);
         const int y0 = std::max(0, std::min(ry, gy) - margin), y1 = std::min(127, std::max(ry, gy) + margin);
@@ -1426,8 +1466,48 @@ TEST(NavPlanner, ItsSearchLeavesEveryCellTheCostTheFirstWrittenSearchGaveOnRando
         }
     }
     CHECK_TRUE(searched >= 20);
-    CHECK_TRUE(found >= 10);
+    CHECK_TRUE(found >= 15);
+    CHECK_TRUE(relaxed_found >= 5);
     CHECK_TRUE(searched - found >= 3);
+}
+
+TEST(NavPlanner, APlanCostsTheCheapestWaysCostAndNoCellLessThanItsOwnOnRandomGrids) {
+    // Whatever the queue's order of equal priorities: the robot's cell
+    // settles at the cheapest way's cost, and no cell's cost to the goal is
+    // below its cheapest way's (a frontier's tentative cost is above it or
+    // equal). Relaxed plans among them (crossable cells at 200).
+    TestRng rng{4242};
+    static HistogramGrid floor;
+    static uint32_t cheapest[128 * 128];
+    PlannerConfig config;
+    g_planner.configure(config);
+    int planned_count = 0, relaxed_count = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+        const bool relaxed = trial % 2 == 1;
+        random_clutter(rng, 5.05, 5.05, 30 + 5 * trial, relaxed ? &floor : nullptr);
+        const int ox = g_sonar.origin_ix(), oy = g_sonar.origin_iy();
+        const int gx = 3 + rng.below(122), gy = 3 + rng.below(122);
+        const double goal_x = kCellSize_m * (ox + gx + 0.5), goal_y = kCellSize_m * (oy + gy + 0.5);
+        const bool planned = g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, goal_x, goal_y, relaxed,
+                                            relaxed ? &floor : nullptr, true);
+        const int rx = 50 - ox, ry = 50 - oy;
+        if (!planned || g_planner.cell_cost(ox + rx, oy + ry) == 255 || g_planner.cell_cost(ox + gx, oy + gy) == 255) {
+            continue;  // no way, or the search started from a nearby cell
+        }
+        ++planned_count;
+        relaxed_count += relaxed ? 1 : 0;
+        cheapest_costs(g_planner, 0, 0, 127, 127, gy * 128 + gx, cheapest);
+        CHECK_EQUAL(cheapest[ry * 128 + rx], g_planner.cost_to_goal(ox + rx, oy + ry));
+        for (int ly = 0; ly < 128; ++ly) {
+            for (int lx = 0; lx < 128; ++lx) {
+                if (g_planner.cost_to_goal(ox + lx, oy + ly) < cheapest[ly * 128 + lx]) {
+                    FAIL("a cell costs less than its cheapest way");
+                }
+            }
+        }
+    }
+    CHECK_TRUE(planned_count >= 12);
+    CHECK_TRUE(relaxed_count >= 5);
 }
 
 TEST(NavPlanner, ItsSearchInRegionsOneToFourCellsAcrossLeavesEveryCellTheReferencesCost) {
