@@ -1305,8 +1305,8 @@ public:
         return cpu >= 0 && pthread_getaffinity_np(m_native_thread, sizeof allowed, &allowed) == 0 &&
                CPU_ISSET(static_cast<size_t>(cpu), &allowed);
     }
-    uint32_t bands_drawn() const { return m_bands_drawn.load(std::memory_order_relaxed); }
-    uint32_t bands_taken_back() const { return m_bands_taken_back.load(std::memory_order_relaxed); }
+    uint32_t bands_drawn() const { return m_bands_drawn; }
+    uint32_t bands_taken_back() const { return m_bands_taken_back; }
     void leave_bands(bool on) { m_leave_bands = on; }
     void delay_bands(int us) {
         quiesce();
@@ -1349,7 +1349,7 @@ private:
             }
             if (state.compare_exchange_weak(seen, kCaller, std::memory_order_acq_rel)) {  // from free or kHelper
                 if (seen == kHelper) {
-                    m_bands_taken_back.fetch_add(1, std::memory_order_relaxed);
+                    ++m_bands_taken_back;
                 }
                 return m_renderer.render_band(&slot.job, band, scratch, noise);
             }
@@ -1360,7 +1360,7 @@ private:
             std::memcpy(out.row_pointer(row), &m_pixels[static_cast<size_t>(row * kCols)],
                         sizeof(app::vision::Rgb) * kCols);
         }
-        m_bands_drawn.fetch_add(1, std::memory_order_relaxed);
+        ++m_bands_drawn;
         return m_edge_pixels[band];
     }
 
@@ -1458,25 +1458,34 @@ private:
         }
     }
 
+    // What each thread writes as it draws lies on cache lines of its own
+    // (alignas(64): an x86 line), so that neither thread's reads wait for a
+    // line the other has just written (measured: the caller's per-band read
+    // of m_leave_bands and its count of copied bands, on the line of the
+    // helper's m_edge_pixels, were a third of render()'s own time).
     const CameraRenderer& m_renderer;
     BandScratch m_scratch;                   // the helper's
     std::vector<app::vision::Rgb> m_pixels;  // the helper's frame buffer: its bands before they are copied
-    uint32_t m_edge_pixels[kBands] = {};     // its bands' edge pixels
     Slot m_slots[kSlots];
-    uint64_t m_serial = 0;                   // the caller's frames
-    bool m_leave_bands = false;              // tests: the caller waits for each band the helper claims
-    std::atomic<uint64_t> m_open{0};         // the newest frame opened to the helper
-    std::atomic<uint64_t> m_writing{0};      // the frame whose slot the caller fills
-    std::atomic<uint64_t> m_inside{kOutside};  // the frame whose slot the helper reads
-    std::atomic<bool> m_drawing{false};      // the helper is in render_band()
+    // The helper's.
+    alignas(64) uint32_t m_edge_pixels[kBands] = {};  // its bands' edge pixels
+    std::atomic<uint64_t> m_inside{kOutside};          // the frame whose slot the helper reads
+    std::atomic<bool> m_drawing{false};                // the helper is in render_band()
+    // The caller's (the counts only it writes and reads: plain integers).
+    alignas(64) uint64_t m_serial = 0;   // the caller's frames
+    std::atomic<uint64_t> m_writing{0};  // the frame whose slot the caller fills
+    uint32_t m_bands_drawn = 0;          // bands of the helper's that were copied
+    uint32_t m_bands_taken_back = 0;     // claimed by the helper, drawn by the caller
+    bool m_leave_bands = false;          // tests: the caller waits for each band the helper claims
+    // The caller writes it once a frame, the helper polls it.
+    alignas(64) std::atomic<uint64_t> m_open{0};  // the newest frame opened to the helper
     std::atomic<bool> m_stop{false};
     std::atomic<bool> m_sleeping{false};
-    std::atomic<uint32_t> m_bands_drawn{0};  // bands of the helper's that were copied
-    std::atomic<uint32_t> m_bands_taken_back{0};  // claimed by the helper, drawn by the caller
-    pthread_t m_native_thread{};             // m_thread's
-    int m_kept_off_cpu = -1;                 // place_apart()'s
-    int m_band_delay_us = 0;                 // tests: the helper sleeps after each band, the caller
-                                             // waits for its first claim of each frame
+    // Set once (at the start, or by the tests between frames), read by both.
+    alignas(64) pthread_t m_native_thread{};  // m_thread's
+    int m_kept_off_cpu = -1;                  // place_apart()'s
+    int m_band_delay_us = 0;                  // tests: the helper sleeps after each band, the caller
+                                              // waits for its first claim of each frame
     std::mutex m_mutex;
     std::condition_variable m_wake;
     std::thread m_thread;
