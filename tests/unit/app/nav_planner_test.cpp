@@ -1311,6 +1311,28 @@ TEST(NavPlanner, ItsThreeTriesInOneCallPlanAsTheThreeCallsWouldOnRandomGrids) {
 
 namespace {
 
+// The steps a search may take from a window cell inside the box x0..x1,
+// y0..y1, in the planner's order (east, west, north, south, then the
+// diagonals): onto a passable cell, and a diagonal only where neither cell
+// beside it is impassable; visit(next, the step's cost: 10 or 14 plus the
+// cell entered).
+template <typename Visit>
+void for_each_step(const Planner& planner, int current, int x0, int y0, int x1, int y1, Visit visit) {
+    static const int steps[8][3] = {{1, 0, 10}, {-1, 0, 10}, {0, 1, 10},  {0, -1, 10},
+                                    {1, 1, 14}, {1, -1, 14}, {-1, 1, 14}, {-1, -1, 14}};
+    const int ox = g_sonar.origin_ix(), oy = g_sonar.origin_iy();
+    auto impassable = [&](int local) { return planner.cell_cost(ox + local % 128, oy + local / 128) == 255; };
+    const int cx = current % 128, cy = current / 128;
+    for (const auto& st : steps) {
+        const int nx = cx + st[0], ny = cy + st[1];
+        if (nx < x0 || nx > x1 || ny < y0 || ny > y1) continue;
+        const int next = ny * 128 + nx;
+        if (impassable(next)) continue;
+        if (st[0] != 0 && st[1] != 0 && (impassable(cy * 128 + nx) || impassable(ny * 128 + cx))) continue;
+        visit(next, static_cast<uint32_t>(st[2]) + planner.cell_cost(ox + nx, oy + ny));
+    }
+}
+
 // The planner's A* as it was first written (a bounds check per neighbour, a
 // whole-window reset per search), on the cost map the planner left behind
 // (cell_cost(), inside the region), from the goal's cell until the robot's
@@ -1323,12 +1345,10 @@ struct ReferenceSearch {
     int size = 0;
 
     void run(const Planner& planner, int x0, int y0, int x1, int y1, int goal, int stop) {
-        const int ox = g_sonar.origin_ix(), oy = g_sonar.origin_iy();
         for (int i = 0; i < 128 * 128; ++i) {
             cost[i] = kUnreached;
             position[i] = -1;
         }
-        auto impassable = [&](int local) { return planner.cell_cost(ox + local % 128, oy + local / 128) == 255; };
         auto priority = [&](int cell) {
             const int dx = std::abs(cell % 128 - stop % 128), dy = std::abs(cell / 128 - stop / 128);
             return cost[cell] + 10u * static_cast<uint32_t>(std::max(dx, dy)) + 4u * static_cast<uint32_t>(std::min(dx, dy));
@@ -1354,8 +1374,6 @@ struct ReferenceSearch {
             }
             place(at, item, k);
         };
-        static const int steps[8][3] = {{1, 0, 10}, {-1, 0, 10}, {0, 1, 10},  {0, -1, 10},
-                                        {1, 1, 14}, {1, -1, 14}, {-1, 1, 14}, {-1, -1, 14}};
         cost[goal] = 0;
         size = 0;
         place(0, goal, priority(goal));
@@ -1365,16 +1383,9 @@ struct ReferenceSearch {
             position[current] = -1;
             if (--size > 0) sift_down(0, heap[size], key[size]);
             if (current == stop) break;
-            const int cx = current % 128, cy = current / 128;
-            for (const auto& st : steps) {
-                const int nx = cx + st[0], ny = cy + st[1];
-                if (nx < x0 || nx > x1 || ny < y0 || ny > y1) continue;
-                const int next = ny * 128 + nx;
-                if (impassable(next)) continue;
-                if (st[0] != 0 && st[1] != 0 && (impassable(cy * 128 + nx) || impassable(ny * 128 + cx))) continue;
-                const uint32_t candidate = cost[current] + static_cast<uint32_t>(st[2]) +
-                                           planner.cell_cost(g_sonar.origin_ix() + nx, g_sonar.origin_iy() + ny);
-                if (candidate >= cost[next]) continue;
+            for_each_step(planner, current, x0, y0, x1, y1, [&](int next, uint32_t step) {
+                const uint32_t candidate = cost[current] + step;
+                if (candidate >= cost[next]) return;
                 cost[next] = candidate;
                 if (position[next] < 0) {
                     ++size;
@@ -1382,7 +1393,7 @@ struct ReferenceSearch {
                 } else {
                     sift_up(position[next], next, priority(next));
                 }
-            }
+            });
         }
     }
 };
@@ -1392,31 +1403,20 @@ struct ReferenceSearch {
 // map: what the search's settled cells must cost, whatever its order of
 // equal priorities.
 void cheapest_costs(const Planner& planner, int x0, int y0, int x1, int y1, int goal, uint32_t* cost) {
-    const int ox = g_sonar.origin_ix(), oy = g_sonar.origin_iy();
     for (int i = 0; i < 128 * 128; ++i) cost[i] = kUnreached;
-    auto impassable = [&](int local) { return planner.cell_cost(ox + local % 128, oy + local / 128) == 255; };
     std::set<std::pair<uint32_t, int>> open;  // local: freed before the test's leak check
     cost[goal] = 0;
     open.insert({0u, goal});
-    static const int steps[8][3] = {{1, 0, 10}, {-1, 0, 10}, {0, 1, 10},  {0, -1, 10},
-                                    {1, 1, 14}, {1, -1, 14}, {-1, 1, 14}, {-1, -1, 14}};
     while (!open.empty()) {
         const int current = open.begin()->second;
         open.erase(open.begin());
-        const int cx = current % 128, cy = current / 128;
-        for (const auto& st : steps) {
-            const int nx = cx + st[0], ny = cy + st[1];
-            if (nx < x0 || nx > x1 || ny < y0 || ny > y1) continue;
-            const int next = ny * 128 + nx;
-            if (impassable(next)) continue;
-            if (st[0] != 0 && st[1] != 0 && (impassable(cy * 128 + nx) || impassable(ny * 128 + cx))) continue;
-            const uint32_t candidate =
-                cost[current] + static_cast<uint32_t>(st[2]) + planner.cell_cost(ox + nx, oy + ny);
-            if (candidate >= cost[next]) continue;
+        for_each_step(planner, current, x0, y0, x1, y1, [&](int next, uint32_t step) {
+            const uint32_t candidate = cost[current] + step;
+            if (candidate >= cost[next]) return;
             open.erase({cost[next], next});
             cost[next] = candidate;
             open.insert({candidate, next});
-        }
+        });
     }
 }
 
