@@ -195,12 +195,13 @@ $(FIRMWARE): $(FIRMWARE_OBJ) $(BUDGET_LD) tools/budget-report.sh
 # b21r-sim's firmware, simulated robot and main are compiled a second time
 # for link-time optimization (their own objects, under obj/lto: the other
 # binaries link the plain ones), which inlines across the files: the lab's
-# mission 1.087x faster (paired runs), the same traces and recordings (the
+# mission 1.062x faster (paired runs), the same traces and recordings (the
 # same IEEE operations: -ffp-contract=off holds per function). The HAL, the
 # recording tap and the heap guard stay plain objects: the tap interposes
 # the HAL with -Wl,--wrap, which sees only calls between object files, and
 # inside one link-time-optimized unit the firmware's calls of the simulation
-# HAL bypassed it (the recording diverged at its second record).
+# HAL bypassed it (the recording diverged at its second record; that build
+# was 1.087x).
 lto_obj = $(patsubst %.cpp,$(BUILD)/obj/lto/%.o,$(1))
 SIM_LTO_SRC := $(SIM_MAIN_SRC) $(PORTABLE_SRC) $(SIM_SRC)
 SIMULATOR_OBJ := $(call lto_obj,$(SIM_LTO_SRC)) \
