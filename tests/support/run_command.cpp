@@ -1,4 +1,4 @@
-// Child processes for the system tests: fork, exec, pipes, poll, timeout.
+// Child processes for the system tests: posix_spawn, pipes, poll, timeout.
 #include "support/run_command.hpp"
 
 #include <cerrno>
@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <fcntl.h>
 #include <poll.h>
+#include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -57,23 +58,35 @@ CommandResult run_command(const std::vector<std::string>& argv, int timeout_ms, 
         args.push_back(const_cast<char*>(arg.c_str()));
     }
     args.push_back(nullptr);
-    const pid_t pid = fork();
-    if (pid == 0) {
-        dup2(in_pipe[0], STDIN_FILENO);
-        dup2(out_pipe[1], STDOUT_FILENO);
-        dup2(err_pipe[1], STDERR_FILENO);
-        close(in_pipe[0]);
-        close(in_pipe[1]);
-        close(out_pipe[0]);
-        close(out_pipe[1]);
-        close(err_pipe[0]);
-        close(err_pipe[1]);
-        execv(args[0], args.data());
-        _exit(127);
+    // posix_spawn, not fork: glibc's shares the parent's memory until the
+    // exec (a vfork), where fork copied the parent's page tables first, and
+    // the exec threw the copy away: 0.5-0.7 ms a run on the virtual machines,
+    // which the benchmarks of the binaries' wall time counted as the
+    // binary's (b21r-bench-mission; a trivial program 1.8 ms to 1.05 ms).
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_adddup2(&actions, in_pipe[0], STDIN_FILENO);
+    posix_spawn_file_actions_adddup2(&actions, out_pipe[1], STDOUT_FILENO);
+    posix_spawn_file_actions_adddup2(&actions, err_pipe[1], STDERR_FILENO);
+    for (const int fd : {in_pipe[0], in_pipe[1], out_pipe[0], out_pipe[1], err_pipe[0], err_pipe[1]}) {
+        posix_spawn_file_actions_addclose(&actions, fd);
     }
+    pid_t pid = -1;
+    const int spawned = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
     close(in_pipe[0]);
     close(out_pipe[1]);
     close(err_pipe[1]);
+    if (spawned != 0) {
+        // As a shell says of a program it cannot run (and as the fork's
+        // child that failed to exec did): exit code 127, nothing said.
+        close(in_pipe[1]);
+        close(out_pipe[0]);
+        close(err_pipe[0]);
+        result.exited = true;
+        result.exit_code = 127;
+        return result;
+    }
     if (!input.empty()) {
         (void)!write(in_pipe[1], input.data(), input.size());
     }
@@ -88,7 +101,13 @@ CommandResult run_command(const std::vector<std::string>& argv, int timeout_ms, 
             result.timed_out = true;
             break;
         }
-        pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
+        // A stream at its end is left out (a negative fd, which poll skips):
+        // polled, its hang-up answers at once, and the loop spun on one CPU
+        // until the other stream ended too; measured, that spin held up the
+        // child's own exit (b21r-sim's lab mission without the camera: its
+        // stdout ended 2.2 ms after its stderr, 12.0 ms in all against 9.7,
+        // and the parent used 2 ms of CPU a run against 0.3).
+        pollfd fds[2] = {{out_open ? out_pipe[0] : -1, POLLIN, 0}, {err_open ? err_pipe[0] : -1, POLLIN, 0}};
         if (poll(fds, 2, static_cast<int>(left)) < 0 && errno != EINTR) {
             break;
         }
@@ -98,7 +117,7 @@ CommandResult run_command(const std::vector<std::string>& argv, int timeout_ms, 
             if (!open || (fds[i].revents & (POLLIN | POLLHUP | POLLERR)) == 0) {
                 continue;
             }
-            const ssize_t n = read(fds[i].fd, buffer, sizeof buffer);
+            const ssize_t n = read(i == 0 ? out_pipe[0] : err_pipe[0], buffer, sizeof buffer);
             if (n <= 0) {
                 open = false;
             } else {
