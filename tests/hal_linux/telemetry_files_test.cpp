@@ -3,8 +3,6 @@
 
 #include <cerrno>
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -14,7 +12,6 @@
 #include "support/run_command.hpp"
 
 namespace {
-
 
 bool write(const char* text) {
     const std::string s(text);

@@ -48,7 +48,6 @@ struct TempDir {
     }
 };
 
-
 std::vector<std::string> lines_of(const std::string& text) {
     std::vector<std::string> lines;
     std::stringstream s(text);

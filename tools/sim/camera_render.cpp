@@ -1189,12 +1189,13 @@ uint32_t CameraRenderer::render_band(const FrameJob* job, int band, BandScratch*
 // The band helper: a second thread that draws bands of the frame render()
 // is drawing, from the bottom band up while the caller goes from the top
 // down, so that they meet in between.
-// - The caller never waits for the helper. The helper draws a band into
-//   its own frame buffer and then marks it ready; the caller copies a ready
-//   band into the frame, and draws a band the helper has claimed but not
-//   finished itself (it takes the claim back: the helper's copy is then
-//   thrown away). So a helper that is asleep, slow or off the CPU (another
-//   program's load) costs the caller nothing but the share it did not draw.
+// - The caller never waits long for the helper. The helper draws a band
+//   into its own frame buffer and then marks it ready; the caller copies a
+//   ready band into the frame, and a band the helper has claimed but not
+//   finished it waits for about a band's time (kPausesForAHelperBand), then
+//   takes back and draws itself (the helper's copy is then thrown away). So
+//   a helper that is asleep, slow or off the CPU (another program's load)
+//   costs the caller little more than the share it did not draw.
 // - A band is a pure function of the frame's job (the pose, the bands'
 //   boxes, the frame's shapes and the renderer's tables): the frame is the
 //   same bytes whichever thread draws which band. Only frames without
@@ -1257,13 +1258,7 @@ public:
             pause_or_yield(spins);  // the helper is still in this slot's last frame (kSlots frames ago)
         }
         FrameJob& job = slot.job;
-        job.x_m = x_m;
-        job.y_m = y_m;
-        job.cos_h = cos_h;
-        job.sin_h = sin_h;
-        job.out = out;
-        job.frame_shapes = slot.frame_shapes.data();
-        job.frame_count = m_renderer.cull_frame(x_m, y_m, cos_h, sin_h, job.band_box, slot.frame_shapes.data());
+        m_renderer.fill_frame_job(x_m, y_m, cos_h, sin_h, out, slot.frame_shapes.data(), &job);
         for (std::atomic<uint8_t>& band : slot.band) {
             band.store(kFree, std::memory_order_relaxed);
         }
@@ -1462,7 +1457,7 @@ private:
     // (alignas(64): an x86 line), so that neither thread's reads wait for a
     // line the other has just written (measured: the caller's per-band read
     // of m_leave_bands and its count of copied bands, on the line of the
-    // helper's m_edge_pixels, were a third of render()'s own time).
+    // helper's m_edge_pixels, were a quarter of render()'s own time).
     const CameraRenderer& m_renderer;
     BandScratch m_scratch;                   // the helper's
     std::vector<app::vision::Rgb> m_pixels;  // the helper's frame buffer: its bands before they are copied
@@ -1490,6 +1485,17 @@ private:
     std::condition_variable m_wake;
     std::thread m_thread;
 };
+
+void CameraRenderer::fill_frame_job(double x_m, double y_m, double cos_h, double sin_h, const app::vision::RgbView& out,
+                                    uint32_t* frame_shapes, FrameJob* job) const {
+    job->x_m = x_m;
+    job->y_m = y_m;
+    job->cos_h = cos_h;
+    job->sin_h = sin_h;
+    job->out = out;
+    job->frame_shapes = frame_shapes;
+    job->frame_count = cull_frame(x_m, y_m, cos_h, sin_h, job->band_box, frame_shapes);
+}
 
 bool CameraRenderer::start_band_helper() {
     if (m_helper != nullptr) {
@@ -1538,13 +1544,7 @@ void CameraRenderer::render(double x_m, double y_m, double heading_rad, const ap
         m_edge_pixels = m_helper->render_frame(x_m, y_m, cos_h, sin_h, out, &m_scratch, &m_noise);
     } else {
         FrameJob job;
-        job.x_m = x_m;
-        job.y_m = y_m;
-        job.cos_h = cos_h;
-        job.sin_h = sin_h;
-        job.out = out;
-        job.frame_shapes = m_frame_shapes.data();
-        job.frame_count = cull_frame(x_m, y_m, cos_h, sin_h, job.band_box, m_frame_shapes.data());
+        fill_frame_job(x_m, y_m, cos_h, sin_h, out, m_frame_shapes.data(), &job);
         uint32_t edge_pixels = 0;
         for (int band = 0; band < kBands; ++band) {
             edge_pixels += render_band(&job, band, &m_scratch, &m_noise);  // the noise stream runs band after band

@@ -329,6 +329,9 @@ private:
         size_t frame_count;
         app::vision::RgbView out;
     };
+    //! A frame's job at a pose: cull_frame()'s boxes, and its shapes into `frame_shapes`.
+    void fill_frame_job(double x_m, double y_m, double cos_h, double sin_h, const app::vision::RgbView& out,
+                        uint32_t* frame_shapes, FrameJob* job) const;
     //! One band's rows of render(); const but for the band's scratch and noise.
     uint32_t render_band(const FrameJob* job, int band, BandScratch* scratch, Rng* noise) const;  // its edge pixels
     class BandHelper;  // the second thread (camera_render.cpp)

@@ -617,6 +617,14 @@ bool second_cpu_or_say_so() {
     return two_cpus();
 }
 
+// The repository's default lab (tools/worlds/lab.world), loaded.
+sim::World lab_file_world() {
+    sim::World lab_file;
+    sim::WorldError world_error;
+    CHECK_TRUE(sim::load_world_file("tools/worlds/lab.world", &lab_file, &world_error));
+    return lab_file;
+}
+
 uint64_t expect_identical_frames(const sim::World& world, const sim::CameraRenderConfig& config, int poses,
                                  sim::Rng* rng, bool avx2 = true, Bands bands = Bands::caller) {
     char error[128] = {};
@@ -665,9 +673,7 @@ uint64_t expect_identical_frames(const sim::World& world, const sim::CameraRende
 }  // namespace
 
 TEST(CameraRender, RendersTheLabFileByteForByteAsThePerPixelReference) {
-    sim::World lab_file;
-    sim::WorldError world_error;
-    CHECK_TRUE(sim::load_world_file("tools/worlds/lab.world", &lab_file, &world_error));
+    const sim::World lab_file = lab_file_world();
     sim::Rng rng(11);
     uint64_t edges = 0;
     for (int variant = 0; variant < 6; ++variant) {
@@ -743,9 +749,7 @@ TEST(CameraRender, RendersTheLabFileByteForByteAsThePerPixelReferenceWithTheBand
     if (!second_cpu_or_say_so()) {
         return;
     }
-    sim::World lab_file;
-    sim::WorldError world_error;
-    CHECK_TRUE(sim::load_world_file("tools/worlds/lab.world", &lab_file, &world_error));
+    const sim::World lab_file = lab_file_world();
     sim::Rng rng(16);
     uint64_t edges = 0;
     for (int variant = 0; variant < 6; ++variant) {
