@@ -712,13 +712,23 @@ Planner::Outcome Planner::plan_with_fallbacks(const HistogramGrid& sonar, bool u
         return Outcome{true, false};
     }
     // The relaxed plan's map differs from the whole window's just built only
-    // by its crossable sonar cells (a kind of its own): with none, it is that
-    // map, which has just been found to hold no way, and nothing is redone.
+    // by its crossable sonar cells (a kind of its own): with none, its region
+    // is part of that map, which has just been found to hold no way, and
+    // nothing is redone.
     if (!any_crossable_cell(sonar, use_sonar, vision, use_vision, floor_seen)) {
         return Outcome{false, false};
     }
+    // The relaxed plan searches the region round the robot and the goal,
+    // not the whole window: it is there to take the robot to look again at
+    // what lies between it and the goal. Over the whole window a relaxed
+    // search settles every cell cheaper than its way (a wall crossed costs
+    // it about 1,500), and where the camera's floor grid makes a room's
+    // walls crossable (the camera sees a wall's foot as bare floor, not
+    // blue) that is the free unknown outside the room too: in the walled
+    // lab, 12,000 cells a search, every other cycle. (Measured: navigation
+    // the same over five simulation seeds; b21r-sim 1.7x in that lab; README.)
     const bool relaxed = plan_try(sonar, use_sonar, vision, use_vision, robot_x_m, robot_y_m, goal_x_m, goal_y_m, true,
-                                  floor_seen, true, true, CostMap::build);
+                                  floor_seen, false, true, CostMap::build);
     return Outcome{relaxed, relaxed};
 }
 
@@ -726,7 +736,7 @@ bool Planner::plan(const HistogramGrid& sonar, bool use_sonar, const HistogramGr
                    double robot_x_m, double robot_y_m, double goal_x_m, double goal_y_m, bool relaxed,
                    const HistogramGrid* floor_seen, bool whole_window) {
     return plan_try(sonar, use_sonar, vision, use_vision, robot_x_m, robot_y_m, goal_x_m, goal_y_m, relaxed, floor_seen,
-                    whole_window, whole_window, CostMap::build);
+                    whole_window, whole_window || relaxed, CostMap::build);
 }
 
 bool Planner::plan_try(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision,
@@ -794,7 +804,7 @@ bool Planner::plan_try(const HistogramGrid& sonar, bool use_sonar, const Histogr
     // The second and third tries (the whole window, the relaxed plan) come
     // after a try that found no way, and fail most often: a search that
     // fails settles every cell the goal can reach, the whole window's
-    // 12,000 in the walled lab, twice a plan. Whether the robot's cell can
+    // 12,000 in the walled lab. Whether the robot's cell can
     // be reached at all is a cheaper question (costs do not matter to it),
     // answered first for them (`ask_first`); only when it can does the
     // search run.

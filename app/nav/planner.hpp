@@ -17,9 +17,10 @@
 //!   there is room, and down the middle of a passage where there is not.
 //! A wide sonar beam smears a doorway's jambs into the opening from afar
 //! (the nearest reflector anywhere in the 15 deg cone answers), so a door
-//! 2 m away can look closed; when no plan exists, a relaxed one lets the
-//! robot cross sonar cells at a high cost, which brings it close enough for
-//! beams to pass through the opening and clear it. The camera's cells stay
+//! 2 m away can look closed; when no plan exists, a relaxed one (inside the
+//! region round the robot and the goal) lets the robot cross sonar cells at
+//! a high cost, which brings it close enough for beams to pass through the
+//! opening and clear it. The camera's cells stay
 //! impassable, and the navigator's safety layer still stops the robot short
 //! of anything mapped.
 //! Unknown cells are free: the plan is optimistic and re-planned as the grid
@@ -125,18 +126,21 @@ public:
     //! `whole_window`: search the whole window, not the region round the
     //! robot and the goal (the navigator's second try when the region holds
     //! no way: a dead end's way out may lie behind the robot).
+    //! A whole-window or relaxed plan first asks whether the robot's cell
+    //! can be reached at all (the same answer, less work when it cannot).
     bool plan(const HistogramGrid& sonar, bool use_sonar, const HistogramGrid& vision, bool use_vision, double robot_x_m,
               double robot_y_m, double goal_x_m, double goal_y_m, bool relaxed = false,
               const HistogramGrid* floor_seen = nullptr, bool whole_window = false);
 
     //! The navigator's three tries, on the same grids, in order until one
     //! reaches the robot: the region, the whole window, and the relaxed plan
-    //! (with `floor_seen`). Plans as those three plan() calls would, and
+    //! in the region (with `floor_seen`). Plans as those three plan() calls would, and
     //! leaves the same plan behind, with less work where a try must fail:
     //! `last_failed` (the previous call's strict tries found no way: it
     //! failed, or only its relaxed plan reached the robot) makes the region's
     //! try ask first whether a way exists at all; the relaxed try is skipped
-    //! when no sonar cell is crossable (its map is then the whole window's).
+    //! when no sonar cell is crossable (its map is then part of the whole
+    //! window's, which holds no way).
     struct Outcome {
         bool planned;
         bool relaxed;  //!< only the relaxed plan reached the robot

@@ -415,6 +415,38 @@ TEST(NavPlanner, ARelaxedPlanCrossesSonarCellsButNotTheCameras) {
     CHECK_FALSE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, true));
 }
 
+namespace {
+// A sonar wall across the window at column 65 (x 6.5 m), solid (held at
+// relaxed_sonar_solid) except rows from_iy..to_iy, held just below it: the
+// only way from the robot at (5.05, 5.05) to the goal at (8.05, 5.05) is a
+// relaxed one through those rows.
+void solid_wall_crossable_in(int from_iy, int to_iy) {
+    const uint8_t solid = PlannerConfig{}.relaxed_sonar_solid;
+    for (int iy = g_sonar.origin_iy(); iy < g_sonar.origin_iy() + 128; ++iy) {
+        g_sonar.set(65, iy, iy >= from_iy && iy <= to_iy ? static_cast<uint8_t>(solid - 1) : solid);
+    }
+}
+}  // namespace
+
+TEST(NavPlanner, TheThreeTriesRelaxedPlanCrossesWhereTheRegionRoundTheRobotAndTheGoalReaches) {
+    solid_wall_crossable_in(40, 60);  // y 4.0-6.1 m: beside the robot and the goal
+    const Planner::Outcome outcome =
+        g_planner.plan_with_fallbacks(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, nullptr, false);
+    CHECK_TRUE(outcome.planned);
+    CHECK_TRUE(outcome.relaxed);
+}
+
+TEST(NavPlanner, TheThreeTriesRelaxedPlanDoesNotLookBeyondTheRegionRoundTheRobotAndTheGoal) {
+    // y 9.5-10.5 m: the region reaches 3 m beyond the robot and the goal
+    // (y 8.05); the whole window, 6.4 m.
+    solid_wall_crossable_in(95, 105);
+    const Planner::Outcome outcome =
+        g_planner.plan_with_fallbacks(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, nullptr, false);
+    CHECK_FALSE(outcome.planned);
+    // A relaxed plan asked for the whole window finds that way.
+    CHECK_TRUE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, true, nullptr, true));
+}
+
 TEST(NavPlanner, ARelaxedPlanWithTheFloorGridCrossesOnlyWhatTheCameraSawBare) {
     static HistogramGrid floor;
     floor.clear();
@@ -1249,7 +1281,7 @@ TEST(NavPlanner, AWholeWindowPlanAnswersAsItsSearchAloneWouldOnRandomGrids) {
 }
 
 TEST(NavPlanner, ItsThreeTriesInOneCallPlanAsTheThreeCallsWouldOnRandomGrids) {
-    // The region, the whole window, the relaxed plan: plan_with_fallbacks
+    // The region, the whole window, the relaxed plan in the region: plan_with_fallbacks
     // against the same three plan() calls on a second planner, after a plan
     // that found a way and after one that found none, with and without the
     // floor grid; the same answer, the same relaxed flag, the same waypoint.
@@ -1284,7 +1316,7 @@ TEST(NavPlanner, ItsThreeTriesInOneCallPlanAsTheThreeCallsWouldOnRandomGrids) {
         bool planned = three_calls.plan(g_sonar, true, g_vision, true, 5.05, 5.05, goal_x, goal_y) ||
                        three_calls.plan(g_sonar, true, g_vision, true, 5.05, 5.05, goal_x, goal_y, false, nullptr, true);
         if (!planned) {
-            relaxed = three_calls.plan(g_sonar, true, g_vision, true, 5.05, 5.05, goal_x, goal_y, true, floor_seen, true);
+            relaxed = three_calls.plan(g_sonar, true, g_vision, true, 5.05, 5.05, goal_x, goal_y, true, floor_seen);
             planned = relaxed;
         }
         CHECK_EQUAL(planned, one.planned);
