@@ -42,6 +42,14 @@ struct NavParameters {
     //! near a blue base the camera saw cut by its view's edge are obstacles
     //! until it has seen them bare (NavigatorConfig::camera_doubt_m); 0 off.
     double camera_doubt_m = 0.3;
+    //! ... and cells this far behind a short blue base (one the sonar's
+    //! beams pass over), on the camera's ray, likewise
+    //! (NavigatorConfig::camera_doubt_depth_m); 0 off. Measured (best, five
+    //! simulation seeds): rooms 1000 of 1000 against 997 (room 18's
+    //! collisions), the fields and the suite unchanged; at 0.5 m the doubt
+    //! reached past a thin box onto room 127's goal, where the camera
+    //! cannot look (its near row is 0.77 m out) and the robot was held short.
+    double camera_doubt_depth_m = 0.25;
     //! The best method's camera model (app/nav/methods.cpp, where the
     //! defaults are explained; the seed method reads neither): the least
     //! spread of a blue cell's points (VisionGridConfig::min_spread_m) and

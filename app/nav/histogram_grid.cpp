@@ -557,5 +557,86 @@ int VisionGridUpdater::mark_doubt_beside_blue(HistogramGrid& grid, const Histogr
     return raised;
 }
 
+int VisionGridUpdater::mark_doubt_behind_short_blue(HistogramGrid& grid, const HistogramGrid& floor,
+                                                    const HistogramGrid& sonar, const SonarSample* samples,
+                                                    int sample_count, double depth_m, uint8_t level,
+                                                    double camera_x_m, double camera_y_m, double keep_clear_m) {
+    FW_ASSERT(sample_count >= 0 && sample_count <= kMaxSonarSamples);
+    FW_ASSERT(sample_count == 0 || samples != nullptr);
+    FW_ASSERT(depth_m >= 0.0 && depth_m <= 1.0);
+    // Each reading's axis once (not once a blue cell).
+    double axis_c[kMaxSonarSamples], axis_s[kMaxSonarSamples];
+    for (int i = 0; i < sample_count; ++i) {
+        axis_c[i] = std::cos(samples[i].axis_rad);
+        axis_s[i] = std::sin(samples[i].axis_rad);
+    }
+    const double cos_axis = std::cos(kPassedOverAxis_rad);
+    auto passed_over = [&](double x_m, double y_m) {
+        for (int i = 0; i < sample_count; ++i) {
+            const SonarSample& sample = samples[i];
+            if (!sample.valid) {
+                continue;
+            }
+            const double ox = x_m - sample.sensor_x_m, oy = y_m - sample.sensor_y_m;
+            const double along = ox * axis_c[i] + oy * axis_s[i];
+            const double d2 = ox * ox + oy * oy;
+            // In front, near the axis (along / d >= cos), and short of the echo.
+            if (along > 0.0 && along * along >= cos_axis * cos_axis * d2 &&
+                std::sqrt(d2) < sample.range_m - kPassedOverMargin_m) {
+                return true;
+            }
+        }
+        return false;
+    };
+    // Half-cell steps along the ray: every cell it crosses is met at least
+    // once (a cell met twice is at `level` the second time and left alone).
+    const double step_m = 0.5 * kCellSize_m;
+    const int steps = static_cast<int>(depth_m / step_m + 1e-9);  // at most 20
+    const double keep2 = keep_clear_m * keep_clear_m;
+    int raised = 0;
+    for (int dy = 0; dy < last_size_; ++dy) {
+        for (int dx = 0; dx < last_size_; ++dx) {
+            if (blue_[dy * last_size_ + dx] == 0) {
+                continue;
+            }
+            const int bx = last_low_ix_ + dx, by = last_low_iy_ + dy;
+            bool echoed = false;
+            for (int ey = -1; ey <= 1 && !echoed; ++ey) {
+                for (int ex = -1; ex <= 1 && !echoed; ++ex) {
+                    echoed = sonar.at(bx + ex, by + ey) > 0;
+                }
+            }
+            const double blue_x_m = cell_centre_m(bx), blue_y_m = cell_centre_m(by);
+            if (echoed || !passed_over(blue_x_m, blue_y_m)) {
+                continue;
+            }
+            const double ray_x = blue_x_m - camera_x_m, ray_y = blue_y_m - camera_y_m;
+            const double ray_m = std::hypot(ray_x, ray_y);
+            if (ray_m <= 0.0) {
+                continue;
+            }
+            for (int k = 1; k <= steps; ++k) {
+                const double t = step_m * k / ray_m;
+                const int ix = cell_index(blue_x_m + t * ray_x), iy = cell_index(blue_y_m + t * ray_y);
+                const int nx = ix - last_low_ix_, ny = iy - last_low_iy_;
+                const bool in_square = nx >= 0 && nx < last_size_ && ny >= 0 && ny < last_size_;
+                if (in_square && in_view_[ny * last_size_ + nx] != 0) {
+                    continue;  // seen this frame: blue (counted) or bare (cleared)
+                }
+                if (floor.at(ix, iy) != 0 || grid.at(ix, iy) >= level) {
+                    continue;
+                }
+                const double rx = cell_centre_m(ix) - camera_x_m, ry = cell_centre_m(iy) - camera_y_m;
+                if (rx * rx + ry * ry < keep2) {
+                    continue;
+                }
+                grid.set(ix, iy, level);
+                ++raised;
+            }
+        }
+    }
+    return raised;
+}
+
 }  // namespace nav
 }  // namespace app

@@ -265,6 +265,37 @@ public:
                                uint8_t level, double robot_x_m, double robot_y_m, double heading_rad,
                                double keep_clear_m);
 
+    //! Option beyond the thesis (room 18's hazard: README, "Navigation"),
+    //! after clear_floor() of the same frame: a short blue base seen by one
+    //! face may reach farther behind it, away from the camera, than the
+    //! doubt beside its cells covers (a 0.86 m box whose hidden corner lay
+    //! 0.45 m beyond its seen cells). For each cell with blue in this frame
+    //! that is a short obstacle, the cells on the ray from the camera
+    //! through it, out to depth_m beyond it, that the camera did not see
+    //! this frame and has never seen bare (`floor` 0) are raised to `level`
+    //! (cells within keep_clear_m of the camera's centre never). A short
+    //! obstacle: no sonar echo in or next to the cell, and one of this
+    //! cycle's `samples` passes over it (kPassedOverAxis_rad and
+    //! kPassedOverMargin_m below); a tall blue base answers the ring, a
+    //! short one lets its beams through to what lies beyond. Returns the
+    //! cells raised.
+    int mark_doubt_behind_short_blue(HistogramGrid& grid, const HistogramGrid& floor, const HistogramGrid& sonar,
+                                     const SonarSample* samples, int sample_count, double depth_m, uint8_t level,
+                                     double camera_x_m, double camera_y_m, double keep_clear_m);
+
+    //! A beam passes over a cell when its axis runs within this of the
+    //! cell's centre (of the cone's 7.5 deg half angle): a tall face near the
+    //! cone's edge may go unanswered (a smooth one at a slant sends its echo
+    //! away), so only near its axis does a beam's reach say the cell is
+    //! empty at the ring's height. Measured (best, 100 fields, five
+    //! simulation seeds): with the whole cone the fields, whose walls are all
+    //! tall, lost 19 of 454 ways; at 3 deg none.
+    static constexpr double kPassedOverAxis_rad = 3.0 * 3.14159265358979323846 / 180.0;
+    //! ... and its echo lies beyond the cell's centre by more than this: the
+    //! echo's own cell and the next (a range read off a reflector anywhere
+    //! in its cell).
+    static constexpr double kPassedOverMargin_m = 0.2;
+
 private:
     int last_size_ = 0;  // the square of the last add_frame()
     int last_low_ix_ = 0;

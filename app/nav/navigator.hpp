@@ -77,6 +77,11 @@ struct NavigatorConfig {
     //! (VisionGridUpdater::mark_doubt_beside_blue); 0 is off. Not the
     //! robot's own cells (within robot_radius_m of its centre).
     double camera_doubt_m = 0.0;
+    //! With camera_clears_floor and the sonar: the cells this far behind a
+    //! short blue cell of the frame, on the ray from the camera, unseen this
+    //! frame and never seen bare, are obstacles in doubt too
+    //! (VisionGridUpdater::mark_doubt_behind_short_blue); 0 is off.
+    double camera_doubt_depth_m = 0.0;
     double robot_radius_m = 0.26;
     //! Nothing stands where the robot stands: every cycle, the sonar and
     //! camera cells whose centre is nearer than this to the robot's centre

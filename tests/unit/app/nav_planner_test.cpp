@@ -843,6 +843,61 @@ TEST(NavCameraFloor, NeverDoubtsTheCellsTheRobotStandsOn) {
     LONGS_EQUAL(kDoubtLevel, g_vision.at(54, 50));  // 0.4 m: beside the blue, unseen
 }
 
+// The doubt behind a short blue base: a blue cell at (6.45, 5.05), cell
+// (64, 50), 1.4 m ahead and in view; the cells behind it on the camera's ray
+// (+x) are beyond the view's far edge (1.5 m). A beam from the robot along
+// +x with its echo at 3 m passes over it: a base below the ring.
+namespace {
+constexpr double kDepth_m = 0.25;
+HistogramGrid& empty_sonar() {
+    static HistogramGrid sonar;
+    sonar.clear();
+    sonar.recenter(5.05, 5.05);
+    return sonar;
+}
+int doubt_behind(app::nav::VisionGridUpdater& updater, const HistogramGrid& sonar, double echo_m, double axis_rad) {
+    const app::nav::SonarSample beam{echo_m, 5.05, 5.05, axis_rad, true};
+    return updater.mark_doubt_behind_short_blue(g_vision, g_sonar, sonar, &beam, 1, kDepth_m, kDoubtLevel, 5.05, 5.05,
+                                                kRobotRadius_m);
+}
+}  // namespace
+
+TEST(NavCameraFloor, RaisesTheUnseenCellsBehindAShortBlueCellOnTheCamerasRay) {
+    see_blue_at(updater, config, footprint, 6.45, 5.05);
+    CHECK_TRUE(doubt_behind(updater, empty_sonar(), 3.0, 0.0) > 0);
+    LONGS_EQUAL(kDoubtLevel, g_vision.at(65, 50));  // 1.5 m ahead: out of view
+    LONGS_EQUAL(kDoubtLevel, g_vision.at(66, 50));
+    LONGS_EQUAL(0, g_vision.at(68, 50));  // 0.3 m behind the blue cell: beyond the depth
+    LONGS_EQUAL(0, g_vision.at(64, 52));  // beside it: not this rule's
+}
+
+TEST(NavCameraFloor, RaisesNothingBehindABlueCellTheBeamsEchoComesFrom) {
+    see_blue_at(updater, config, footprint, 6.45, 5.05);
+    LONGS_EQUAL(0, doubt_behind(updater, empty_sonar(), 1.5, 0.0));  // a tall base answers at 1.4 m
+    LONGS_EQUAL(0, g_vision.at(65, 50));
+}
+
+TEST(NavCameraFloor, RaisesNothingBehindABlueCellOnlyTheEdgeOfABeamsConePassesOver) {
+    see_blue_at(updater, config, footprint, 6.45, 5.05);
+    LONGS_EQUAL(0, doubt_behind(updater, empty_sonar(), 3.0, 5.0 * kPi / 180.0));  // 5 deg off its axis
+    LONGS_EQUAL(0, g_vision.at(65, 50));
+}
+
+TEST(NavCameraFloor, RaisesNothingBehindABlueCellTheSonarGridEchoesFrom) {
+    HistogramGrid& sonar = empty_sonar();
+    sonar.set(65, 51, 1);  // next to the blue cell: a tall base the ring maps
+    see_blue_at(updater, config, footprint, 6.45, 5.05);
+    LONGS_EQUAL(0, doubt_behind(updater, sonar, 3.0, 0.0));
+}
+
+TEST(NavCameraFloor, DoesNotRaiseACellBehindABlueCellThatTheCameraHasSeenBare) {
+    g_sonar.set(66, 50, 1);  // the floor grid: seen bare once
+    see_blue_at(updater, config, footprint, 6.45, 5.05);
+    (void)doubt_behind(updater, empty_sonar(), 3.0, 0.0);
+    LONGS_EQUAL(kDoubtLevel, g_vision.at(65, 50));
+    LONGS_EQUAL(0, g_vision.at(66, 50));
+}
+
 namespace {
 // The planner and the layer, held for 3 cycles before the blockers count.
 // A sonar wall 0.4 m ahead across the whole window (the body would have 7
