@@ -88,9 +88,6 @@ void Planner::configure(const PlannerConfig& config) {
         for (uint32_t& c : cost_to_goal_) {
             c = kUnreached;
         }
-        for (int16_t& p : heap_position_) {
-            p = -1;
-        }
         arrays_as_configured_ = true;
     }
     searched_x0_ = 0;
@@ -389,7 +386,7 @@ bool Planner::use_avx2(bool on) {
 }
 
 // A search is a function of its two ends, its region and the region's cell
-// costs alone (nothing outside the region is read; the heap and the
+// costs alone (nothing outside the region is read; the buckets and the
 // heuristic are its own scratch), and leaves cost_to_goal_ holding its
 // result until the next. When all of those are as they were at the last
 // search, that result is still there, bit for bit, and the search is not
@@ -429,10 +426,10 @@ bool Planner::search_repeats(int goal_local, int stop_local) const {
 }
 
 void Planner::run_search(int goal_local, int stop_local) {
-    // Every cell is kUnreached and out of the heap before a search: a search
-    // writes costs only inside its region, so clearing the last search's
-    // region restores that (a whole-window memset per search was a tenth of
-    // the planner's instructions in the walled lab, the region being smaller).
+    // Every cell is kUnreached before a search: a search writes costs only
+    // inside its region, so clearing the last search's region restores that
+    // (a whole-window memset per search was a tenth of the planner's
+    // instructions in the walled lab, the region being smaller).
     // (kUnreached is all ones: a byte fill.)
     static_assert(kUnreached == 0xFFFFFFFFu, "a row of kUnreached is a row of 0xFF bytes");
     for (int y = searched_y0_; y <= searched_y1_; ++y) {
@@ -443,19 +440,25 @@ void Planner::run_search(int goal_local, int stop_local) {
     searched_x1_ = region_x1_;
     searched_y0_ = region_y0_;
     searched_y1_ = region_y1_;
-    heap_size_ = 0;
     settled_cells_ = 0;
-    // A*: the heap is ordered by cost so far plus the octile distance to the
-    // robot's cell (10 a straight step, 14 a diagonal one: never more than
-    // the true cost, and consistent, so a settled cell's cost is final and
-    // the search may stop at the robot's cell). Each heap slot keeps its
-    // cell's priority beside it (heap_key_), so a comparison is one load.
+    // A*: cells wait in buckets by their priority, the cost so far plus the
+    // octile distance to the robot's cell (10 a straight step, 14 a diagonal
+    // one: never more than the true cost, and consistent, so a settled
+    // cell's cost is final, the priorities taken out never fall, and the
+    // search may stop at the robot's cell). A step raises a priority by at
+    // most 14 + 254 + 14 (the step, the cell entered, the heuristic's
+    // change), so the cells waiting span fewer than kBuckets priorities, and
+    // a ring of buckets, one priority each, holds them in order (Dial's
+    // queue): a cell is put in, moved and taken out in a few instructions
+    // (the binary heap's ~14 levels of dependent loads were half the walled
+    // lab's run). Within a bucket the cells wait in line: the first put in
+    // comes out first, and a cell whose cost falls goes to the back of its
+    // new priority's line. That order of equal priorities decides which of
+    // equally cheap ways the plan takes (the tests run a plainly written
+    // search with the same order beside this one).
     // The octile distances of the region's rows are worked out before the
     // search, a row at a time (16-bit lanes, vectorized: pmaxsw, pminsw),
-    // and a push looks its cell's up: at the push, nine instructions of
-    // the cell's x, y, their distances, min and max were 9 M instructions of
-    // the walled lab's searches. (The same sums: the keys, and so the heap's
-    // order, are the same.)
+    // and a step looks its cell's up.
     const int stop_x = stop_local % kGridCells, stop_y = stop_local / kGridCells;
     static_assert(kDiagonalStep * kGridCells <= INT16_MAX, "an octile distance across the window fits 16 bits");
     {
@@ -476,84 +479,97 @@ void Planner::run_search(int goal_local, int stop_local) {
     }
     const uint16_t* const octile = octile_to_robot_;
     // Indices are unsigned (size_t) in the loop: a window cell's x and y
-    // are then a mask and a shift, and a heap slot needs no sign extension.
-    int16_t* const heap = heap_;
-    uint32_t* const heap_key = heap_key_;
-    int16_t* const heap_position = heap_position_;
+    // are then a mask and a shift.
+    static_assert(kBuckets > 2 * kDiagonalStep + kImpassable - 1, "the waiting cells' priorities fit the ring");
+    static_assert((kBuckets & (kBuckets - 1)) == 0 && kBuckets % 64 == 0, "a ring of whole 64-bit words");
+    constexpr size_t kRingMask = kBuckets - 1;
+    int16_t* const next_in = bucket_next_;
+    int16_t* const prev_in = bucket_prev_;
+    int16_t* const head = bucket_head_;
+    int16_t* const tail = bucket_tail_;
+    uint64_t* const filled = bucket_filled_;  // bit b: bucket b holds a cell
+    std::memset(filled, 0, sizeof bucket_filled_);
     uint32_t* const cost = cost_to_goal_;
     const uint8_t* const cell_cost = cell_cost_;
-    size_t size = 0;  // heap_size_ while the search runs
-    auto place = [&](size_t position, int16_t item, uint32_t key) {
-        heap[position] = item;
-        heap_key[position] = key;
-        heap_position[item] = static_cast<int16_t>(position);
+    size_t waiting = 0;  // cells in the buckets
+    // (A cell's bucket is its priority's low bits; the head and tail of an
+    // empty bucket are stale, its bit in `filled` says so.)
+    auto put = [&](size_t cell, uint32_t priority) __attribute__((always_inline)) {
+        const size_t b = priority & kRingMask;
+        const uint64_t bit = uint64_t{1} << (b % 64);
+        const int16_t last = (filled[b / 64] & bit) != 0 ? tail[b] : int16_t{-1};
+        prev_in[cell] = last;
+        next_in[cell] = -1;
+        if (last >= 0) {
+            next_in[last] = static_cast<int16_t>(cell);
+        } else {
+            head[b] = static_cast<int16_t>(cell);
+        }
+        tail[b] = static_cast<int16_t>(cell);
+        filled[b / 64] |= bit;
+        ++waiting;
     };
-    auto sift_up = [&](size_t position, int16_t item, uint32_t key) {
-        while (position > 0) {
-            const size_t parent = (position - 1) / 2;
-            if (!(key < heap_key[parent])) {
-                break;
-            }
-            place(position, heap[parent], heap_key[parent]);
-            position = parent;
+    auto take_out = [&](size_t cell, uint32_t priority) __attribute__((always_inline)) {
+        const size_t b = priority & kRingMask;
+        const int16_t before = prev_in[cell], after = next_in[cell];
+        if (before >= 0) {
+            next_in[before] = after;
+        } else {
+            head[b] = after;
         }
-        place(position, item, key);
+        if (after >= 0) {
+            prev_in[after] = before;
+        } else {
+            tail[b] = before;
+        }
+        if (before < 0 && after < 0) {
+            filled[b / 64] &= ~(uint64_t{1} << (b % 64));
+        }
+        --waiting;
     };
-    // The root's removal: the hole at the root goes down the path of smaller
-    // children to a leaf (each child moved up, one comparison a level: the
-    // two children's), and the last slot's cell, which belongs near the
-    // bottom, climbs back from there past the moved keys that are not
-    // smaller than its own. It ends where the textbook sift-down (stop at the
-    // first child that is not smaller) puts it: the path's keys rise, and
-    // it stands just below those smaller than its key, above any equal one,
-    // so the heap's slots, and the order of equal keys, are the same.
-    // The slot after the heap's last holds kUnreached (a key no cell has: a
-    // cost is under 2^24), so a left child that is the last needs no check
-    // of its right: kUnreached is never smaller; which child is smaller is
-    // a coin toss to the branch predictor, so it is chosen without a branch.
-    // (`size` is already one less: the old last slot is out of the heap.)
-    auto pop_root = [&]() {
-        const int16_t item = heap[size];
-        const uint32_t key = heap_key[size];
-        heap_key[size] = kUnreached;
-        size_t position = 0;
-        for (size_t child = 1; child < size; child = 2 * position + 1) {
-            child += static_cast<size_t>(heap_key[child + 1] < heap_key[child]);
-            place(position, heap[child], heap_key[child]);
-            position = child;
+    // The lowest priority waiting: the first filled bucket from the last
+    // one taken, round the ring (the lowest is at most kBuckets - 1 past it).
+    size_t at_bucket = 0;
+    auto take_lowest = [&]() -> size_t {
+        size_t word = at_bucket / 64;
+        uint64_t bits = filled[word] & (~uint64_t{0} << (at_bucket % 64));
+        for (size_t looked = 0; bits == 0 && looked < kBuckets / 64; ++looked) {
+            word = (word + 1) % (kBuckets / 64);
+            bits = filled[word];
         }
-        while (position > 0) {
-            const size_t parent = (position - 1) / 2;
-            if (heap_key[parent] < key) {
-                break;
-            }
-            place(position, heap[parent], heap_key[parent]);
-            position = parent;
+        FW_ASSERT(bits != 0);
+        const size_t b = word * 64 + static_cast<size_t>(__builtin_ctzll(bits));
+        at_bucket = b;
+        const size_t cell = static_cast<size_t>(head[b]);
+        const int16_t after = next_in[cell];
+        if (after >= 0) {
+            head[b] = after;
+            prev_in[after] = -1;
+        } else {
+            filled[b / 64] &= ~(uint64_t{1} << (b % 64));
         }
-        place(position, item, key);
+        --waiting;
+        return cell;
     };
     // A step onto `next` at the cost `candidate` (the current cell's, the
-    // step's and next's own), passability already checked.
-    // (Inlined at each of its nine calls: GCC's heuristics otherwise make it
-    // a call, with every captured pointer loaded through the closure.)
+    // step's and next's own), passability already checked. A cell with a
+    // cost waits in a bucket (a settled one is never bettered: consistency).
+    // (Inlined at each of its nine calls.)
     auto relax = [&](size_t next, uint32_t candidate) __attribute__((always_inline)) {
-        if (candidate >= cost[next]) {
+        const uint32_t old = cost[next];
+        if (candidate >= old) {
             return;
         }
         cost[next] = candidate;
-        const int16_t position = heap_position[next];
-        size_t at = static_cast<size_t>(position);
-        if (position < 0) {
-            at = size++;
-            heap_key[size] = kUnreached;  // the slot after the last (pop_root)
+        if (old != kUnreached) {
+            take_out(next, old + octile[next]);
         }
-        sift_up(at, static_cast<int16_t>(next), candidate + octile[next]);
+        put(next, candidate + octile[next]);
     };
 
     cost[goal_local] = 0;
-    place(0, static_cast<int16_t>(goal_local), octile[goal_local]);
-    size = 1;
-    heap_key[1] = kUnreached;
+    at_bucket = octile[goal_local] & kRingMask;
+    put(static_cast<size_t>(goal_local), octile[goal_local]);
     // The region's inside (every neighbour in it) as unsigned ranges: x - (x0 + 1) < x1 - x0 - 1.
     const size_t inner_x0 = static_cast<size_t>(region_x0_ + 1), inner_y0 = static_cast<size_t>(region_y0_ + 1);
     // (A region two cells wide or less has no inside.)
@@ -561,13 +577,8 @@ void Planner::run_search(int goal_local, int stop_local) {
     const size_t inner_height = static_cast<size_t>(clamp_int(region_y1_ - region_y0_ - 1, 0, kGridCells));
     const size_t stop = static_cast<size_t>(stop_local);
     int settled = 0;
-    while (size > 0) {
-        const size_t current = static_cast<size_t>(heap[0]);
-        heap_position[current] = -1;
-        --size;
-        if (size > 0) {
-            pop_root();
-        }
+    while (waiting > 0) {
+        const size_t current = take_lowest();
         ++settled;
         if (current == stop) {
             // Every cell of the robot's way down to the goal has a lower cost
@@ -579,7 +590,7 @@ void Planner::run_search(int goal_local, int stop_local) {
         if (cx - inner_x0 < inner_width && cy - inner_y0 < inner_height) {
             // Inside the region's border, as most cells are: all eight
             // neighbours are in the region, each read once, and relaxed in
-            // kSteps' order (the heap's order of equal keys depends on it).
+            // kSteps' order (the buckets' order of equal keys depends on it).
             const uint8_t* c = cell_cost + current;
             const uint32_t east = c[1], west = c[-1], north = c[kGridCells], south = c[-kGridCells];
             const uint32_t straight = current_cost + kStraightStep, diagonal = current_cost + kDiagonalStep;
@@ -623,14 +634,9 @@ void Planner::run_search(int goal_local, int stop_local) {
             relax(static_cast<size_t>(next), current_cost + st.cost + cell_cost[next]);
         }
     }
-    heap_size_ = static_cast<int>(size);
     settled_cells_ = settled;
-    // Out of the heap again: what is left in it (heap_position_ is all -1
-    // between searches; connected() does not touch it).
-    for (int position = 0; position < heap_size_; ++position) {
-        heap_position_[heap_[position]] = -1;
-    }
-    heap_size_ = 0;
+    // What still waits needs no clearing: the next search starts with no
+    // bucket filled and every cell kUnreached, so no stale link is read.
 }
 
 bool Planner::crossable_sonar_cell(const uint8_t* sonar_row, const uint8_t* floor_row, unsigned column,
@@ -941,7 +947,7 @@ int Planner::connected_by_rows(int goal_local, int stop_local) {
 // meet, no when either runs out of cells first (the robot's pocket or the
 // goal's walled box is all there is on that side). The work is at most
 // twice the smaller side's cells, a byte per cell. Scratch: the transform's
-// array as the marks, two of the heap's arrays as the two queues.
+// array as the marks, the search's bucket links as the two queues.
 // settled_cells_ counts the cells flooded.
 bool Planner::connected_by_floods(int goal_local, int stop_local) {
     if (goal_local == stop_local) {
@@ -949,12 +955,11 @@ bool Planner::connected_by_floods(int goal_local, int stop_local) {
     }
     uint8_t* side = distance_scratch_;  // 0 not reached, 1 from the goal, 2 from the robot
     std::memset(side, 0, kPlannerCells);
-    // The goal's queue in heap_, the robot's in heap_key_: both scratch
-    // between searches (heap_position_, which the search needs all -1, is
-    // left alone).
+    // The goal's queue in bucket_next_, the robot's in bucket_prev_: both
+    // scratch between searches (a search reads a link only after writing it).
     int head[2] = {0, 0}, tail[2] = {1, 1};
-    heap_[0] = static_cast<int16_t>(goal_local);
-    heap_key_[0] = static_cast<uint32_t>(stop_local);
+    bucket_next_[0] = static_cast<int16_t>(goal_local);
+    bucket_prev_[0] = static_cast<int16_t>(stop_local);
     side[goal_local] = 1;
     side[stop_local] = 2;
     settled_cells_ = 0;
@@ -970,9 +975,9 @@ bool Planner::connected_by_floods(int goal_local, int stop_local) {
         }
         int current = 0;
         if constexpr (k == 0) {
-            current = heap_[head[0]];
+            current = bucket_next_[head[0]];
         } else {
-            current = static_cast<int>(heap_key_[head[1]]);
+            current = bucket_prev_[head[1]];
         }
         ++head[k];
         ++settled_cells_;
@@ -989,9 +994,9 @@ bool Planner::connected_by_floods(int goal_local, int stop_local) {
             }
             side[next] = mine;
             if constexpr (k == 0) {
-                heap_[tail[0]++] = static_cast<int16_t>(next);
+                bucket_next_[tail[0]++] = static_cast<int16_t>(next);
             } else {
-                heap_key_[tail[1]++] = static_cast<uint32_t>(next);
+                bucket_prev_[tail[1]++] = static_cast<int16_t>(next);
             }
         };
         if (cx > region_x0_ && cx < region_x1_ && cy > region_y0_ && cy < region_y1_) {

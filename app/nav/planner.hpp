@@ -29,8 +29,9 @@
 //! The plan. A search from the goal (8-connected, straight steps 10,
 //! diagonal 14, plus the band cost of the cell entered) gives the cells it
 //! settles their cost to the goal; it is A* towards the robot's cell (the
-//! octile distance as the heuristic) and stops when that cell is settled,
-//! inside a region round the robot and the goal. Between re-plans the robot
+//! octile distance as the heuristic; the cells wait in a ring of buckets,
+//! one priority each, in line within one) and stops when that cell is
+//! settled, inside a region round the robot and the goal. Between re-plans the robot
 //! follows the last plan from wherever it now is. A goal outside the window is replaced by the
 //! window cell nearest to it along the line from the robot (the window is
 //! 12.8 m; a large room's far wall may be outside it). The robot follows the
@@ -38,7 +39,7 @@
 //! cells in the outer quarter of lookahead_m (0.6-0.8 m) that the robot can
 //! reach in a straight line without crossing an impassable cell.
 //!
-//! Memory: nine arrays of one entry per window cell, 288 KiB; the
+//! Memory: eight arrays of one entry per window cell, 224 KiB; the
 //! firmware keeps the navigator (and this inside it) static. Bounded: each
 //! cell is settled once.
 #pragma once
@@ -260,10 +261,16 @@ private:
     static constexpr int kMaxConnectSweeps = 24;  // sweeps down and up before the floods take over
     unsigned __int128 passable_rows_[kGridCells];
     unsigned __int128 reached_rows_[kGridCells];
-    int16_t heap_[kPlannerCells];           // binary heap of local indices, ordered by cost_to_goal_
-    uint32_t heap_key_[kPlannerCells + 1];  // the priority of the cell in each heap slot (+1: the slot after the last)
-    int16_t heap_position_[kPlannerCells];  // -1 not in the heap (every entry, between searches)
-    int heap_size_ = 0;
+    // run_search()'s queue: a ring of buckets, one priority each (cost to
+    // the goal plus the octile distance to the robot, modulo kBuckets), each
+    // a line of the cells waiting at it, linked through the cells (-1 none).
+    // Between searches the links are the connectivity floods' two queues.
+    static constexpr int kBuckets = 512;  // a power of two over the 282 a step can raise a priority
+    int16_t bucket_next_[kPlannerCells];
+    int16_t bucket_prev_[kPlannerCells];
+    int16_t bucket_head_[kBuckets];               // stale where the bucket's bit is clear
+    int16_t bucket_tail_[kBuckets];               // (the same)
+    uint64_t bucket_filled_[kBuckets / 64] = {};  // bit b: bucket b holds a cell
 };
 
 }  // namespace nav

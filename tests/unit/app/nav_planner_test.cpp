@@ -7,6 +7,7 @@
 #include <cmath>
 #include <set>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include "nav/histogram_grid.hpp"
@@ -1420,66 +1421,43 @@ void for_each_step(const Planner& planner, int current, int x0, int y0, int x1, 
     }
 }
 
-// The planner's A* as it was first written (a bounds check per neighbour, a
-// whole-window reset per search), on the cost map the planner left behind
+// The planner's A* written plainly (a whole-window reset per search, an
+// ordered set for the queue), on the cost map the planner left behind
 // (cell_cost(), inside the region), from the goal's cell until the robot's
-// is settled; every cell's cost to the goal, world cells of the window.
+// is settled; every cell's cost to the goal, world cells of the window. The
+// order of cells is the planner's: the lowest priority first, and among
+// equal ones the one put in first, a cell whose cost falls being put in anew.
 struct ReferenceSearch {
     uint32_t cost[128 * 128];
-    int16_t heap[128 * 128];
-    uint32_t key[128 * 128];
-    int16_t position[128 * 128];
-    int size = 0;
+    uint64_t put_at[128 * 128];  // when each waiting cell was put in
 
     void run(const Planner& planner, int x0, int y0, int x1, int y1, int goal, int stop) {
-        for (int i = 0; i < 128 * 128; ++i) {
-            cost[i] = kUnreached;
-            position[i] = -1;
-        }
+        for (uint32_t& c : cost) c = kUnreached;
         auto priority = [&](int cell) {
             const int dx = std::abs(cell % 128 - stop % 128), dy = std::abs(cell / 128 - stop / 128);
             return cost[cell] + 10u * static_cast<uint32_t>(std::max(dx, dy)) + 4u * static_cast<uint32_t>(std::min(dx, dy));
         };
-        auto place = [&](int at, int item, uint32_t k) {
-            heap[at] = static_cast<int16_t>(item);
-            key[at] = k;
-            position[item] = static_cast<int16_t>(at);
-        };
-        auto sift_up = [&](int at, int item, uint32_t k) {
-            while (at > 0 && k < key[(at - 1) / 2]) {
-                place(at, heap[(at - 1) / 2], key[(at - 1) / 2]);
-                at = (at - 1) / 2;
-            }
-            place(at, item, k);
-        };
-        auto sift_down = [&](int at, int item, uint32_t k) {
-            for (int child = 2 * at + 1; child < size; child = 2 * at + 1) {
-                if (child + 1 < size && key[child + 1] < key[child]) ++child;
-                if (!(key[child] < k)) break;
-                place(at, heap[child], key[child]);
-                at = child;
-            }
-            place(at, item, k);
+        std::set<std::tuple<uint32_t, uint64_t, int>> waiting;  // local: freed before the test's leak check
+        uint64_t puts = 0;
+        auto put = [&](int cell) {
+            put_at[cell] = puts++;
+            waiting.insert({priority(cell), put_at[cell], cell});
         };
         cost[goal] = 0;
-        size = 0;
-        place(0, goal, priority(goal));
-        size = 1;
-        while (size > 0) {
-            const int current = heap[0];
-            position[current] = -1;
-            if (--size > 0) sift_down(0, heap[size], key[size]);
+        put(goal);
+        while (!waiting.empty()) {
+            const int current = std::get<2>(*waiting.begin());
+            waiting.erase(waiting.begin());
             if (current == stop) break;
             for_each_step(planner, current, x0, y0, x1, y1, [&](int next, uint32_t step) {
                 const uint32_t candidate = cost[current] + step;
                 if (candidate >= cost[next]) return;
-                cost[next] = candidate;
-                if (position[next] < 0) {
-                    ++size;
-                    sift_up(size - 1, next, priority(next));
-                } else {
-                    sift_up(position[next], next, priority(next));
+                if (cost[next] != kUnreached) {
+                    // (a settled cell is never bettered: the heuristic is consistent)
+                    CHECK_EQUAL(1u, waiting.erase({priority(next), put_at[next], next}));
                 }
+                cost[next] = candidate;
+                put(next);
             });
         }
     }
@@ -1509,14 +1487,14 @@ void cheapest_costs(const Planner& planner, int x0, int y0, int x1, int y1, int 
 
 }  // namespace
 
-TEST(NavPlanner, ItsSearchLeavesEveryCellTheCostTheFirstWrittenSearchGaveOnRandomGrids) {
+TEST(NavPlanner, ItsSearchLeavesEveryCellTheCostAPlainlyWrittenSearchGivesOnRandomGrids) {
     // One planner through a run of plans (regions of several sizes, whole
     // windows that ask first whether a way exists, ways found and none,
     // relaxed plans whose crossable cells cost 200), so that each search
     // starts from what the last left: the fast path inside the region, the
     // reset of only the last region, and the flood's borrowed queues must
     // leave every cell's cost as the reference's, the frontier's tentative
-    // costs included (the heap's order of equal keys decides them, and the
+    // costs included (the queue's order of equal keys decides them, and the
     // waypoint's descent reads them).
     TestRng rng{31337};
     static ReferenceSearch reference;
