@@ -288,8 +288,9 @@ public:
     //! cone's edge may go unanswered (a smooth one at a slant sends its echo
     //! away), so only near its axis does a beam's reach say the cell is
     //! empty at the ring's height. Measured (best, 100 fields, five
-    //! simulation seeds): with the whole cone the fields, whose walls are all
-    //! tall, lost 19 of 454 ways; at 3 deg none.
+    //! simulation seeds, the doubt 0.5 m deep): with the whole cone the
+    //! fields, whose walls are all tall, lost 19 of 454 ways; at 3 deg 4
+    //! (and none at the default depth, 0.25 m).
     static constexpr double kPassedOverAxis_rad = 3.0 * 3.14159265358979323846 / 180.0;
     //! ... and its echo lies beyond the cell's centre by more than this: the
     //! echo's own cell and the next (a range read off a reflector anywhere
