@@ -27,8 +27,11 @@ constexpr size_t kLogFlushPerTick_bytes = 1024;
 //! 10 Hz, so 1 KiB a tick (100 KiB/s) drains any backlog quickly while
 //! bounding each tick's write.
 constexpr size_t kTelemetryFlushPerTick_bytes = 1024;
-//! Largest console reply: `params` (about 30 lines of 120 characters).
-constexpr size_t kConsoleReply_bytes = 6144;
+//! Largest console reply: `params`, a line of up to 160 characters a
+//! parameter (6.4 KB for the 58 of issue 7's twelfth round; 6 KiB had cut
+//! off the last three), with room for as many again. Within the console's 16 KiB
+//! output ring (hal/linux/console_posix.cpp), which takes it in one write.
+constexpr size_t kConsoleReply_bytes = 12288;
 
 //! Re-open attempts of a vanished serial device: once a second.
 constexpr uint32_t kReopenInterval_ticks = kTicksPerSecond;

@@ -588,8 +588,9 @@ int VisionGridUpdater::mark_doubt_behind_short_blue(HistogramGrid& grid, const H
         }
         return false;
     };
-    // Half-cell steps along the ray: every cell it crosses is met at least
-    // once (a cell met twice is at `level` the second time and left alone).
+    // The ray sampled every half cell: a cell met twice is at `level` the
+    // second time and left alone; one the ray only clips at a corner may be
+    // missed, which the planner's inflation (0.36 m) covers.
     const double step_m = 0.5 * kCellSize_m;
     const int steps = static_cast<int>(depth_m / step_m + 1e-9);  // at most 20
     const double keep2 = keep_clear_m * keep_clear_m;
@@ -623,7 +624,7 @@ int VisionGridUpdater::mark_doubt_behind_short_blue(HistogramGrid& grid, const H
                 if (in_square && in_view_[ny * last_size_ + nx] != 0) {
                     continue;  // seen this frame: blue (counted) or bare (cleared)
                 }
-                if (floor.at(ix, iy) != 0 || grid.at(ix, iy) >= level) {
+                if (!grid.contains(ix, iy) || floor.at(ix, iy) != 0 || grid.at(ix, iy) >= level) {
                     continue;
                 }
                 const double rx = cell_centre_m(ix) - camera_x_m, ry = cell_centre_m(iy) - camera_y_m;

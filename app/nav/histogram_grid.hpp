@@ -273,7 +273,12 @@ public:
     //! that is a short obstacle, the cells on the ray from the camera
     //! through it, out to depth_m beyond it, that the camera did not see
     //! this frame and has never seen bare (`floor` 0) are raised to `level`
-    //! (cells within keep_clear_m of the camera's centre never). A short
+    //! (cells within keep_clear_m of the camera's centre never). Unlike the
+    //! doubt beside a base, a cell outside the frame's square counts as not
+    //! seen: clear_floor() records nothing there, so until the robot comes
+    //! near enough for the square to hold it the camera cannot clear it
+    //! either, and what lies behind a short base may be its own rest (room
+    //! 18's hidden corner lay 0.45 m behind the cells seen). A short
     //! obstacle: no sonar echo in or next to the cell, and one of this
     //! cycle's `samples` passes over it (kPassedOverAxis_rad and
     //! kPassedOverMargin_m below); a tall blue base answers the ring, a

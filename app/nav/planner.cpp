@@ -809,8 +809,8 @@ bool Planner::plan_try(const HistogramGrid& sonar, bool use_sonar, const Histogr
     }
     // The second and third tries (the whole window, the relaxed plan) come
     // after a try that found no way, and fail most often: a search that
-    // fails settles every cell the goal can reach, the whole window's
-    // 12,000 in the walled lab. Whether the robot's cell can
+    // fails settles every cell the goal can reach in its box (the whole
+    // window's 12,000 in the walled lab). Whether the robot's cell can
     // be reached at all is a cheaper question (costs do not matter to it),
     // answered first for them (`ask_first`); only when it can does the
     // search run.

@@ -155,8 +155,9 @@ public:
 
     //! Whether a world cell was an obstacle in the last plan's fused grid.
     bool occupied(int ix, int iy) const;  //!< inside the last plan's region
-    //! Cost to the goal of a world cell in the last plan (kUnreached: none,
-    //! and every cell after a plan whose robot cell the goal cannot reach).
+    //! Cost to the goal of a world cell in the last plan (kUnreached: none;
+    //! every cell after a plan that asked first and found no way, while a
+    //! search that ran and failed leaves the costs it reached).
     uint32_t cost_to_goal(int ix, int iy) const;
     //! The last plan's cost of entering a world cell (255: impassable), inside its region.
     uint8_t cell_cost(int ix, int iy) const;

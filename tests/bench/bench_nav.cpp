@@ -94,11 +94,13 @@ void cycle_without_frame() {
 }
 
 // The best method as the firmware sets it up: apply_best_method, the
-// camera doubt's default and the thesis camera's footprint on the floor.
+// camera doubts' defaults (beside and behind a base: firmware/parameters.hpp)
+// and the thesis camera's footprint on the floor.
 app::nav::NavigatorConfig best_config() {
     app::nav::NavigatorConfig config;
     app::nav::apply_best_method(&config);
     config.camera_doubt_m = 0.3;
+    config.camera_doubt_depth_m = 0.25;
     const app::vision::ThesisCameraParams params;
     const app::vision::ThesisCamera camera(params);
     const double rows = static_cast<double>(params.rows), cols = static_cast<double>(params.cols);

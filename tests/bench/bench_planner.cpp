@@ -97,7 +97,7 @@ void bench_planner() {
     clutter(Wall::camera);
     const Timing failing = time_plans(true);
     clutter(Wall::sonar);
-    const Timing relaxed = time_plans(true, true);
+    const Timing relaxed = time_plans(false, true);  // in its region, as the navigator's third try
     char note[112];
     (void)std::snprintf(note, sizeof note, "worst %.0f us, %d cells settled, %s", region.worst_us, region.settled,
                         region.found ? "a way found" : "no way");
@@ -110,7 +110,7 @@ void bench_planner() {
     bench::report("nav/planner: a plan that finds no way (whole window)", failing.median_us, "us", 2000.0, note);
     (void)std::snprintf(note, sizeof note, "worst %.0f us, %d cells settled, %s", relaxed.worst_us, relaxed.settled,
                         relaxed.found ? "a way found" : "no way");
-    bench::report("nav/planner: a relaxed plan through a wall of sonar cells (whole window)", relaxed.median_us, "us",
+    bench::report("nav/planner: a relaxed plan through a wall of sonar cells (its region)", relaxed.median_us, "us",
                   -1.0, note);
 }
 

@@ -856,10 +856,11 @@ HistogramGrid& empty_sonar() {
     sonar.recenter(5.05, 5.05);
     return sonar;
 }
-int doubt_behind(app::nav::VisionGridUpdater& updater, const HistogramGrid& sonar, double echo_m, double axis_rad) {
+int doubt_behind(app::nav::VisionGridUpdater& updater, const HistogramGrid& sonar, double echo_m, double axis_rad,
+                 double keep_clear_m = kRobotRadius_m) {
     const app::nav::SonarSample beam{echo_m, 5.05, 5.05, axis_rad, true};
     return updater.mark_doubt_behind_short_blue(g_vision, g_sonar, sonar, &beam, 1, kDepth_m, kDoubtLevel, 5.05, 5.05,
-                                                kRobotRadius_m);
+                                                keep_clear_m);
 }
 }  // namespace
 
@@ -889,6 +890,49 @@ TEST(NavCameraFloor, RaisesNothingBehindABlueCellTheSonarGridEchoesFrom) {
     sonar.set(65, 51, 1);  // next to the blue cell: a tall base the ring maps
     see_blue_at(updater, config, footprint, 6.45, 5.05);
     LONGS_EQUAL(0, doubt_behind(updater, sonar, 3.0, 0.0));
+}
+
+TEST(NavCameraFloor, LeavesACellBehindABlueCellThatIsInViewThisFrameAsTheCameraSawIt) {
+    static app::nav::FloorPoint blue[12];  // two blue cells on the ray, both in view: (60, 50) and (61, 50)
+    for (int k = 0; k < 12; ++k) {
+        blue[k] = app::nav::FloorPoint{k < 6 ? 6.05 : 6.15, 5.05};
+    }
+    (void)updater.add_frame(g_vision, config, 5.05, 5.05, blue, 12);
+    (void)updater.clear_floor(g_vision, g_sonar, config, footprint, 5.05, 5.05, 0.0);
+    (void)doubt_behind(updater, empty_sonar(), 3.0, 0.0);
+    LONGS_EQUAL(1, g_vision.at(61, 50));  // one frame's blue, not raised to the doubt's level
+}
+
+TEST(NavCameraFloor, NeverRaisesACellBehindABlueCellWithinTheKeepClearRadius) {
+    see_blue_at(updater, config, footprint, 6.45, 5.05);
+    (void)doubt_behind(updater, empty_sonar(), 3.0, 0.0, 1.55);
+    LONGS_EQUAL(0, g_vision.at(65, 50));            // 1.5 m from the camera
+    LONGS_EQUAL(kDoubtLevel, g_vision.at(66, 50));  // 1.6 m
+}
+
+namespace {
+// The navigator's step with one frame: the blue cell (64, 50) of the tests
+// above, a beam along +x passing over it, the doubt behind `depth_m` deep.
+uint8_t navigator_doubt_behind(const app::nav::CameraFootprint& footprint, double depth_m) {
+    app::nav::NavigatorConfig config;
+    config.camera_clears_floor = true;
+    config.camera_footprint = footprint;
+    config.camera_doubt_depth_m = depth_m;
+    g_navigator.configure(config);
+    static app::nav::FloorPoint blue[6];
+    for (auto& p : blue) {
+        p = app::nav::FloorPoint{6.45, 5.05};
+    }
+    const app::nav::SonarSample beam{3.0, 5.05, 5.05, 0.0, true};
+    const app::nav::NavInput input{{5.05, 5.05, 0.0}, {8.05, 5.05}, &beam, 1, blue, 6, true};
+    (void)g_navigator.step(input);
+    return g_navigator.vision_grid().at(66, 50);
+}
+}  // namespace
+
+TEST(NavCameraFloor, TheNavigatorRaisesTheDoubtBehindAShortBaseOnlyWithItsDepthSet) {
+    LONGS_EQUAL(app::nav::PlannerConfig{}.vision_occupied, navigator_doubt_behind(footprint, kDepth_m));
+    LONGS_EQUAL(0, navigator_doubt_behind(footprint, 0.0));
 }
 
 TEST(NavCameraFloor, DoesNotRaiseACellBehindABlueCellThatTheCameraHasSeenBare) {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "console_commands.hpp"
+#include "firmware_config.hpp"
 
 namespace {
 
@@ -89,7 +90,7 @@ TEST_GROUP(ConsoleCommands) {
                              FakeFirmware::release, FakeFirmware::set,   FakeFirmware::get_parameters,
                              FakeFirmware::localize, FakeFirmware::pose, FakeFirmware::goal,
                              FakeFirmware::go,      &firmware};
-    char big_reply[8192];
+    char big_reply[fw::kConsoleReply_bytes];  // the firmware's own reply buffer
     char reply[4096];
     std::string run(const char* line) {
         const size_t length = fw::console_execute(target, line, reply, sizeof reply);
