@@ -92,6 +92,7 @@ void Navigator::reset() {
     last_planned_ = false;
     last_relaxed_ = false;
     last_v_mps_ = 0.0;
+    coast_estimate_mps_ = 0.0;
     fused_previous_rad_ = -1.0;
     mover_tracker_.reset();
     predicted_cells_ = 0;
@@ -421,6 +422,7 @@ NavOutput Navigator::step(const NavInput& input) {
         out.v_mps = 0.0;
         out.omega_radps = 0.0;
         last_v_mps_ = 0.0;
+        coast_estimate_mps_ = std::fmax(0.0, coast_estimate_mps_ - config_.brake_decel_mps2 * config_.cycle_s);
         return out;
     }
     out.omega_radps = navigation_law_omega_radps(config_.law, pose.theta_rad, out.theta_star_rad);
@@ -470,7 +472,15 @@ NavOutput Navigator::step(const NavInput& input) {
         const double to_stop_m = std::fmax(0.0, out.distance_to_goal_m - config_.law.stop_radius_m);
         v = std::fmin(v, std::fmax(kGoalCreep_mps, std::sqrt(2.0 * config_.brake_decel_mps2 * to_stop_m)));
         const double error_rad = std::fabs(angle_diff_rad(out.theta_star_rad, pose.theta_rad));
-        v = error_rad > config_.turn_in_place_rad ? 0.0 : v * std::cos(error_rad);
+        const bool turn_in_place = error_rad > config_.turn_in_place_rad;
+        v = turn_in_place ? 0.0 : v * std::cos(error_rad);
+        // What the base may still be doing: a command is reached at once (an
+        // upper bound while it speeds up), a lower one at brake_decel_mps2.
+        coast_estimate_mps_ = std::fmax(v, coast_estimate_mps_ - config_.brake_decel_mps2 * config_.cycle_s);
+        if (config_.turn_only_below_mps > 0.0 && turn_in_place && coast_estimate_mps_ > config_.turn_only_below_mps &&
+            mover_tracker_.moving_count() == 0) {
+            out.omega_radps = 0.0;  // brake straight first
+        }
         // Held still facing its way (held_cycles): remember what holds it.
         constexpr double kStill_mps = 0.005;
         const bool held = config_.use_planner && config_.held_cycles > 0 && v < kStill_mps &&

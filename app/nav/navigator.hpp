@@ -148,6 +148,14 @@ struct NavigatorConfig {
     bool pose_at_frame_time = false;
     double brake_decel_mps2 = 0.3;
     double turn_in_place_rad = 0.9;
+    //! With the safety layer: a turn on the spot waits while the base may
+    //! still be coasting faster than this (its speed estimated from the
+    //! commands, falling at brake_decel_mps2), and the robot brakes
+    //! straight: the layer's cap makes a stop along the heading clear, but a
+    //! turn while it coasts curves the way into what lies beside it (from
+    //! 0.95 m/s the base coasts about 0.9 m). Not while a blue base is seen
+    //! moving: turning away from one matters more. 0 is off.
+    double turn_only_below_mps = 0.0;
     //! Speed that adapts to clearance (the thesis' future work, section 6):
     //! with the nearest mapped obstacle's cell centre at distance c from the
     //! robot's, v <= slow + (cruise - slow) x clamp((c - near) / (far - near)).
@@ -285,6 +293,8 @@ private:
     bool have_planned_ = false;  // since reset(): the first cycle plans at once
     bool last_planned_ = false;
     bool last_relaxed_ = false;
+    //! The base's speed at most, from the commands (turn_only_below_mps).
+    double coast_estimate_mps_ = 0.0;
     double last_v_mps_ = 0.0;            // the last command: the mask's turning radius
     double fused_previous_rad_ = -1.0;  // fuse_densities with the cost rule: its previous choice
     int cycles_since_progress_ = 0;

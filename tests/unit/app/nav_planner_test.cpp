@@ -284,6 +284,36 @@ TEST_GROUP(NavSafetyLayer) {
     void setup() override { g_navigator.configure(safety_config()); }
 };
 
+namespace {
+// Driving east at 1 m/s, then the way is behind the robot: a turn on the spot.
+app::nav::NavigatorConfig fast_config(double turn_only_below_mps) {
+    app::nav::NavigatorConfig config = safety_config();
+    config.law.cruise_speed_mps = 1.0;
+    config.turn_only_below_mps = turn_only_below_mps;
+    return config;
+}
+}  // namespace
+
+TEST(NavSafetyLayer, ATurnOnTheSpotWaitsWhileTheBaseMayStillCoastFasterThanTheLimit) {
+    g_navigator.configure(fast_config(0.6));
+    CHECK_TRUE(step_at(0.0).v_mps > 0.9);
+    const app::nav::NavOutput braking = step_at(180.0);
+    DOUBLES_EQUAL(0.0, braking.v_mps, 0.0);
+    DOUBLES_EQUAL(0.0, braking.omega_radps, 0.0);  // braking straight
+    int cycles = 1;
+    while (step_at(180.0).omega_radps == 0.0 && cycles < 100) {
+        ++cycles;
+    }
+    // From 1 m/s to 0.6 at 0.3 m/s^2 (brake_decel_mps2), 0.03 m/s a cycle.
+    CHECK_TRUE(cycles >= 12 && cycles <= 14);
+}
+
+TEST(NavSafetyLayer, ATurnOnTheSpotStartsAtOnceWithoutTheLimit) {
+    g_navigator.configure(fast_config(0.0));
+    CHECK_TRUE(step_at(0.0).v_mps > 0.9);
+    CHECK_TRUE(step_at(180.0).omega_radps != 0.0);
+}
+
 TEST(NavSafetyLayer, DrivesAtTheCruiseSpeedWhenTheWayAheadIsClear) {
     const app::nav::NavOutput out = step_at(0.0);
     DOUBLES_EQUAL(0.10, out.v_mps, 1e-9);
