@@ -165,6 +165,7 @@ bool Firmware::start(const FirmwareSetup& setup, const Parameters& parameters) {
         nav_config.planner.relaxed_unseen_below = static_cast<uint8_t>(nav.relaxed_unseen_below);
         nav_config.clear_under_body_m = nav.clear_under_body_m;
         nav_config.relaxed_plan_mps = nav.relaxed_plan_mps;
+        nav_config.turn_only_below_mps = nav.turn_only_below_mps;
         nav_config.movers.horizon_s = nav.mover_horizon_s;
         nav_config.cycle_s = static_cast<double>(kControlPeriod_ticks * kBasePeriod_us) / 1e6;
         nav_config.planner.smear_floor_frames = static_cast<uint8_t>(nav.smear_floor_frames);

@@ -66,6 +66,10 @@ struct NavParameters {
     //! The best method's speed on a relaxed plan
     //! (NavigatorConfig::relaxed_plan_mps); 0 is no cap.
     double relaxed_plan_mps = 0.6;
+    //! A turn on the spot waits while the base may still coast faster than
+    //! this, the robot braking straight (NavigatorConfig::
+    //! turn_only_below_mps; app/nav/methods.cpp has the measurement); 0 off.
+    double turn_only_below_mps = 0.6;
     //! The best method's movers (NavigatorConfig::movers.horizon_s): how far
     //! ahead in time a blue base seen moving has its way marked; 0 is off.
     double mover_horizon_s = 5.0;
