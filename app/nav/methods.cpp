@@ -50,8 +50,8 @@ void apply_safety(NavigatorConfig* config) {
     // A turn on the spot waits until the base is below 0.6 m/s: a plan
     // flipping at 0.95 m/s turned the robot while it coasted 0.9 m, into a
     // box beside it (rooms 602 and 913 of those the benchmark does not
-    // draw). Measured (five simulation seeds): rooms 1000 of 1000 and 3,000
-    // of rooms 201-800 without a collision, the mover sweep as before
+    // draw). Measured (five simulation seeds): rooms 1000 of 1000, rooms
+    // 201-800 2,993 of 3,000, no collision in either, the mover sweep as before
     // (movers are exempt), the fields 450 of 500 against 454; at 0.2 m/s
     // the fields 436.
     config->turn_only_below_mps = 0.6;

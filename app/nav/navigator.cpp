@@ -261,6 +261,13 @@ Steering steering_at_target(double target_rad) {
 
 }  // namespace
 
+// What the base may still be doing after a cycle commanded at v_mps: a
+// command is reached at once (an upper bound while it speeds up), a lower
+// one at brake_decel_mps2 (turn_only_below_mps).
+void Navigator::note_commanded_speed(double v_mps) {
+    coast_estimate_mps_ = std::fmax(v_mps, coast_estimate_mps_ - config_.brake_decel_mps2 * config_.cycle_s);
+}
+
 NavOutput Navigator::step(const NavInput& input) {
     NavOutput out{};
     const Pose2& pose = input.pose;
@@ -422,7 +429,7 @@ NavOutput Navigator::step(const NavInput& input) {
         out.v_mps = 0.0;
         out.omega_radps = 0.0;
         last_v_mps_ = 0.0;
-        coast_estimate_mps_ = std::fmax(0.0, coast_estimate_mps_ - config_.brake_decel_mps2 * config_.cycle_s);
+        note_commanded_speed(0.0);
         return out;
     }
     out.omega_radps = navigation_law_omega_radps(config_.law, pose.theta_rad, out.theta_star_rad);
@@ -474,9 +481,7 @@ NavOutput Navigator::step(const NavInput& input) {
         const double error_rad = std::fabs(angle_diff_rad(out.theta_star_rad, pose.theta_rad));
         const bool turn_in_place = error_rad > config_.turn_in_place_rad;
         v = turn_in_place ? 0.0 : v * std::cos(error_rad);
-        // What the base may still be doing: a command is reached at once (an
-        // upper bound while it speeds up), a lower one at brake_decel_mps2.
-        coast_estimate_mps_ = std::fmax(v, coast_estimate_mps_ - config_.brake_decel_mps2 * config_.cycle_s);
+        note_commanded_speed(v);
         if (config_.turn_only_below_mps > 0.0 && turn_in_place && coast_estimate_mps_ > config_.turn_only_below_mps &&
             mover_tracker_.moving_count() == 0) {
             out.omega_radps = 0.0;  // brake straight first

@@ -295,6 +295,7 @@ private:
     bool last_relaxed_ = false;
     //! The base's speed at most, from the commands (turn_only_below_mps).
     double coast_estimate_mps_ = 0.0;
+    void note_commanded_speed(double v_mps);
     double last_v_mps_ = 0.0;            // the last command: the mask's turning radius
     double fused_previous_rad_ = -1.0;  // fuse_densities with the cost rule: its previous choice
     int cycles_since_progress_ = 0;

@@ -732,7 +732,7 @@ Planner::Outcome Planner::plan_with_fallbacks(const HistogramGrid& sonar, bool u
     // walls crossable (the camera sees a wall's foot as bare floor, not
     // blue) that is the free unknown outside the room too: in the walled
     // lab, 12,000 cells a search, every other cycle. (Measured: navigation
-    // the same over five simulation seeds; b21r-sim 1.7x in that lab; README.)
+    // the same over five simulation seeds; b21r-sim 1.58x in that lab; README.)
     const bool relaxed = plan_try(sonar, use_sonar, vision, use_vision, robot_x_m, robot_y_m, goal_x_m, goal_y_m, true,
                                   floor_seen, false, true, CostMap::build);
     return Outcome{relaxed, relaxed};
