@@ -724,15 +724,16 @@ Planner::Outcome Planner::plan_with_fallbacks(const HistogramGrid& sonar, bool u
     if (!any_crossable_cell(sonar, use_sonar, vision, use_vision, floor_seen)) {
         return Outcome{false, false};
     }
-    // The relaxed plan searches the region round the robot and the goal,
-    // not the whole window: it is there to take the robot to look again at
-    // what lies between it and the goal. Over the whole window a relaxed
-    // search settles every cell cheaper than its way (a wall crossed costs
-    // it about 1,500), and where the camera's floor grid makes a room's
-    // walls crossable (the camera sees a wall's foot as bare floor, not
-    // blue) that is the free unknown outside the room too: in the walled
-    // lab, 12,000 cells a search, every other cycle. (Measured: navigation
-    // the same over five simulation seeds; b21r-sim 1.58x in that lab; README.)
+    // The relaxed plan searches a region round the robot and the goal
+    // (relaxed_region_margin_m, narrower than the strict tries'), not the
+    // whole window: it is there to take the robot to look again at what
+    // lies between it and the goal. A relaxed search settles every cell
+    // cheaper than its way (a wall crossed costs it about 1,500), and where
+    // the camera's floor grid makes a room's walls crossable (the camera
+    // sees a wall's foot as bare floor, not blue) that is the free unknown
+    // outside the room too: in the walled lab, 12,000 cells a search over
+    // the whole window, every other cycle; 3,200 in the strict tries'
+    // region (b21r-sim 1.58x), 790 in its own (1.09x more; README).
     const bool relaxed = plan_try(sonar, use_sonar, vision, use_vision, robot_x_m, robot_y_m, goal_x_m, goal_y_m, true,
                                   floor_seen, false, true, CostMap::build);
     return Outcome{relaxed, relaxed};
@@ -777,7 +778,8 @@ bool Planner::plan_try(const HistogramGrid& sonar, bool use_sonar, const Histogr
     }
     // The search's region: the box round the robot and the goal, with a
     // margin for the ways round what lies between (bounded work per plan).
-    const int margin = whole_window ? kGridCells : static_cast<int>(config_.region_margin_m / kCellSize_m);
+    const double margin_m = relaxed ? config_.relaxed_region_margin_m : config_.region_margin_m;
+    const int margin = whole_window ? kGridCells : static_cast<int>(margin_m / kCellSize_m);
     region_x0_ = clamp_int((robot_lx < goal_lx ? robot_lx : goal_lx) - margin, 0, kGridCells - 1);
     region_x1_ = clamp_int((robot_lx > goal_lx ? robot_lx : goal_lx) + margin, 0, kGridCells - 1);
     region_y0_ = clamp_int((robot_ly < goal_ly ? robot_ly : goal_ly) - margin, 0, kGridCells - 1);

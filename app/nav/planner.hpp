@@ -17,8 +17,8 @@
 //!   there is room, and down the middle of a passage where there is not.
 //! A wide sonar beam smears a doorway's jambs into the opening from afar
 //! (the nearest reflector anywhere in the 15 deg cone answers), so a door
-//! 2 m away can look closed; when no plan exists, a relaxed one (inside the
-//! region round the robot and the goal) lets the robot cross sonar cells at
+//! 2 m away can look closed; when no plan exists, a relaxed one (inside a
+//! narrower region round the robot and the goal) lets the robot cross sonar cells at
 //! a high cost, which brings it close enough for beams to pass through the
 //! opening and clear it. The camera's cells stay
 //! impassable, and the navigator's safety layer still stops the robot short
@@ -62,6 +62,17 @@ struct PlannerConfig {
     //! The search's region: the box round the robot and the goal, this much
     //! wider on every side (the window's 12.8 m at most).
     double region_margin_m = 3.0;
+    //! The relaxed plan's region (the third try, of last resort): the same
+    //! box, this much wider. It is there to take the robot to look again
+    //! at what lies between it and the goal, not to find a way round: a
+    //! relaxed search settles every cell cheaper than its way (a sonar cell
+    //! crossed costs relaxed_sonar_cost), the whole region as often as not.
+    //! Measured (best, five simulation seeds) against 3 m: the fields 455 of
+    //! 500 against 450, the rooms 1000 of 1000 and rooms 201-800 2,993 of
+    //! 3,000 as before, no collision; the walled lab's glass pane met in
+    //! none of 30 seeds against 1; that lab's b21r-sim 1.09x. At 1 m its
+    //! run changed (stuck 41 s sooner, no faster).
+    double relaxed_region_margin_m = 1.5;
     //! Hysteresis against flicker between two equally good ways: every cell
     //! off the last plan's path (and its neighbours) costs this much more per
     //! step (a straight step is 10), so the plan changes its way only when

@@ -468,14 +468,30 @@ TEST(NavPlanner, TheThreeTriesRelaxedPlanCrossesWhereTheRegionRoundTheRobotAndTh
 }
 
 TEST(NavPlanner, TheThreeTriesRelaxedPlanDoesNotLookBeyondTheRegionRoundTheRobotAndTheGoal) {
-    // y 9.5-10.5 m: the region reaches 3 m beyond the robot and the goal
-    // (y 8.05); the whole window, 6.4 m.
+    // y 9.5-10.5 m: the relaxed plan's region reaches 1.5 m beyond the
+    // robot and the goal (y 5.05); the whole window, 6.4 m.
     solid_wall_crossable_in(95, 105);
     const Planner::Outcome outcome =
         g_planner.plan_with_fallbacks(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, nullptr, false);
     CHECK_FALSE(outcome.planned);
     // A relaxed plan asked for the whole window finds that way.
     CHECK_TRUE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, true, nullptr, true));
+}
+
+TEST(NavPlanner, TheRelaxedPlansRegionIsNarrowerThanTheStrictTries) {
+    // y 6.7-7.9 m: the way's cells (y 7.0-7.6, the rows the solid ones'
+    // lethal discs leave) lie 2-2.5 m beyond the robot and the goal (y
+    // 5.05): inside the strict tries' 3 m, outside the relaxed plan's 1.5 m.
+    solid_wall_crossable_in(67, 79);
+    CHECK_FALSE(g_planner.plan_with_fallbacks(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, nullptr, false)
+                    .planned);
+    PlannerConfig as_wide;
+    as_wide.relaxed_region_margin_m = as_wide.region_margin_m;
+    g_planner.configure(as_wide);
+    const Planner::Outcome outcome =
+        g_planner.plan_with_fallbacks(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, nullptr, false);
+    CHECK_TRUE(outcome.planned);
+    CHECK_TRUE(outcome.relaxed);
 }
 
 TEST(NavPlanner, ARelaxedPlanWithTheFloorGridCrossesOnlyWhatTheCameraSawBare) {
@@ -1344,9 +1360,11 @@ TEST(NavPlanner, ItsCostMapEqualsOneComputedFromScratchInEveryCellOfARegionUpToI
         const bool relaxed = trial >= 2;
         (void)g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 6.05, 5.55, relaxed, nullptr);
         // The region: 3 m round the robot's and the goal's cells (50, 50)
-        // and (60, 55); the goal's cell costs 0 whatever is near.
-        for (int iy = 50 - 30; iy <= 55 + 30; ++iy) {
-            for (int ix = 50 - 30; ix <= 60 + 30; ++ix) {
+        // and (60, 55), 1.5 m for a relaxed plan; the goal's cell costs 0
+        // whatever is near.
+        const int margin = relaxed ? 15 : 30;
+        for (int iy = 50 - margin; iy <= 55 + margin; ++iy) {
+            for (int ix = 50 - margin; ix <= 60 + margin; ++ix) {
                 if (ix == 60 && iy == 55) continue;
                 LONGS_EQUAL(reference_cell_cost(config, ix, iy, relaxed), g_planner.cell_cost(ix, iy));
             }
@@ -1382,6 +1400,7 @@ TEST(NavPlanner, AWholeWindowPlanAnswersAsItsSearchAloneWouldOnRandomGrids) {
     static Planner searching;
     PlannerConfig everything;
     everything.region_margin_m = 12.8;
+    everything.relaxed_region_margin_m = 12.8;
     static HistogramGrid floor;
     int found = 0, not_found = 0;
     for (int trial = 0; trial < 60; ++trial) {
