@@ -733,7 +733,7 @@ Planner::Outcome Planner::plan_with_fallbacks(const HistogramGrid& sonar, bool u
     // sees a wall's foot as bare floor, not blue) that is the free unknown
     // outside the room too: in the walled lab, 12,000 cells a search over
     // the whole window, every other cycle; 3,200 in the strict tries'
-    // region (b21r-sim 1.58x), 790 in its own (1.09x more; README).
+    // region (b21r-sim 1.58x), 790 in its own (1.13x more; README).
     const bool relaxed = plan_try(sonar, use_sonar, vision, use_vision, robot_x_m, robot_y_m, goal_x_m, goal_y_m, true,
                                   floor_seen, false, true, CostMap::build);
     return Outcome{relaxed, relaxed};

@@ -68,10 +68,10 @@ struct PlannerConfig {
     //! relaxed search settles every cell cheaper than its way (a sonar cell
     //! crossed costs relaxed_sonar_cost), the whole region as often as not.
     //! Measured (best, five simulation seeds) against 3 m: the fields 455 of
-    //! 500 against 450, the rooms 1000 of 1000 and rooms 201-800 2,993 of
-    //! 3,000 as before, no collision; the walled lab's glass pane met in
-    //! none of 30 seeds against 1; that lab's b21r-sim 1.09x. At 1 m its
-    //! run changed (stuck 41 s sooner, no faster).
+    //! 500 against 450, the rooms 1000 of 1000 as before and rooms 201-800
+    //! path for path the same, no collision; the walled lab's glass pane met
+    //! at none of 30 seeds against 1; that lab's b21r-sim 1.13x (paired).
+    //! At 1 m its run changed (stuck 41 s sooner, no faster).
     double relaxed_region_margin_m = 1.5;
     //! Hysteresis against flicker between two equally good ways: every cell
     //! off the last plan's path (and its neighbours) costs this much more per
