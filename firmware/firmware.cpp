@@ -159,6 +159,7 @@ bool Firmware::start(const FirmwareSetup& setup, const Parameters& parameters) {
     nav_config.camera_clears_floor = nav_config.camera_clears_floor || nav.opt_camera_floor;
     nav_config.camera_doubt_m = nav_config.camera_clears_floor ? nav.camera_doubt_m : 0.0;
     nav_config.camera_doubt_depth_m = nav_config.camera_clears_floor ? nav.camera_doubt_depth_m : 0.0;
+    nav_config.camera_doubt_short_m = nav_config.camera_clears_floor ? nav.camera_doubt_short_m : 0.0;
     if (setup.best_method) {
         nav_config.vision.min_spread_m = nav.camera_min_spread_m;
         nav_config.pose_at_frame_time = nav.pose_at_frame;

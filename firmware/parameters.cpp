@@ -98,6 +98,9 @@ const ParamSpec kTable[] = {
     {"nav.camera_doubt_depth_m", ParamKind::real, 0, 1.0, 1, false, "m",
      "unseen cells this far behind a short blue base (beams pass over it), on the camera's ray, are obstacles (camera floor model; 0 off)",
      FW_PARAM_FIELD(nav.camera_doubt_depth_m), Storage::f64},
+    {"nav.camera_doubt_short_m", ParamKind::real, 0, 0.5, 1, false, "m",
+     "unseen cells this near a short blue base, wherever they lie, are obstacles (camera floor model; 0 off)",
+     FW_PARAM_FIELD(nav.camera_doubt_short_m), Storage::f64},
     // The best method's own (issue 8's fields), read only with --method best.
     {"nav.camera_min_spread_m", ParamKind::real, 0, 0.05, 1, false, "m",
      "best: a cell is blue only when its blue points spread this far in x and y (0 off)",

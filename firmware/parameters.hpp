@@ -50,6 +50,15 @@ struct NavParameters {
     //! reached past a thin box onto room 127's goal, where the camera
     //! cannot look (its near row is 0.77 m out) and the robot was held short.
     double camera_doubt_depth_m = 0.25;
+    //! ... and cells this near a short blue base, wherever they lie (beyond
+    //! the view's far edge too: a robot going round a short base never has
+    //! its far side in view) (NavigatorConfig::camera_doubt_short_m); 0 off.
+    //! Measured (best, five simulation seeds): room 18 at simulation seed 2
+    //! 0.041 m from its box instead of 1 mm, the rooms 1000 of 1000 and
+    //! rooms 201-800 2,993 of 3,000 with no collision, the suite, the mover
+    //! sweep and the lab's mission as before, the fields 453 of 500 against
+    //! 455; at 0.5 m the rooms 999 of 1000 and the fields 447.
+    double camera_doubt_short_m = 0.3;
     //! The best method's camera model (app/nav/methods.cpp, where the
     //! defaults are explained; the seed method reads neither): the least
     //! spread of a blue cell's points (VisionGridConfig::min_spread_m) and

@@ -559,11 +559,13 @@ int VisionGridUpdater::mark_doubt_beside_blue(HistogramGrid& grid, const Histogr
 
 int VisionGridUpdater::mark_doubt_behind_short_blue(HistogramGrid& grid, const HistogramGrid& floor,
                                                     const HistogramGrid& sonar, const SonarSample* samples,
-                                                    int sample_count, double depth_m, uint8_t level,
-                                                    double camera_x_m, double camera_y_m, double keep_clear_m) {
+                                                    int sample_count, double depth_m, double round_m,
+                                                    uint8_t level, double camera_x_m, double camera_y_m,
+                                                    double keep_clear_m) {
     FW_ASSERT(sample_count >= 0 && sample_count <= kMaxSonarSamples);
     FW_ASSERT(sample_count == 0 || samples != nullptr);
     FW_ASSERT(depth_m >= 0.0 && depth_m <= 1.0);
+    FW_ASSERT(round_m >= 0.0 && round_m <= 0.5);
     // Each reading's axis once (not once a blue cell).
     double axis_c[kMaxSonarSamples], axis_s[kMaxSonarSamples];
     for (int i = 0; i < sample_count; ++i) {
@@ -593,8 +595,28 @@ int VisionGridUpdater::mark_doubt_behind_short_blue(HistogramGrid& grid, const H
     // missed, which the planner's inflation (0.36 m) covers.
     const double step_m = 0.5 * kCellSize_m;
     const int steps = static_cast<int>(depth_m / step_m + 1e-9);  // at most 20
+    const int reach = static_cast<int>(round_m / kCellSize_m + 1e-9);  // cells; at most 5
     const double keep2 = keep_clear_m * keep_clear_m;
     int raised = 0;
+    // A cell in doubt unless the camera saw it this frame (blue, counted,
+    // or bare, cleared) or ever saw it bare, it is at the level already, or
+    // it lies within keep_clear_m of the camera.
+    auto raise = [&](int ix, int iy) {
+        const int nx = ix - last_low_ix_, ny = iy - last_low_iy_;
+        const bool in_square = nx >= 0 && nx < last_size_ && ny >= 0 && ny < last_size_;
+        if (in_square && in_view_[ny * last_size_ + nx] != 0) {
+            return;
+        }
+        if (!grid.contains(ix, iy) || floor.at(ix, iy) != 0 || grid.at(ix, iy) >= level) {
+            return;
+        }
+        const double rx = cell_centre_m(ix) - camera_x_m, ry = cell_centre_m(iy) - camera_y_m;
+        if (rx * rx + ry * ry < keep2) {
+            return;
+        }
+        grid.set(ix, iy, level);
+        ++raised;
+    };
     for (int dy = 0; dy < last_size_; ++dy) {
         for (int dx = 0; dx < last_size_; ++dx) {
             if (blue_[dy * last_size_ + dx] == 0) {
@@ -618,21 +640,14 @@ int VisionGridUpdater::mark_doubt_behind_short_blue(HistogramGrid& grid, const H
             }
             for (int k = 1; k <= steps; ++k) {
                 const double t = step_m * k / ray_m;
-                const int ix = cell_index(blue_x_m + t * ray_x), iy = cell_index(blue_y_m + t * ray_y);
-                const int nx = ix - last_low_ix_, ny = iy - last_low_iy_;
-                const bool in_square = nx >= 0 && nx < last_size_ && ny >= 0 && ny < last_size_;
-                if (in_square && in_view_[ny * last_size_ + nx] != 0) {
-                    continue;  // seen this frame: blue (counted) or bare (cleared)
+                raise(cell_index(blue_x_m + t * ray_x), cell_index(blue_y_m + t * ray_y));
+            }
+            for (int oy = -reach; oy <= reach; ++oy) {
+                for (int ox = -reach; ox <= reach; ++ox) {
+                    if (ox * ox + oy * oy <= reach * reach) {
+                        raise(bx + ox, by + oy);
+                    }
                 }
-                if (!grid.contains(ix, iy) || floor.at(ix, iy) != 0 || grid.at(ix, iy) >= level) {
-                    continue;
-                }
-                const double rx = cell_centre_m(ix) - camera_x_m, ry = cell_centre_m(iy) - camera_y_m;
-                if (rx * rx + ry * ry < keep2) {
-                    continue;
-                }
-                grid.set(ix, iy, level);
-                ++raised;
             }
         }
     }

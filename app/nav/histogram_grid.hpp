@@ -284,9 +284,18 @@ public:
     //! kPassedOverMargin_m below); a tall blue base answers the ring, a
     //! short one lets its beams through to what lies beyond. Returns the
     //! cells raised.
+    //! Round such a cell too, the cells within round_m of it (a disc of
+    //! cells, as the doubt beside a base), on the same terms, and wherever
+    //! they lie: beyond the view's far edge and outside the frame's square
+    //! as well, which the doubt beside a base leaves alone because the
+    //! camera will see them as the robot comes on. A robot going round a
+    //! short base does not come on: room 18's robot saw a box's north-east
+    //! faces from 2 m off, drove round it with the box on its left, and
+    //! never had its west corner in view (0.74 m ahead at most, inside the
+    //! blind 0.77 m); the body passed that corner at 1-3 mm.
     int mark_doubt_behind_short_blue(HistogramGrid& grid, const HistogramGrid& floor, const HistogramGrid& sonar,
-                                     const SonarSample* samples, int sample_count, double depth_m, uint8_t level,
-                                     double camera_x_m, double camera_y_m, double keep_clear_m);
+                                     const SonarSample* samples, int sample_count, double depth_m, double round_m,
+                                     uint8_t level, double camera_x_m, double camera_y_m, double keep_clear_m);
 
     //! A beam passes over a cell when its axis runs within this of the
     //! cell's centre (of the cone's 7.5 deg half angle): a tall face near the

@@ -296,12 +296,12 @@ NavOutput Navigator::step(const NavInput& input) {
                     config_.camera_footprint, config_.camera_doubt_m, config_.planner.vision_occupied, camera.x_m,
                     camera.y_m, camera.theta_rad, config_.robot_radius_m);
             }
-            if (config_.camera_doubt_depth_m > 0.0 && config_.sonar_enabled) {
+            if ((config_.camera_doubt_depth_m > 0.0 || config_.camera_doubt_short_m > 0.0) && config_.sonar_enabled) {
                 // This cycle's readings tell a short base from a tall one.
                 (void)vision_updater_.mark_doubt_behind_short_blue(
                     vision_grid_, floor_grid_, sonar_grid_, input.sonar, input.sonar_count,
-                    config_.camera_doubt_depth_m, config_.planner.vision_occupied, camera.x_m, camera.y_m,
-                    config_.robot_radius_m);
+                    config_.camera_doubt_depth_m, config_.camera_doubt_short_m, config_.planner.vision_occupied,
+                    camera.x_m, camera.y_m, config_.robot_radius_m);
             }
         }
     }

@@ -82,6 +82,9 @@ struct NavigatorConfig {
     //! frame and never seen bare, are obstacles in doubt too
     //! (VisionGridUpdater::mark_doubt_behind_short_blue); 0 is off.
     double camera_doubt_depth_m = 0.0;
+    //! ... and the cells this near such a cell, likewise, wherever they lie
+    //! (beyond the view's far edge too); 0 is off.
+    double camera_doubt_short_m = 0.0;
     double robot_radius_m = 0.26;
     //! Nothing stands where the robot stands: every cycle, the sonar and
     //! camera cells whose centre is nearer than this to the robot's centre

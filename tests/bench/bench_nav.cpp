@@ -101,6 +101,7 @@ app::nav::NavigatorConfig best_config() {
     app::nav::apply_best_method(&config);
     config.camera_doubt_m = 0.3;
     config.camera_doubt_depth_m = 0.25;
+    config.camera_doubt_short_m = 0.3;
     const app::vision::ThesisCameraParams params;
     const app::vision::ThesisCamera camera(params);
     const double rows = static_cast<double>(params.rows), cols = static_cast<double>(params.cols);

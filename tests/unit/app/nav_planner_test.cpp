@@ -903,10 +903,10 @@ HistogramGrid& empty_sonar() {
     return sonar;
 }
 int doubt_behind(app::nav::VisionGridUpdater& updater, const HistogramGrid& sonar, double echo_m, double axis_rad,
-                 double keep_clear_m = kRobotRadius_m) {
+                 double keep_clear_m = kRobotRadius_m, double round_m = 0.0) {
     const app::nav::SonarSample beam{echo_m, 5.05, 5.05, axis_rad, true};
-    return updater.mark_doubt_behind_short_blue(g_vision, g_sonar, sonar, &beam, 1, kDepth_m, kDoubtLevel, 5.05, 5.05,
-                                                keep_clear_m);
+    return updater.mark_doubt_behind_short_blue(g_vision, g_sonar, sonar, &beam, 1, kDepth_m, round_m, kDoubtLevel,
+                                                5.05, 5.05, keep_clear_m);
 }
 }  // namespace
 
@@ -917,6 +917,30 @@ TEST(NavCameraFloor, RaisesTheUnseenCellsBehindAShortBlueCellOnTheCamerasRay) {
     LONGS_EQUAL(kDoubtLevel, g_vision.at(66, 50));
     LONGS_EQUAL(0, g_vision.at(68, 50));  // 0.3 m behind the blue cell: beyond the depth
     LONGS_EQUAL(0, g_vision.at(64, 52));  // beside it: not this rule's
+}
+
+TEST(NavCameraFloor, RaisesTheUnseenCellsRoundAShortBlueCellBeyondTheViewsFarEdgeToo) {
+    see_blue_at(updater, config, footprint, 6.45, 5.05);
+    (void)doubt_behind(updater, empty_sonar(), 3.0, 0.0, kRobotRadius_m, 0.3);
+    LONGS_EQUAL(kDoubtLevel, g_vision.at(66, 51));  // 0.22 m off, 1.6 m ahead: beyond the view
+    LONGS_EQUAL(kDoubtLevel, g_vision.at(67, 50));  // 0.3 m behind: the disc's, past the ray's depth
+    LONGS_EQUAL(0, g_vision.at(64, 52));            // beside it, in view this frame: seen bare
+    LONGS_EQUAL(0, g_vision.at(64, 54));            // 0.4 m off: beyond the disc
+}
+
+TEST(NavCameraFloor, TheDoubtBesideAnyBaseLeavesTheCellsBeyondTheViewsFarEdgeToTheCamera) {
+    // What the rule above adds: beside any base, those cells wait for the
+    // camera to come on and see them.
+    see_blue_at(updater, config, footprint, 6.45, 5.05);
+    (void)updater.mark_doubt_beside_blue(g_vision, g_sonar, nullptr, config, footprint, 0.3, kDoubtLevel, 5.05, 5.05,
+                                         0.0, kRobotRadius_m);
+    LONGS_EQUAL(0, g_vision.at(66, 51));
+}
+
+TEST(NavCameraFloor, RaisesNothingRoundABlueCellTheBeamsEchoComesFrom) {
+    see_blue_at(updater, config, footprint, 6.45, 5.05);
+    LONGS_EQUAL(0, doubt_behind(updater, empty_sonar(), 1.5, 0.0, kRobotRadius_m, 0.3));  // a tall base
+    LONGS_EQUAL(0, g_vision.at(66, 51));
 }
 
 TEST(NavCameraFloor, RaisesNothingBehindABlueCellTheBeamsEchoComesFrom) {
@@ -959,11 +983,13 @@ TEST(NavCameraFloor, NeverRaisesACellBehindABlueCellWithinTheKeepClearRadius) {
 namespace {
 // The navigator's step with one frame: the blue cell (64, 50) of the tests
 // above, a beam along +x passing over it, the doubt behind `depth_m` deep.
-uint8_t navigator_doubt_behind(const app::nav::CameraFootprint& footprint, double depth_m) {
+uint8_t navigator_doubt_behind(const app::nav::CameraFootprint& footprint, double depth_m, double round_m = 0.0,
+                               int ix = 66, int iy = 50) {
     app::nav::NavigatorConfig config;
     config.camera_clears_floor = true;
     config.camera_footprint = footprint;
     config.camera_doubt_depth_m = depth_m;
+    config.camera_doubt_short_m = round_m;
     g_navigator.configure(config);
     static app::nav::FloorPoint blue[6];
     for (auto& p : blue) {
@@ -972,13 +998,18 @@ uint8_t navigator_doubt_behind(const app::nav::CameraFootprint& footprint, doubl
     const app::nav::SonarSample beam{3.0, 5.05, 5.05, 0.0, true};
     const app::nav::NavInput input{{5.05, 5.05, 0.0}, {8.05, 5.05}, &beam, 1, blue, 6, true};
     (void)g_navigator.step(input);
-    return g_navigator.vision_grid().at(66, 50);
+    return g_navigator.vision_grid().at(ix, iy);
 }
 }  // namespace
 
 TEST(NavCameraFloor, TheNavigatorRaisesTheDoubtBehindAShortBaseOnlyWithItsDepthSet) {
     LONGS_EQUAL(app::nav::PlannerConfig{}.vision_occupied, navigator_doubt_behind(footprint, kDepth_m));
     LONGS_EQUAL(0, navigator_doubt_behind(footprint, 0.0));
+}
+
+TEST(NavCameraFloor, TheNavigatorRaisesTheDoubtRoundAShortBaseOnlyWithItsRadiusSet) {
+    LONGS_EQUAL(app::nav::PlannerConfig{}.vision_occupied, navigator_doubt_behind(footprint, 0.0, 0.3, 66, 51));
+    LONGS_EQUAL(0, navigator_doubt_behind(footprint, 0.0, 0.0, 66, 51));
 }
 
 TEST(NavCameraFloor, DoesNotRaiseACellBehindABlueCellThatTheCameraHasSeenBare) {
