@@ -28,8 +28,8 @@ constexpr size_t kLogFlushPerTick_bytes = 1024;
 //! bounding each tick's write.
 constexpr size_t kTelemetryFlushPerTick_bytes = 1024;
 //! Largest console reply: `params`, a line of up to 160 characters a
-//! parameter (about 6.5 KB for the 59 of issue 7's twelfth round; 6 KiB had
-//! cut off the last lines), with room for as many again. Within the console's 16 KiB
+//! parameter (about 6.8 KB for the 60 of issue 7's thirteenth round; 6 KiB
+//! had cut off the last lines), with room for as many again. Within the console's 16 KiB
 //! output ring (hal/linux/console_posix.cpp), which takes it in one write.
 constexpr size_t kConsoleReply_bytes = 12288;
 

@@ -268,8 +268,7 @@ public:
     //! Option beyond the thesis (room 18's hazard: README, "Navigation"),
     //! after clear_floor() of the same frame: a short blue base seen by one
     //! face may reach farther behind it, away from the camera, than the
-    //! doubt beside its cells covers (a 0.86 m box whose hidden corner lay
-    //! 0.45 m beyond its seen cells). For each cell with blue in this frame
+    //! doubt beside its cells covers. For each cell with blue in this frame
     //! that is a short obstacle, the cells on the ray from the camera
     //! through it, out to depth_m beyond it, that the camera did not see
     //! this frame and has never seen bare (`floor` 0) are raised to `level`

@@ -343,7 +343,7 @@ NavOutput Navigator::step(const NavInput& input) {
                 }
             }
             // The region round the robot and the goal, then the whole window,
-            // then the relaxed plan of last resort, in the region (planner.hpp).
+            // then the relaxed plan of last resort, in its own region (planner.hpp).
             // After a relaxed plan the strict tries most likely fail again:
             // asked first (the same plan; in the walled lab with the camera
             // 316 failed region searches of 2,700 cells each, 7 % of the run).

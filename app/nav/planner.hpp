@@ -146,7 +146,7 @@ public:
 
     //! The navigator's three tries, on the same grids, in order until one
     //! reaches the robot: the region, the whole window, and the relaxed plan
-    //! in the region (with `floor_seen`). Plans as those three plan() calls would, and
+    //! in its own, narrower region (relaxed_region_margin_m; with `floor_seen`). Plans as those three plan() calls would, and
     //! leaves the same plan behind, with less work where a try must fail:
     //! `last_failed` (the previous call's strict tries found no way: it
     //! failed, or only its relaxed plan reached the robot) makes the region's

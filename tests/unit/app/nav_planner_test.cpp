@@ -1461,7 +1461,7 @@ TEST(NavPlanner, AWholeWindowPlanAnswersAsItsSearchAloneWouldOnRandomGrids) {
 }
 
 TEST(NavPlanner, ItsThreeTriesInOneCallPlanAsTheThreeCallsWouldOnRandomGrids) {
-    // The region, the whole window, the relaxed plan in the region: plan_with_fallbacks
+    // The region, the whole window, the relaxed plan in its region: plan_with_fallbacks
     // against the same three plan() calls on a second planner, after a plan
     // that found a way and after one that found none, with and without the
     // floor grid; the same answer, the same relaxed flag, the same waypoint.
