@@ -95,6 +95,7 @@ void Planner::configure(const PlannerConfig& config) {
     searched_x1_ = -1;  // nothing searched yet: an empty box, which no search repeats
     searched_y1_ = -1;
     searches_repeated_ = 0;
+    region_failed_ = false;
     robot_local_ = -1;
     path_length_ = 0;
 }
@@ -701,8 +702,12 @@ Planner::Outcome Planner::plan_with_fallbacks(const HistogramGrid& sonar, bool u
                                               double goal_y_m, const HistogramGrid* floor_seen, bool last_failed) {
     // In a run of failed plans (a goal walled in), or of relaxed ones, the
     // region's try most likely fails too: then it asks first whether a way
-    // exists at all. (A relaxed plan leaves a path, so the maps below are
-    // shared only after a failure.)
+    // exists at all. So it does after a call whose region's try failed and
+    // whose whole window's found a way (a way round that leaves the region):
+    // in the walled lab with the camera, 57 failed region searches of 3,460
+    // cells each, a seventh of the run's searching, became 3, and 3 of 126
+    // region tries that found a way asked first for nothing. (A relaxed plan
+    // leaves a path, so the maps below are shared only after a failure.)
     // (The floor seen bare matters to the strict plans only for the smear rule.)
     const HistogramGrid* strict_floor = config_.smear_floor_frames > 0 ? floor_seen : nullptr;
     // Then, too, the two strict tries share one cost map, the whole
@@ -711,8 +716,11 @@ Planner::Outcome Planner::plan_with_fallbacks(const HistogramGrid& sonar, bool u
     // and nothing outside the region is read. Both maps lack the
     // hysteresis, which a failed plan has forgotten (path_length_ 0).
     const bool share_map = last_failed && path_length_ == 0;
-    if (plan_try(sonar, use_sonar, vision, use_vision, robot_x_m, robot_y_m, goal_x_m, goal_y_m, false, strict_floor,
-                 false, last_failed, share_map ? CostMap::build_whole_window : CostMap::build) ||
+    const bool region_way =
+        plan_try(sonar, use_sonar, vision, use_vision, robot_x_m, robot_y_m, goal_x_m, goal_y_m, false, strict_floor,
+                 false, last_failed || region_failed_, share_map ? CostMap::build_whole_window : CostMap::build);
+    region_failed_ = !region_way;
+    if (region_way ||
         plan_try(sonar, use_sonar, vision, use_vision, robot_x_m, robot_y_m, goal_x_m, goal_y_m, false, strict_floor,
                  true, true, share_map ? CostMap::reuse : CostMap::build)) {
         return Outcome{true, false};

@@ -150,7 +150,8 @@ public:
     //! leaves the same plan behind, with less work where a try must fail:
     //! `last_failed` (the previous call's strict tries found no way: it
     //! failed, or only its relaxed plan reached the robot) makes the region's
-    //! try ask first whether a way exists at all; the relaxed try is skipped
+    //! try ask first whether a way exists at all, as does the previous
+    //! call's region try having failed (its whole window's found a way); the relaxed try is skipped
     //! when no sonar cell is crossable (its map is then part of the whole
     //! window's, which holds no way).
     struct Outcome {
@@ -235,6 +236,8 @@ private:
     int obstacle_cells_ = 0;
     int settled_cells_ = 0;  // by the last plan's search (or its connectivity check, when that said no)
     bool search_ran_ = false;  // the last plan ran its search: cost_to_goal_ is its result
+    // plan_with_fallbacks()'s last region try found no way (its next asks first).
+    bool region_failed_ = false;
     // The last search's region, local cells: the only cells of cost_to_goal_
     // that are not kUnreached (empty when x1 < x0).
     int searched_x0_ = 0, searched_y0_ = 0, searched_x1_ = -1, searched_y1_ = -1;

@@ -478,6 +478,39 @@ TEST(NavPlanner, TheThreeTriesRelaxedPlanDoesNotLookBeyondTheRegionRoundTheRobot
     CHECK_TRUE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, true, nullptr, true));
 }
 
+TEST(NavPlanner, TheThreeTriesAfterARegionTryThatFoundNoWayAskFirstAndSearchOnlyTheWholeWindowAgain) {
+    // A sonar wall across the window at x 6.5 m, open at y 9.5-10.5 m: 4.5 m
+    // beyond the robot and the goal (y 5.05), outside the region's 3 m, so
+    // the region's try finds no way and the whole window's finds that one.
+    for (int iy = g_sonar.origin_iy(); iy < g_sonar.origin_iy() + 128; ++iy) {
+        g_sonar.set(65, iy, iy >= 95 && iy <= 105 ? 0 : 15);
+    }
+    const Planner::Outcome first =
+        g_planner.plan_with_fallbacks(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, nullptr, false);
+    CHECK_TRUE(first.planned);
+    CHECK_FALSE(first.relaxed);
+    LONGS_EQUAL(0, g_planner.searches_repeated());
+    // Again on the same grids: the region's try asks first (no search) and
+    // the whole window's search is the last one run, repeated, so skipped;
+    // had the region's search run again between them, nothing would repeat.
+    const Planner::Outcome second =
+        g_planner.plan_with_fallbacks(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, nullptr, false);
+    CHECK_TRUE(second.planned);
+    CHECK_FALSE(second.relaxed);
+    LONGS_EQUAL(1, g_planner.searches_repeated());
+    // The same plan as the region's and the whole window's plan() calls give.
+    static Planner two_calls;
+    two_calls.configure(PlannerConfig{});
+    CHECK_FALSE(two_calls.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05));
+    CHECK_TRUE(two_calls.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, false, nullptr, true));
+    double ax = 0.0, ay = 0.0, bx = 0.0, by = 0.0;
+    CHECK_TRUE(g_planner.waypoint(5.05, 5.05, &ax, &ay));
+    CHECK_TRUE(two_calls.waypoint(5.05, 5.05, &bx, &by));
+    DOUBLES_EQUAL(bx, ax, 0.0);
+    DOUBLES_EQUAL(by, ay, 0.0);
+    LONGS_EQUAL(two_calls.cost_to_goal(60, 50), g_planner.cost_to_goal(60, 50));
+}
+
 TEST(NavPlanner, TheRelaxedPlansRegionIsNarrowerThanTheStrictTries) {
     // y 6.7-7.9 m: the way's cells (y 7.0-7.6, the rows the solid ones'
     // lethal discs leave) lie 2-2.5 m beyond the robot and the goal (y
