@@ -2,8 +2,11 @@
 // simulated camera's band helper (CameraRenderer::start_band_helper()) and
 // the calling thread draw frames of a world with movers, while the movers
 // move, against a renderer without the helper; then again with the helper
-// slowed (the caller takes its bands back). ThreadSanitizer reports any data
-// race between the two threads; the frames must be the same bytes.
+// slowed (the caller takes its bands back). Half the frames are begun and
+// then finished (CameraRenderer::begin_frame()), and a third of the steps
+// also begin a frame that is left unfinished (by the frame after it).
+// ThreadSanitizer reports any data race between the two threads; the frames
+// must be the same bytes.
 // Exit status: 0 when every frame matched, 1 otherwise (a race report makes
 // the sanitizer's own exit status 66).
 #include <cstdio>
@@ -17,6 +20,7 @@ namespace {
 
 app::vision::FrameImage g_shared;
 app::vision::FrameImage g_alone;
+app::vision::FrameImage g_left;  // the frames begun and left
 
 // hal::panic_at, which FW_ASSERT calls: the probe links no HAL.
 }  // namespace
@@ -60,7 +64,20 @@ int main(int argc, char** argv) {
         }
         const double x = 1.0 + 0.01 * i;
         const double heading = 0.02 * i;
-        shared.render(x, 1.5, heading, g_shared.view());
+        if (i % 3 == 1) {
+            // A frame begun into a buffer of its own and never finished:
+            // the frame after it leaves it.
+            (void)shared.begin_frame(x + 0.5, 1.0, heading + 0.4, g_left.view());
+        }
+        if (i % 2 == 0) {
+            // Begun (leaving any frame begun before), then finished.
+            const uint64_t ticket = shared.begin_frame(x, 1.5, heading, g_shared.view());
+            if (!shared.finish_frame(ticket)) {
+                shared.render(x, 1.5, heading, g_shared.view());  // no helper after all
+            }
+        } else {
+            shared.render(x, 1.5, heading, g_shared.view());
+        }
         alone.render(x, 1.5, heading, g_alone.view());
         differing += std::memcmp(g_shared.pixels, g_alone.pixels, sizeof g_shared.pixels) != 0 ? 1 : 0;
     }

@@ -1243,10 +1243,15 @@ public:
     BandHelper(const BandHelper&) = delete;
     BandHelper& operator=(const BandHelper&) = delete;
 
-    // The caller's side: the frame at (x, y, heading) into `out`, shared
-    // with the helper. Returns the frame's edge pixels.
-    uint32_t render_frame(double x_m, double y_m, double cos_h, double sin_h, const app::vision::RgbView& out,
-                          BandScratch* scratch, Rng* noise) {
+    // The caller's side, in two halves: open() hands the frame at (x, y,
+    // heading) to the helper, which starts on it from the bottom band at
+    // once; finish() draws what is left into `out` (the helper's bands are
+    // copied there) and returns the frame's edge pixels. Between the two
+    // the caller may do other work: the helper's head start.
+    // A frame opened and not finished is left (abandon()) when the next is
+    // opened or the renderer's shapes, light or instructions change.
+    uint64_t open(double x_m, double y_m, double cos_h, double sin_h, const app::vision::RgbView& out) {
+        abandon();
         const uint64_t serial = ++m_serial;
         Slot& slot = m_slots[serial % kSlots];
         m_writing.store(serial, std::memory_order_seq_cst);
@@ -1267,6 +1272,16 @@ public:
             const std::lock_guard<std::mutex> lock(m_mutex);
             m_wake.notify_one();
         }
+        m_opened = serial;
+        return serial;
+    }
+    // The frame open() opened last, if it is still open (0: none).
+    uint64_t opened() const { return m_opened; }
+    uint32_t finish(BandScratch* scratch, Rng* noise) {
+        FW_ASSERT(m_opened != 0);
+        Slot& slot = m_slots[m_opened % kSlots];
+        m_opened = 0;
+        FrameJob& job = slot.job;
         // The tests' slowed helper (delay_bands()): wait for its claim of the
         // bottom band, so that a band is taken back whatever the scheduler does.
         for (int spins = 0; m_band_delay_us > 0 && slot.band[kBands - 1].load(std::memory_order_acquire) == kFree;
@@ -1285,10 +1300,30 @@ public:
         }
         return edge_pixels;
     }
+    uint32_t render_frame(double x_m, double y_m, double cos_h, double sin_h, const app::vision::RgbView& out,
+                          BandScratch* scratch, Rng* noise) {
+        (void)open(x_m, y_m, cos_h, sin_h, out);
+        return finish(scratch, noise);
+    }
+    // The open frame's free bands claimed for nobody: the helper stops at
+    // its next claim, and nothing of the frame reaches its `out` (the
+    // helper draws into its own buffer; only finish() copies).
+    void abandon() {
+        if (m_opened == 0) {
+            return;
+        }
+        Slot& slot = m_slots[m_opened % kSlots];
+        for (std::atomic<uint8_t>& band : slot.band) {
+            (void)claim(&band, kCaller);
+        }
+        m_opened = 0;
+    }
 
     // Before the shapes change (a mover): wait until the helper draws no
-    // band. After a finished frame it cannot start one: every band is claimed.
-    void quiesce() const {
+    // band. After a finished or abandoned frame it cannot start one: every
+    // band is claimed.
+    void quiesce() {
+        abandon();
         for (int spins = 0; m_drawing.load(std::memory_order_seq_cst); ++spins) {
             pause_or_yield(spins);
         }
@@ -1468,6 +1503,7 @@ private:
     std::atomic<bool> m_drawing{false};                // the helper is in render_band()
     // The caller's (the counts only it writes and reads: plain integers).
     alignas(64) uint64_t m_serial = 0;   // the caller's frames
+    uint64_t m_opened = 0;               // the frame opened and not yet finished or abandoned (0: none)
     std::atomic<uint64_t> m_writing{0};  // the frame whose slot the caller fills
     uint32_t m_bands_drawn = 0;          // bands of the helper's that were copied
     uint32_t m_bands_taken_back = 0;     // claimed by the helper, drawn by the caller
@@ -1534,6 +1570,22 @@ void CameraRenderer::delay_helper_bands(int delay_us) {
     if (m_helper != nullptr) {
         m_helper->delay_bands(delay_us);
     }
+}
+
+uint64_t CameraRenderer::begin_frame(double x_m, double y_m, double heading_rad, const app::vision::RgbView& out) {
+    FW_ASSERT(out.width == kCols && out.height == kRows);
+    if (m_helper == nullptr || draws_noise()) {
+        return 0;
+    }
+    return m_helper->open(x_m, y_m, std::cos(heading_rad), std::sin(heading_rad), out);
+}
+
+bool CameraRenderer::finish_frame(uint64_t ticket) {
+    if (ticket == 0 || m_helper == nullptr || m_helper->opened() != ticket) {
+        return false;
+    }
+    m_edge_pixels = m_helper->finish(&m_scratch, &m_noise);
+    return true;
 }
 
 void CameraRenderer::render(double x_m, double y_m, double heading_rad, const app::vision::RgbView& out) {

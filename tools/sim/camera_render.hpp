@@ -141,6 +141,19 @@ public:
     //! enclosure (which carries the camera) heading heading_rad (CCW from
     //! +x). `out` must be 160x120 (any stride). Advances the noise stream.
     void render(double x_m, double y_m, double heading_rad, const app::vision::RgbView& out);
+    //! render() in two halves, for a frame known before its pixels are
+    //! wanted (a camera's capture, read later): begin_frame() hands the
+    //! frame to the band helper, which starts drawing it at once, and
+    //! finish_frame(ticket) draws the rest into `out` and copies the
+    //! helper's bands there: the bytes render() draws. begin_frame()
+    //! returns the ticket, or 0 with nothing begun (no helper, or noise on:
+    //! then render()). `out` must stay valid until the frame is finished;
+    //! nothing is written to it before. One frame is open at a time: the
+    //! next begin_frame(), or a change of the movers, the light or the
+    //! instructions, leaves it, and finish_frame() then returns false
+    //! with nothing drawn (render() it).
+    uint64_t begin_frame(double x_m, double y_m, double heading_rad, const app::vision::RgbView& out);
+    bool finish_frame(uint64_t ticket);
     //! The same frame, byte for byte, by the per-pixel method render() used
     //! before its spans (every pixel's centre tested against every shape of
     //! its band): the reference the tests hold render() to. Slower.

@@ -12,6 +12,16 @@ namespace {
 constexpr uint64_t kLightStream = 3;    // derive_seed streams: the random light,
 constexpr uint64_t kFailureStream = 4;  // and the capture failures
 
+constexpr size_t kFrameBytes =
+    static_cast<size_t>(app::vision::kFrameWidth) * static_cast<size_t>(app::vision::kFrameHeight) * 3u;
+
+// Rgb is three packed bytes (image.hpp's static_assert): an rgb24 frame
+// buffer is an array of them.
+app::vision::RgbView frame_view(uint8_t* rgb) {
+    return app::vision::RgbView{reinterpret_cast<app::vision::Rgb*>(rgb), app::vision::kFrameWidth,
+                                app::vision::kFrameHeight, app::vision::kFrameWidth};
+}
+
 }  // namespace
 
 void sync_movers(CameraRenderer* renderer, const RobotSim& robot) {
@@ -22,16 +32,10 @@ void sync_movers(CameraRenderer* renderer, const RobotSim& robot) {
 }
 
 bool render_robot_view(CameraRenderer* renderer, const Pose& pose, uint8_t* rgb, size_t bytes) {
-    constexpr size_t kFrameBytes =
-        static_cast<size_t>(app::vision::kFrameWidth) * static_cast<size_t>(app::vision::kFrameHeight) * 3u;
     if (rgb == nullptr || bytes < kFrameBytes) {
         return false;
     }
-    // Rgb is three packed bytes (image.hpp's static_assert): the rgb24
-    // buffer is an array of them.
-    const app::vision::RgbView view{reinterpret_cast<app::vision::Rgb*>(rgb), app::vision::kFrameWidth,
-                                    app::vision::kFrameHeight, app::vision::kFrameWidth};
-    renderer->render(pose.x_m, pose.y_m, pose.theta_rad, view);
+    renderer->render(pose.x_m, pose.y_m, pose.theta_rad, frame_view(rgb));
     return true;
 }
 
@@ -60,9 +64,13 @@ bool SimCameraSource::init(const World& world, const RobotSim* robot, const SimC
     m_robot = robot;
     m_mover_places.assign(static_cast<size_t>(hal::sim::kSimCameraSlots) * robot->mover_count(), MoverPoint{0.0, 0.0});
     for (Exposure& exposure : m_exposures) {
-        exposure = Exposure{Pose{}, false};
+        exposure = Exposure{Pose{}, false, 0, 0, nullptr};
     }
     m_captures = 0;
+    m_last_read_capture = 0;
+    m_read_interval = 0;
+    m_begun = 0;
+    m_begun_read = 0;
     m_failure_rate = config.failure_rate;
     m_failure_rng.seed(derive_seed(config.render.seed, kFailureStream));
     m_frames = 0;
@@ -84,15 +92,53 @@ bool SimCameraSource::capture(uint64_t, int slot, uint8_t* rgb, size_t bytes) {
         m_mover_places[static_cast<size_t>(slot) * movers + k] = m_robot->mover_position(k);
     }
     exposure.pending = true;
+    exposure.capture = m_captures;
+    exposure.ticket = 0;
     // Noise: the stream's draws must come in the order of the captures.
-    return m_renderer.draws_noise() ? render_exposure(slot, rgb, bytes) : true;
+    if (m_renderer.draws_noise()) {
+        return render_exposure(slot, rgb, bytes);
+    }
+    // A frame the firmware will likely read: the band helper starts on it
+    // now, while the firmware goes on to its read (up to a frame period of
+    // virtual time, tens of microseconds of the simulator's, later). Only
+    // the likely ones: a frame begun costs its caller the frame's setup
+    // (the culling of the shapes), and two frames of three are given back
+    // unread. Not with movers (they are placed when the frame is rendered,
+    // and placing one leaves a frame begun).
+    if (movers == 0 && bytes >= kFrameBytes && likely_read(m_captures)) {
+        exposure.ticket = m_renderer.begin_frame(exposure.pose.x_m, exposure.pose.y_m, exposure.pose.theta_rad,
+                                                 frame_view(rgb));
+        exposure.begun_into = rgb;
+        m_begun += exposure.ticket != 0 ? 1u : 0u;
+    }
+    return true;
+}
+
+bool SimCameraSource::likely_read(uint32_t capture) const {
+    return m_read_interval > 0 && capture == m_last_read_capture + m_read_interval;
 }
 
 bool SimCameraSource::develop(int slot, uint8_t* rgb, size_t bytes) {
     if (slot < 0 || slot >= hal::sim::kSimCameraSlots) {
         return false;
     }
-    return !m_exposures[slot].pending || render_exposure(slot, rgb, bytes);
+    Exposure& exposure = m_exposures[slot];
+    if (!exposure.pending) {
+        return true;
+    }
+    if (exposure.capture > m_last_read_capture) {
+        m_read_interval = m_last_read_capture > 0 ? exposure.capture - m_last_read_capture : 0;
+        m_last_read_capture = exposure.capture;
+    }
+    if (exposure.ticket != 0 && exposure.begun_into == rgb && m_renderer.finish_frame(exposure.ticket)) {
+        exposure.ticket = 0;
+        exposure.pending = false;
+        ++m_begun_read;
+        ++m_frames;
+        return true;
+    }
+    exposure.ticket = 0;
+    return render_exposure(slot, rgb, bytes);
 }
 
 bool SimCameraSource::render(uint64_t now_us, uint8_t* rgb, size_t bytes) {

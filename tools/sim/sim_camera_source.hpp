@@ -61,13 +61,24 @@ public:
     CameraRenderer& renderer() { return m_renderer; }
     uint32_t frames_captured() const { return m_captures; }
     uint32_t frames_rendered() const { return m_frames; }
+    //! Frames whose drawing began at their capture (the band helper's head
+    //! start), and of those the ones read, so finished then (tests).
+    uint32_t frames_begun() const { return m_begun; }
+    uint32_t frames_begun_and_read() const { return m_begun_read; }
 
 private:
     // What a capture took: enough to render its frame later.
     struct Exposure {
         Pose pose;
         bool pending;  // taken, not rendered yet
+        uint32_t capture;  // its number among the captures (m_captures)
+        uint64_t ticket;   // begun at the capture (CameraRenderer::begin_frame), or 0
+        const uint8_t* begun_into;  // the buffer it was begun into
     };
+    // Whether the capture numbered `capture` is likely to be read: the
+    // firmware reads a frame a control cycle (the newest), and the reads
+    // come at a steady number of captures apart.
+    bool likely_read(uint32_t capture) const;
     bool render_exposure(int slot, uint8_t* rgb, size_t bytes);
 
     const RobotSim* m_robot = nullptr;
@@ -78,6 +89,10 @@ private:
     std::vector<MoverPoint> m_mover_places;  // per slot, the movers in the world's order
     uint32_t m_captures = 0;
     uint32_t m_frames = 0;
+    uint32_t m_last_read_capture = 0;  // the capture number of the last frame read (0: none)
+    uint32_t m_read_interval = 0;      // captures between the last two frames read (0: not known)
+    uint32_t m_begun = 0;              // frames begun at their capture
+    uint32_t m_begun_read = 0;         // ... and finished when read
 };
 
 //! Puts the renderer's movers where the robot's simulation has them now.

@@ -6,6 +6,8 @@
 // anti-aliased; a seed fixes the frames.
 #include <CppUTest/TestHarness.h>
 
+#include <chrono>
+
 #include <cmath>
 #include <cstring>
 #include <thread>
@@ -785,6 +787,111 @@ TEST(CameraRender, DrawsTheBandsItTakesBackFromASlowBandHelperAsThePerPixelRefer
         CHECK_EQUAL(reference.last_edge_pixels(), slow.last_edge_pixels());
     }
     CHECK(slow.helper_bands_taken_back() > 0);  // the path under test was taken
+}
+
+TEST(CameraRender, AFrameBegunAndLaterFinishedIsThePerPixelReferencesBytes) {
+    if (!second_cpu_or_say_so()) {
+        return;
+    }
+    const sim::World lab_file = lab_file_world();
+    sim::Rng rng(19);
+    sim::CameraRenderConfig config = comparison_config(0, &rng);  // nominal light, no noise: frames are shared
+    char message[128] = {};
+    sim::CameraRenderer early;
+    sim::CameraRenderer reference;
+    CHECK_TRUE(early.init(lab_file, config, message, sizeof message));
+    CHECK_TRUE(reference.init(lab_file, config, message, sizeof message));
+    CHECK_TRUE(early.start_band_helper());
+    static Frame a;
+    static Frame b;
+    for (int p = 0; p < 20; ++p) {
+        double x = 0.0, y = 0.0, h = 0.0;
+        random_pose(lab_file, &rng, &x, &y, &h);
+        std::memset(a.image.pixels, 0, sizeof a.image.pixels);
+        const uint64_t ticket = early.begin_frame(x, y, h, a.image.view());
+        CHECK_TRUE(ticket != 0);
+        // Half the frames after a pause that lets the helper draw them whole.
+        if (p % 2 == 0) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        }
+        CHECK_TRUE(early.finish_frame(ticket));
+        CHECK_FALSE(early.finish_frame(ticket));  // finished: no longer open
+        reference.render_reference(x, y, h, b.image.view());
+        MEMCMP_EQUAL(b.image.pixels, a.image.pixels, sizeof a.image.pixels);
+        CHECK_EQUAL(reference.last_edge_pixels(), early.last_edge_pixels());
+    }
+    CHECK(early.helper_bands() > 0);
+}
+
+TEST(CameraRender, AFrameBegunIsLeftUnwrittenWhenTheNextIsBegun) {
+    if (!second_cpu_or_say_so()) {
+        return;
+    }
+    const sim::World lab_file = lab_file_world();
+    sim::Rng rng(20);
+    const sim::CameraRenderConfig config = comparison_config(0, &rng);
+    char message[128] = {};
+    sim::CameraRenderer early;
+    sim::CameraRenderer reference;
+    CHECK_TRUE(early.init(lab_file, config, message, sizeof message));
+    CHECK_TRUE(reference.init(lab_file, config, message, sizeof message));
+    CHECK_TRUE(early.start_band_helper());
+    static Frame left;
+    static Frame next;
+    static Frame b;
+    std::memset(left.image.pixels, 0xA5, sizeof left.image.pixels);
+    const uint64_t first = early.begin_frame(2.0, 2.0, 0.3, left.image.view());
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));  // the helper has drawn it, into its own buffer
+    const uint64_t second = early.begin_frame(3.0, 2.5, 1.1, next.image.view());
+    CHECK_FALSE(early.finish_frame(first));
+    CHECK_TRUE(early.finish_frame(second));
+    for (const Rgb& pixel : left.image.pixels) {
+        if (pixel.r != 0xA5 || pixel.g != 0xA5 || pixel.b != 0xA5) {
+            FAIL("a pixel of the frame left was written");
+        }
+    }
+    reference.render_reference(3.0, 2.5, 1.1, b.image.view());
+    MEMCMP_EQUAL(b.image.pixels, next.image.pixels, sizeof next.image.pixels);
+}
+
+TEST(CameraRender, AFrameBegunIsLeftWhenAMoverMoves) {
+    if (!second_cpu_or_say_so()) {
+        return;
+    }
+    sim::World file_world;
+    sim::WorldError world_error;
+    CHECK_TRUE(sim::load_world_file("tools/worlds/scenarios/mover_crossing.world", &file_world, &world_error));
+    sim::Rng rng(21);
+    const sim::CameraRenderConfig config = comparison_config(0, &rng);
+    char message[128] = {};
+    sim::CameraRenderer early;
+    CHECK_TRUE(early.init(file_world, config, message, sizeof message));
+    CHECK_TRUE(early.start_band_helper());
+    CHECK(early.mover_count() > 0);
+    static Frame a;
+    const uint64_t ticket = early.begin_frame(1.0, 1.5, 0.2, a.image.view());
+    CHECK_TRUE(ticket != 0);
+    early.set_mover_position(0, 2.0, 2.0);  // a frame begun before would show the mover where it was
+    CHECK_FALSE(early.finish_frame(ticket));
+}
+
+TEST(CameraRender, BeginsNoFrameWithoutTheBandHelperOrWithNoise) {
+    static Frame a;
+    sim::Rng rng(22);
+    sim::CameraRenderConfig config = comparison_config(0, &rng);
+    char message[128] = {};
+    sim::CameraRenderer alone;
+    CHECK_TRUE(alone.init(world, config, message, sizeof message));
+    LONGS_EQUAL(0, alone.begin_frame(1.0, 1.0, 0.0, a.image.view()));
+    CHECK_FALSE(alone.finish_frame(0));
+    if (!second_cpu_or_say_so()) {
+        return;
+    }
+    config.light.noise_sigma_levels = 3.0;
+    sim::CameraRenderer noisy;
+    CHECK_TRUE(noisy.init(world, config, message, sizeof message));
+    CHECK_TRUE(noisy.start_band_helper());
+    LONGS_EQUAL(0, noisy.begin_frame(1.0, 1.0, 0.0, a.image.view()));
 }
 
 TEST(CameraRender, StartsTheBandHelperOnlyAfterInitAndWhereThereIsASecondCpu) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <new>
+#include <thread>
 
 #include "sim/camera_render.hpp"
 #include "sim/robot_sim.hpp"
@@ -114,6 +115,69 @@ TEST(SimCameraSource, AFrameIsRenderedOnlyWhenDevelopedAndShowsTheSceneAtItsCapt
     // A second develop of the same capture renders nothing again.
     CHECK_TRUE(source.develop(2, g_frame, sizeof g_frame));
     CHECK_EQUAL(1u, source.frames_rendered());
+}
+
+TEST(SimCameraSource, BeginsAtItsCaptureEachFrameThatComesAsManyCapturesAfterTheLastReadAsThatDidAfterTheOneBefore) {
+    if (std::thread::hardware_concurrency() < 2) {
+        UT_PRINT("a single CPU: no band helper, no frame is begun at its capture");
+        return;
+    }
+    sim::SimCameraSource source;
+    sim::SimCameraSourceConfig config;
+    config.render.light.noise_sigma_levels = 0.0;  // frames are shared with the helper only without noise
+    CHECK_TRUE(source.init(world, &robot(), config, error, sizeof error));
+    CHECK_TRUE(source.renderer().start_band_helper());
+    // The firmware's way: every capture into a free slot, every third one
+    // read (the newest at a control cycle), the others given back unread.
+    int reads = 0;
+    for (int capture = 1; capture <= 30; ++capture) {
+        const int slot = capture % 2;
+        std::memset(g_frame, 0xA5, sizeof g_frame);
+        CHECK_TRUE(source.capture(static_cast<uint64_t>(capture) * 33333u, slot, g_frame, sizeof g_frame));
+        if (capture % 3 == 0) {
+            CHECK_TRUE(source.develop(slot, g_frame, sizeof g_frame));
+            ++reads;
+            CHECK_TRUE(frame_is_a_fresh_renderers(config));
+        }
+    }
+    // The first two reads tell the interval; every read after them was
+    // begun at its capture, and no frame given back unread was.
+    CHECK_EQUAL(static_cast<uint32_t>(reads - 2), source.frames_begun());
+    CHECK_EQUAL(source.frames_begun(), source.frames_begun_and_read());
+    CHECK_EQUAL(static_cast<uint32_t>(reads), source.frames_rendered());
+}
+
+TEST(SimCameraSource, DrawsAtItsReadAFrameBegunAtItsCaptureThatAnotherFramesReadLeft) {
+    if (std::thread::hardware_concurrency() < 2) {
+        UT_PRINT("a single CPU: no band helper, no frame is begun at its capture");
+        return;
+    }
+    sim::SimCameraSource source;
+    sim::SimCameraSourceConfig config;
+    config.render.light.noise_sigma_levels = 0.0;
+    CHECK_TRUE(source.init(world, &robot(), config, error, sizeof error));
+    CHECK_TRUE(source.renderer().start_band_helper());
+    static uint8_t other[hal::sim::kSimCameraFrameBytes];
+    // Captures 2 and 4 (slot 0) read: capture 6 is likely read, 5 is not.
+    for (int capture = 1; capture <= 4; ++capture) {
+        const int slot = capture % 2;
+        CHECK_TRUE(source.capture(0, slot, slot == 0 ? g_frame : other, sizeof g_frame));
+        if (slot == 0) {
+            CHECK_TRUE(source.develop(0, g_frame, sizeof g_frame));
+        }
+    }
+    CHECK_EQUAL(0u, source.frames_begun());
+    CHECK_TRUE(source.capture(0, 1, other, sizeof other));      // capture 5
+    CHECK_TRUE(source.capture(0, 0, g_frame, sizeof g_frame));  // capture 6: begun
+    CHECK_EQUAL(1u, source.frames_begun());
+    // Capture 5 read first: its render opens a frame of its own, which
+    // leaves capture 6's; that one is drawn whole at its own read.
+    CHECK_TRUE(source.develop(1, other, sizeof other));
+    std::memset(g_frame, 0xA5, sizeof g_frame);
+    CHECK_TRUE(source.develop(0, g_frame, sizeof g_frame));
+    CHECK_EQUAL(0u, source.frames_begun_and_read());
+    CHECK_EQUAL(4u, source.frames_rendered());
+    CHECK_TRUE(frame_is_a_fresh_renderers(config));
 }
 
 TEST(SimCameraSource, WithNoiseEveryCaptureIsRenderedAtOnceInCaptureOrder) {
