@@ -455,6 +455,9 @@ void Firmware::step_navigation(uint64_t now_us) {
                                                         pose.theta_rad + sensor.yaw_rad, reading.valid,
                                                         reading.raw >= m_link.config().model.sonar_no_echo_raw};
     }
+    // The sonar first, the frame after: in the simulator the camera's band
+    // helper draws the frame meanwhile (Navigator::take_sonar()).
+    g_navigator.take_sonar(app::nav::Pose2{pose.x_m, pose.y_m, pose.theta_rad}, samples, sample_count);
     // The camera's blue obstacle bases (eq. 5.12) on the floor (eqs. 3.18-3.20).
     int blue_count = 0;
     bool has_frame_pose = false;

@@ -89,6 +89,7 @@ void Navigator::reset() {
     no_path_cycles_ = 0;
     cycles_since_plan_ = 0;
     have_planned_ = false;
+    sonar_taken_ = false;
     last_planned_ = false;
     last_relaxed_ = false;
     last_v_mps_ = 0.0;
@@ -268,14 +269,29 @@ void Navigator::note_commanded_speed(double v_mps) {
     coast_estimate_mps_ = std::fmax(v_mps, coast_estimate_mps_ - config_.brake_decel_mps2 * config_.cycle_s);
 }
 
-NavOutput Navigator::step(const NavInput& input) {
-    NavOutput out{};
-    const Pose2& pose = input.pose;
+void Navigator::take_sonar(const Pose2& pose, const SonarSample* samples, int count) {
     // The grids move with the robot; then this cycle's readings go in.
     sonar_grid_.recenter(pose.x_m, pose.y_m);
     vision_grid_.recenter(pose.x_m, pose.y_m);
     floor_grid_.recenter(pose.x_m, pose.y_m);
-    out.sonar_cells_incremented = add_sonar_readings(sonar_grid_, config_.sonar, input.sonar, input.sonar_count);
+    sonar_taken_cells_ = add_sonar_readings(sonar_grid_, config_.sonar, samples, count);
+    sonar_taken_ = true;
+    sonar_taken_pose_ = pose;
+    sonar_taken_count_ = count;
+}
+
+NavOutput Navigator::step(const NavInput& input) {
+    NavOutput out{};
+    const Pose2& pose = input.pose;
+    if (sonar_taken_) {
+        // take_sonar() was given this cycle's pose and readings (a caller's error otherwise).
+        FW_ASSERT(sonar_taken_pose_.x_m == pose.x_m && sonar_taken_pose_.y_m == pose.y_m &&
+                  sonar_taken_pose_.theta_rad == pose.theta_rad && sonar_taken_count_ == input.sonar_count);
+    } else {
+        take_sonar(pose, input.sonar, input.sonar_count);
+    }
+    sonar_taken_ = false;
+    out.sonar_cells_incremented = sonar_taken_cells_;
     if (input.new_frame) {
         // Where the camera was when it took the frame: its footprint, bare
         // floor and doubt go where its blue points went.

@@ -259,6 +259,13 @@ public:
     void reset();
 
     NavOutput step(const NavInput& input);
+    //! step()'s first part, for a caller with other work before the rest:
+    //! the grids recentred on `pose` and the cycle's sonar readings folded
+    //! in. The step() that follows, with the same pose and readings, does
+    //! not do it again. (The firmware takes the sonar before it reads the
+    //! camera's frame: in the simulator the band helper draws the frame
+    //! meanwhile.)
+    void take_sonar(const Pose2& pose, const SonarSample* samples, int count);
 
     HistogramGrid& sonar_grid() { return sonar_grid_; }
     HistogramGrid& vision_grid() { return vision_grid_; }
@@ -294,6 +301,12 @@ private:
     int no_path_cycles_ = 0;
     int cycles_since_plan_ = 0;
     bool have_planned_ = false;  // since reset(): the first cycle plans at once
+    // take_sonar() ran for the coming step(): at this pose, with this many
+    // readings, which raised this many cells.
+    bool sonar_taken_ = false;
+    Pose2 sonar_taken_pose_{0.0, 0.0, 0.0};
+    int sonar_taken_count_ = 0;
+    int sonar_taken_cells_ = 0;
     bool last_planned_ = false;
     bool last_relaxed_ = false;
     //! The base's speed at most, from the commands (turn_only_below_mps).

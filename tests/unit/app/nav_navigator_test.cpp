@@ -121,6 +121,46 @@ TEST(Navigator, SeesTheBareFloorFromWhereTheFrameWasTaken) {
     LONGS_EQUAL(0, g_nav.floor_grid().at(61, 50));  // 1.1 m east, ahead of the robot now: not seen
 }
 
+TEST(Navigator, StepsAfterTakingTheSonarFirstAsItStepsWithTheSonarInside) {
+    // Twelve cycles of a robot driving east past a wall the sonar sees
+    // (its echoes 1.2 m to the left), with a camera wall ahead: one
+    // navigator takes each cycle's sonar first (take_sonar()), the other
+    // in its step(); the same outputs and the same grids.
+    static Navigator sonar_first;
+    config.camera_clears_floor = true;
+    g_nav.configure(config);
+    sonar_first.configure(config);
+    app::nav::SonarSample samples[3];
+    for (int cycle = 0; cycle < 12; ++cycle) {
+        NavInput in = with_vision_wall(input_at(0.0));
+        in.pose.x_m += 0.02 * cycle;
+        for (int k = 0; k < 3; ++k) {
+            samples[k] = app::nav::SonarSample{1.2 + 0.1 * k, in.pose.x_m, in.pose.y_m, deg(80.0 + 10.0 * k), true};
+        }
+        in.sonar = samples;
+        in.sonar_count = 3;
+        sonar_first.take_sonar(in.pose, in.sonar, in.sonar_count);
+        const NavOutput a = sonar_first.step(in);
+        const NavOutput b = g_nav.step(in);
+        LONGS_EQUAL(b.sonar_cells_incremented, a.sonar_cells_incremented);
+        DOUBLES_EQUAL(b.v_mps, a.v_mps, 0.0);
+        DOUBLES_EQUAL(b.omega_radps, a.omega_radps, 0.0);
+        DOUBLES_EQUAL(b.theta_star_rad, a.theta_star_rad, 0.0);
+    }
+    int echoed = 0;
+    for (int iy = 20; iy < 80; ++iy) {
+        for (int ix = 20; ix < 80; ++ix) {
+            echoed += g_nav.sonar_grid().at(ix, iy) > 0 ? 1 : 0;
+            if (g_nav.sonar_grid().at(ix, iy) != sonar_first.sonar_grid().at(ix, iy) ||
+                g_nav.vision_grid().at(ix, iy) != sonar_first.vision_grid().at(ix, iy) ||
+                g_nav.floor_grid().at(ix, iy) != sonar_first.floor_grid().at(ix, iy)) {
+                FAIL("a grid cell differs");
+            }
+        }
+    }
+    CHECK(echoed > 0);  // the echoes went in
+}
+
 TEST(Navigator, DrivesStraightAtTheGoalInFreeSpace) {
     const NavOutput out = g_nav.step(input_at(0.0));
     CHECK_TRUE(out.controller == Controller::none);
