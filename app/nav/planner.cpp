@@ -96,6 +96,7 @@ void Planner::configure(const PlannerConfig& config) {
     searched_y1_ = -1;
     searches_repeated_ = 0;
     region_failed_ = false;
+    whole_map_plain_ = false;
     robot_local_ = -1;
     path_length_ = 0;
 }
@@ -710,19 +711,24 @@ Planner::Outcome Planner::plan_with_fallbacks(const HistogramGrid& sonar, bool u
     // leaves a path, so the maps below are shared only after a failure.)
     // (The floor seen bare matters to the strict plans only for the smear rule.)
     const HistogramGrid* strict_floor = config_.smear_floor_frames > 0 ? floor_seen : nullptr;
-    // Then, too, the two strict tries share one cost map, the whole
-    // window's: inside the region its cells cost what the region's own map
-    // gives them (the region's transform scans the band's reach beyond it),
-    // and nothing outside the region is read. Both maps lack the
-    // hysteresis, which a failed plan has forgotten (path_length_ 0).
-    const bool share_map = last_failed && path_length_ == 0;
+    // Then, too, the region's question is asked on the whole window's cost
+    // map without the hysteresis, which the whole window's try then reuses
+    // when the answer is no (a failed try forgets the path, so its own map
+    // would lack the hysteresis too): inside the region the cells cost
+    // what the region's own map gives them (the region's transform scans
+    // the band's reach beyond it), but for the hysteresis, which never
+    // makes a cell impassable, so the answer is the region's own map's;
+    // nothing outside the region is read. When the answer is yes the
+    // region's own map is built for its search (plan_try()). In the walled
+    // lab with the camera, 371 plans asked so, 3 found a way.
+    const bool ask_region = last_failed || region_failed_;
     const bool region_way =
         plan_try(sonar, use_sonar, vision, use_vision, robot_x_m, robot_y_m, goal_x_m, goal_y_m, false, strict_floor,
-                 false, last_failed || region_failed_, share_map ? CostMap::build_whole_window : CostMap::build);
+                 false, ask_region, ask_region ? CostMap::build_whole_window : CostMap::build);
     region_failed_ = !region_way;
     if (region_way ||
         plan_try(sonar, use_sonar, vision, use_vision, robot_x_m, robot_y_m, goal_x_m, goal_y_m, false, strict_floor,
-                 true, true, share_map ? CostMap::reuse : CostMap::build)) {
+                 true, true, whole_map_plain_ ? CostMap::reuse : CostMap::build)) {
         return Outcome{true, false};
     }
     // The relaxed plan's map differs from the whole window's just built only
@@ -758,8 +764,11 @@ bool Planner::plan_try(const HistogramGrid& sonar, bool use_sonar, const Histogr
                        double robot_x_m, double robot_y_m, double goal_x_m, double goal_y_m, bool relaxed,
                        const HistogramGrid* floor_seen, bool whole_window, bool ask_first, CostMap map) {
     FW_ASSERT(sonar.origin_ix() == vision.origin_ix() && sonar.origin_iy() == vision.origin_iy());
-    FW_ASSERT(map != CostMap::reuse || (origin_ix_ == sonar.origin_ix() && origin_iy_ == sonar.origin_iy()));
+    FW_ASSERT(map != CostMap::reuse || (whole_map_plain_ && origin_ix_ == sonar.origin_ix() &&
+                                        origin_iy_ == sonar.origin_iy()));
     arrays_as_configured_ = false;  // the arrays change from here on
+    // (Kept only through a reuse; set again below by a whole window's build.)
+    whole_map_plain_ = whole_map_plain_ && map == CostMap::reuse;
     origin_ix_ = sonar.origin_ix();
     origin_iy_ = sonar.origin_iy();
 
@@ -795,16 +804,21 @@ bool Planner::plan_try(const HistogramGrid& sonar, bool use_sonar, const Histogr
     if (map == CostMap::build) {
         build_cost_map(sonar, use_sonar, vision, use_vision, relaxed, floor_seen);
     } else if (map == CostMap::build_whole_window) {
+        // The whole window's map without the hysteresis (plan_with_fallbacks()).
         const int x0 = region_x0_, x1 = region_x1_, y0 = region_y0_, y1 = region_y1_;
+        const int path_length = path_length_;
         region_x0_ = 0;
         region_y0_ = 0;
         region_x1_ = kGridCells - 1;
         region_y1_ = kGridCells - 1;
+        path_length_ = 0;
         build_cost_map(sonar, use_sonar, vision, use_vision, relaxed, floor_seen);
+        path_length_ = path_length;
         region_x0_ = x0;
         region_x1_ = x1;
         region_y0_ = y0;
         region_y1_ = y1;
+        whole_map_plain_ = true;
     }
     // The goal's own cell may be inside an inflated obstacle (a goal next to
     // a wall): the plan starts there anyway, so the robot gets as near as it can.
@@ -828,6 +842,13 @@ bool Planner::plan_try(const HistogramGrid& sonar, bool use_sonar, const Histogr
     if (ask_first && !connected(goal_local, stop_local)) {
         path_length_ = 0;
         return false;
+    }
+    if (whole_map_plain_ && !whole_window && path_length_ > 0 && config_.off_path_cost > 0) {
+        // The region's search on its own map, with the hysteresis the whole
+        // window's lacks (the same cells impassable: the same stop).
+        build_cost_map(sonar, use_sonar, vision, use_vision, relaxed, floor_seen);
+        whole_map_plain_ = false;
+        cell_cost_[goal_local] = 0;
     }
     search(goal_local, stop_local);
     search_ran_ = true;

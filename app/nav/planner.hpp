@@ -201,8 +201,9 @@ private:
     void search(int goal_local, int stop_local);
     bool search_repeats(int goal_local, int stop_local) const;
     // A try's cost map: its own (the region's, or the window's), the whole
-    // window's though the try is the region's, or the last try's as it is
-    // (the same grids and kind of plan, the whole window's map).
+    // window's without the hysteresis though the try is the region's (its
+    // search, if it comes to one, builds its own), or the last try's as it
+    // is (the same grids and kind of plan, that whole window's map).
     enum class CostMap {
         build,
         build_whole_window,
@@ -238,6 +239,10 @@ private:
     bool search_ran_ = false;  // the last plan ran its search: cost_to_goal_ is its result
     // plan_with_fallbacks()'s last region try found no way (its next asks first).
     bool region_failed_ = false;
+    // cell_cost_ holds the whole window's map without the hysteresis, built
+    // by the try just made (CostMap::build_whole_window), which the next try
+    // of the same call may reuse.
+    bool whole_map_plain_ = false;
     // The last search's region, local cells: the only cells of cost_to_goal_
     // that are not kUnreached (empty when x1 < x0).
     int searched_x0_ = 0, searched_y0_ = 0, searched_x1_ = -1, searched_y1_ = -1;

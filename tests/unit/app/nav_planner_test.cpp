@@ -511,6 +511,43 @@ TEST(NavPlanner, TheThreeTriesAfterARegionTryThatFoundNoWayAskFirstAndSearchOnly
     LONGS_EQUAL(two_calls.cost_to_goal(60, 50), g_planner.cost_to_goal(60, 50));
 }
 
+TEST(NavPlanner, TheThreeTriesAskingFirstPlanAsTheRegionsOwnPlanWithTheHysteresisOfTheLastPath) {
+    // Two planners remember the same path round a wall; then, the wall a
+    // cell longer, one plans by the three tries told the last plan failed
+    // (the region's try asks first, on the whole window's map without the
+    // hysteresis), the other by the region's plan(): the same costs in
+    // every cell, the same waypoint (the hysteresis of the path kept).
+    static Planner region_alone;
+    region_alone.configure(PlannerConfig{});
+    sonar_wall(60, 44, 60);
+    CHECK_TRUE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05));
+    CHECK_TRUE(region_alone.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05));
+    sonar_wall(60, 43, 61);
+    const Planner::Outcome outcome =
+        g_planner.plan_with_fallbacks(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, nullptr, true);
+    CHECK_TRUE(outcome.planned);
+    CHECK_FALSE(outcome.relaxed);
+    CHECK_TRUE(region_alone.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05));
+    int reached = 0;
+    for (int iy = g_sonar.origin_iy(); iy < g_sonar.origin_iy() + 128; ++iy) {
+        for (int ix = g_sonar.origin_ix(); ix < g_sonar.origin_ix() + 128; ++ix) {
+            if (region_alone.cost_to_goal(ix, iy) != g_planner.cost_to_goal(ix, iy)) {
+                FAIL("a cell's cost to the goal differs from the region's own plan's");
+            }
+            reached += g_planner.cost_to_goal(ix, iy) != kUnreached ? 1 : 0;
+        }
+    }
+    CHECK(reached > 100);
+    double ax = 0.0, ay = 0.0, bx = 0.0, by = 0.0;
+    CHECK_TRUE(g_planner.waypoint(5.05, 5.05, &ax, &ay));
+    CHECK_TRUE(region_alone.waypoint(5.05, 5.05, &bx, &by));
+    DOUBLES_EQUAL(bx, ax, 0.0);
+    DOUBLES_EQUAL(by, ay, 0.0);
+    // Off the path a cell costs the hysteresis more: the map searched was the region's own.
+    LONGS_EQUAL(region_alone.cell_cost(50, 30), g_planner.cell_cost(50, 30));
+    CHECK(g_planner.cell_cost(50, 30) > 0);
+}
+
 TEST(NavPlanner, TheRelaxedPlansRegionIsNarrowerThanTheStrictTries) {
     // y 6.7-7.9 m: the way's cells (y 7.0-7.6, the rows the solid ones'
     // lethal discs leave) lie 2-2.5 m beyond the robot and the goal (y
