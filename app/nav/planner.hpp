@@ -151,9 +151,10 @@ public:
     //! `last_failed` (the previous call's strict tries found no way: it
     //! failed, or only its relaxed plan reached the robot) makes the region's
     //! try ask first whether a way exists at all, as does the previous
-    //! call's region try having failed (its whole window's found a way); the relaxed try is skipped
-    //! when no sonar cell is crossable (its map is then part of the whole
-    //! window's, which holds no way).
+    //! call's region try having failed (its whole window's found a way),
+    //! on the whole window's map, which that try then reuses; the relaxed
+    //! try is skipped when no sonar cell is crossable (its map is then part
+    //! of the whole window's, which holds no way).
     struct Outcome {
         bool planned;
         bool relaxed;  //!< only the relaxed plan reached the robot

@@ -478,6 +478,17 @@ TEST(NavPlanner, TheThreeTriesRelaxedPlanDoesNotLookBeyondTheRegionRoundTheRobot
     CHECK_TRUE(g_planner.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, true, nullptr, true));
 }
 
+namespace {
+// Both planners have a waypoint for the robot at (5.05, 5.05), the same to the bit.
+void same_waypoint_from_the_robot(const Planner& expected, const Planner& actual) {
+    double ax = 0.0, ay = 0.0, bx = 0.0, by = 0.0;
+    CHECK_TRUE(expected.waypoint(5.05, 5.05, &bx, &by));
+    CHECK_TRUE(actual.waypoint(5.05, 5.05, &ax, &ay));
+    DOUBLES_EQUAL(bx, ax, 0.0);
+    DOUBLES_EQUAL(by, ay, 0.0);
+}
+}  // namespace
+
 TEST(NavPlanner, TheThreeTriesAfterARegionTryThatFoundNoWayAskFirstAndSearchOnlyTheWholeWindowAgain) {
     // A sonar wall across the window at x 6.5 m, open at y 9.5-10.5 m: 4.5 m
     // beyond the robot and the goal (y 5.05), outside the region's 3 m, so
@@ -503,11 +514,7 @@ TEST(NavPlanner, TheThreeTriesAfterARegionTryThatFoundNoWayAskFirstAndSearchOnly
     two_calls.configure(PlannerConfig{});
     CHECK_FALSE(two_calls.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05));
     CHECK_TRUE(two_calls.plan(g_sonar, true, g_vision, true, 5.05, 5.05, 8.05, 5.05, false, nullptr, true));
-    double ax = 0.0, ay = 0.0, bx = 0.0, by = 0.0;
-    CHECK_TRUE(g_planner.waypoint(5.05, 5.05, &ax, &ay));
-    CHECK_TRUE(two_calls.waypoint(5.05, 5.05, &bx, &by));
-    DOUBLES_EQUAL(bx, ax, 0.0);
-    DOUBLES_EQUAL(by, ay, 0.0);
+    same_waypoint_from_the_robot(two_calls, g_planner);
     LONGS_EQUAL(two_calls.cost_to_goal(60, 50), g_planner.cost_to_goal(60, 50));
 }
 
@@ -538,11 +545,7 @@ TEST(NavPlanner, TheThreeTriesAskingFirstPlanAsTheRegionsOwnPlanWithTheHysteresi
         }
     }
     CHECK(reached > 100);
-    double ax = 0.0, ay = 0.0, bx = 0.0, by = 0.0;
-    CHECK_TRUE(g_planner.waypoint(5.05, 5.05, &ax, &ay));
-    CHECK_TRUE(region_alone.waypoint(5.05, 5.05, &bx, &by));
-    DOUBLES_EQUAL(bx, ax, 0.0);
-    DOUBLES_EQUAL(by, ay, 0.0);
+    same_waypoint_from_the_robot(region_alone, g_planner);
     // Off the path a cell costs the hysteresis more: the map searched was the region's own.
     LONGS_EQUAL(region_alone.cell_cost(50, 30), g_planner.cell_cost(50, 30));
     CHECK(g_planner.cell_cost(50, 30) > 0);

@@ -789,19 +789,30 @@ TEST(CameraRender, DrawsTheBandsItTakesBackFromASlowBandHelperAsThePerPixelRefer
     CHECK(slow.helper_bands_taken_back() > 0);  // the path under test was taken
 }
 
+namespace {
+
+// The lab file's frames drawn by `early`, with the band helper, and by
+// `reference`, in nominal light (no noise: the frames are shared).
+void start_early_and_reference(const sim::World& lab_file, sim::Rng* rng, sim::CameraRenderer* early,
+                               sim::CameraRenderer* reference) {
+    const sim::CameraRenderConfig config = comparison_config(0, rng);
+    char message[128] = {};
+    CHECK_TRUE(early->init(lab_file, config, message, sizeof message));
+    CHECK_TRUE(reference->init(lab_file, config, message, sizeof message));
+    CHECK_TRUE(early->start_band_helper());
+}
+
+}  // namespace
+
 TEST(CameraRender, AFrameBegunAndLaterFinishedIsThePerPixelReferencesBytes) {
     if (!second_cpu_or_say_so()) {
         return;
     }
     const sim::World lab_file = lab_file_world();
     sim::Rng rng(19);
-    sim::CameraRenderConfig config = comparison_config(0, &rng);  // nominal light, no noise: frames are shared
-    char message[128] = {};
     sim::CameraRenderer early;
     sim::CameraRenderer reference;
-    CHECK_TRUE(early.init(lab_file, config, message, sizeof message));
-    CHECK_TRUE(reference.init(lab_file, config, message, sizeof message));
-    CHECK_TRUE(early.start_band_helper());
+    start_early_and_reference(lab_file, &rng, &early, &reference);
     static Frame a;
     static Frame b;
     for (int p = 0; p < 20; ++p) {
@@ -829,13 +840,9 @@ TEST(CameraRender, AFrameBegunIsLeftUnwrittenWhenTheNextIsBegun) {
     }
     const sim::World lab_file = lab_file_world();
     sim::Rng rng(20);
-    const sim::CameraRenderConfig config = comparison_config(0, &rng);
-    char message[128] = {};
     sim::CameraRenderer early;
     sim::CameraRenderer reference;
-    CHECK_TRUE(early.init(lab_file, config, message, sizeof message));
-    CHECK_TRUE(reference.init(lab_file, config, message, sizeof message));
-    CHECK_TRUE(early.start_band_helper());
+    start_early_and_reference(lab_file, &rng, &early, &reference);
     static Frame left;
     static Frame next;
     static Frame b;

@@ -59,6 +59,19 @@ TEST_GROUP(SimCameraSource) {
         CHECK_TRUE(robot().init(world, config, error, sizeof error));
     }
     void teardown() override { delete robot_sim; }
+    // A source whose frames have no noise (only those are shared with the
+    // band helper) and whose renderer has the helper; false, and said so,
+    // on a single CPU (no helper: no frame is begun at its capture).
+    bool noiseless_source_with_helper(sim::SimCameraSource* source, sim::SimCameraSourceConfig* config) {
+        if (std::thread::hardware_concurrency() < 2) {
+            UT_PRINT("a single CPU: no band helper, no frame is begun at its capture");
+            return false;
+        }
+        config->render.light.noise_sigma_levels = 0.0;
+        CHECK_TRUE(source->init(world, &robot(), *config, error, sizeof error));
+        CHECK_TRUE(source->renderer().start_band_helper());
+        return true;
+    }
     // g_frame is the first frame a renderer of `config` draws of the robot's true pose.
     bool frame_is_a_fresh_renderers(const sim::SimCameraSourceConfig& config) {
         sim::CameraRenderer reference;
@@ -118,15 +131,11 @@ TEST(SimCameraSource, AFrameIsRenderedOnlyWhenDevelopedAndShowsTheSceneAtItsCapt
 }
 
 TEST(SimCameraSource, BeginsAtItsCaptureEachFrameThatComesAsManyCapturesAfterTheLastReadAsThatDidAfterTheOneBefore) {
-    if (std::thread::hardware_concurrency() < 2) {
-        UT_PRINT("a single CPU: no band helper, no frame is begun at its capture");
-        return;
-    }
     sim::SimCameraSource source;
     sim::SimCameraSourceConfig config;
-    config.render.light.noise_sigma_levels = 0.0;  // frames are shared with the helper only without noise
-    CHECK_TRUE(source.init(world, &robot(), config, error, sizeof error));
-    CHECK_TRUE(source.renderer().start_band_helper());
+    if (!noiseless_source_with_helper(&source, &config)) {
+        return;
+    }
     // The firmware's way: every capture into a free slot, every third one
     // read (the newest at a control cycle), the others given back unread.
     int reads = 0;
@@ -148,15 +157,11 @@ TEST(SimCameraSource, BeginsAtItsCaptureEachFrameThatComesAsManyCapturesAfterThe
 }
 
 TEST(SimCameraSource, DrawsAtItsReadAFrameBegunAtItsCaptureThatAnotherFramesReadLeft) {
-    if (std::thread::hardware_concurrency() < 2) {
-        UT_PRINT("a single CPU: no band helper, no frame is begun at its capture");
-        return;
-    }
     sim::SimCameraSource source;
     sim::SimCameraSourceConfig config;
-    config.render.light.noise_sigma_levels = 0.0;
-    CHECK_TRUE(source.init(world, &robot(), config, error, sizeof error));
-    CHECK_TRUE(source.renderer().start_band_helper());
+    if (!noiseless_source_with_helper(&source, &config)) {
+        return;
+    }
     static uint8_t other[hal::sim::kSimCameraFrameBytes];
     // Captures 2 and 4 (slot 0) read: capture 6 is likely read, 5 is not.
     for (int capture = 1; capture <= 4; ++capture) {
