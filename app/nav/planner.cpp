@@ -707,8 +707,7 @@ Planner::Outcome Planner::plan_with_fallbacks(const HistogramGrid& sonar, bool u
     // whose whole window's found a way (a way round that leaves the region):
     // in the walled lab with the camera, 57 failed region searches of 3,460
     // cells each, a seventh of the run's searching, became 3, and 3 of 126
-    // region tries that found a way asked first for nothing. (A relaxed plan
-    // leaves a path, so the maps below are shared only after a failure.)
+    // region tries that found a way asked first for nothing.
     // (The floor seen bare matters to the strict plans only for the smear rule.)
     const HistogramGrid* strict_floor = config_.smear_floor_frames > 0 ? floor_seen : nullptr;
     // Then, too, the region's question is asked on the whole window's cost
