@@ -757,6 +757,16 @@ inline int CameraRenderer::samples_inside_of_row(const Shape& shape, const Sampl
 }
 
 void CameraRenderer::count_samples(const PixelContext& pixel, int row, int col, int* counts) const {
+#if defined(__x86_64__)
+    if (m_avx2) {
+        count_samples_avx2(pixel, row, col, counts);
+        return;
+    }
+#endif
+    count_samples_scalar(pixel, row, col, counts);
+}
+
+void CameraRenderer::count_samples_scalar(const PixelContext& pixel, int row, int col, int* counts) const {
     const int s = m_samples;
     for (int a = 0; a < s; ++a) {
         const SampleRow samples = sample_row(pixel, row, col, a, s);
@@ -793,31 +803,99 @@ __attribute__((target("avx2"), always_inline)) inline __m256d extent_of_four(__m
 
 constexpr int kBitsSet[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};  // of a 4-bit mask
 
+// extent_of_four()'s shape: its parameters, each in all four lanes.
+// (Templates: the renderer's Shape and SampleRow are its own.)
+template <class Shape>
+__attribute__((target("avx2"), always_inline)) inline void shape_lanes(const Shape& shape, __m256d* lanes) {
+    lanes[0] = _mm256_set1_pd(shape.cx);
+    lanes[1] = _mm256_set1_pd(shape.cy);
+    lanes[2] = _mm256_set1_pd(shape.ux);
+    lanes[3] = _mm256_set1_pd(shape.uy);
+    lanes[4] = _mm256_set1_pd(shape.half_u);
+    lanes[5] = _mm256_set1_pd(shape.half_v);
+    lanes[6] = _mm256_set1_pd(shape.radius);
+}
+
+// Samples b..b+3 of a row of samples, one a lane: base + columns[b] * step,
+// as the scalar code computes each.
+template <class SampleRow>
+__attribute__((target("avx2"), always_inline)) inline void samples_of_four(const SampleRow& samples, int b,
+                                                                          __m256d* px, __m256d* py) {
+    const __m256d column = _mm256_loadu_pd(samples.columns + b);
+    *px = _mm256_add_pd(_mm256_set1_pd(samples.base_x), _mm256_mul_pd(column, _mm256_set1_pd(samples.step_x)));
+    *py = _mm256_add_pd(_mm256_set1_pd(samples.base_y), _mm256_mul_pd(column, _mm256_set1_pd(samples.step_y)));
+}
+
 }  // namespace
 
 template <bool kCircle>
 __attribute__((target("avx2"))) int CameraRenderer::samples_inside_avx2(const Shape& shape, const PixelContext& pixel,
                                                                         int row, int col) const {
     const int s = m_samples;
-    const __m256d lanes[7] = {_mm256_set1_pd(shape.cx),     _mm256_set1_pd(shape.cy),     _mm256_set1_pd(shape.ux),
-                              _mm256_set1_pd(shape.uy),     _mm256_set1_pd(shape.half_u), _mm256_set1_pd(shape.half_v),
-                              _mm256_set1_pd(shape.radius)};
+    __m256d lanes[7];
+    shape_lanes(shape, lanes);
     int inside = 0;
     for (int a = 0; a < s; ++a) {
         const SampleRow samples = sample_row(pixel, row, col, a, s);
         int b = 0;
         for (; b + 4 <= s; b += 4) {
-            const __m256d column = _mm256_loadu_pd(samples.columns + b);
-            const __m256d px =
-                _mm256_add_pd(_mm256_set1_pd(samples.base_x), _mm256_mul_pd(column, _mm256_set1_pd(samples.step_x)));
-            const __m256d py =
-                _mm256_add_pd(_mm256_set1_pd(samples.base_y), _mm256_mul_pd(column, _mm256_set1_pd(samples.step_y)));
+            __m256d px, py;
+            samples_of_four(samples, b, &px, &py);
             const __m256d below = _mm256_cmp_pd(extent_of_four<kCircle>(px, py, lanes), _mm256_setzero_pd(), _CMP_LT_OQ);
             inside += kBitsSet[_mm256_movemask_pd(below)];
         }
         inside += samples_inside_of_row(shape, samples, b, s);  // the lanes' tail
     }
     return inside;
+}
+
+// classify() of four samples at once: the walls' test, then the shapes' in
+// their order, each lane taking the first that holds it (the same tests,
+// bit for bit: extent_of_four()), the rest the floor. Where the walls or
+// more than one shape are near (the walled lab's edge pixels mostly), the
+// one-shape lanes above do not serve.
+__attribute__((target("avx2"))) void CameraRenderer::count_samples_avx2(const PixelContext& pixel, int row, int col,
+                                                                       int* counts) const {
+    const int s = m_samples;
+    const __m256d xmin = _mm256_set1_pd(m_bounds.xmin_m), xmax = _mm256_set1_pd(m_bounds.xmax_m);
+    const __m256d ymin = _mm256_set1_pd(m_bounds.ymin_m), ymax = _mm256_set1_pd(m_bounds.ymax_m);
+    for (int a = 0; a < s; ++a) {
+        const SampleRow samples = sample_row(pixel, row, col, a, s);
+        int b = 0;
+        for (; b + 4 <= s; b += 4) {
+            __m256d px, py;
+            samples_of_four(samples, b, &px, &py);
+            int open = 0xF;  // the lanes no wall or shape has taken yet
+            if (pixel.walls) {
+                const __m256d beyond = _mm256_or_pd(
+                    _mm256_or_pd(_mm256_cmp_pd(px, xmin, _CMP_LT_OQ), _mm256_cmp_pd(px, xmax, _CMP_GT_OQ)),
+                    _mm256_or_pd(_mm256_cmp_pd(py, ymin, _CMP_LT_OQ), _mm256_cmp_pd(py, ymax, _CMP_GT_OQ)));
+                const int wall = _mm256_movemask_pd(beyond);
+                counts[static_cast<int>(Material::wall)] += kBitsSet[wall];
+                open &= ~wall;
+            }
+            for (size_t k = 0; k < pixel.count && open != 0; ++k) {
+                const Shape& shape = m_shapes[pixel.shapes[k]];
+                __m256d lanes[7];
+                shape_lanes(shape, lanes);
+                const __m256d extent =
+                    shape.circle ? extent_of_four<true>(px, py, lanes) : extent_of_four<false>(px, py, lanes);
+                const int inside = _mm256_movemask_pd(_mm256_cmp_pd(extent, _mm256_setzero_pd(), _CMP_LT_OQ)) & open;
+                counts[static_cast<int>(shape.material)] += kBitsSet[inside];
+                open &= ~inside;
+            }
+            counts[static_cast<int>(Material::floor)] += kBitsSet[open];
+        }
+        for (; b < s; ++b) {  // the lanes' tail
+            const double px = samples.base_x + samples.columns[b] * samples.step_x;
+            const double py = samples.base_y + samples.columns[b] * samples.step_y;
+            ++counts[static_cast<int>(classify(px, py, pixel.shapes, pixel.count, pixel.walls))];
+        }
+    }
+}
+#else
+void CameraRenderer::count_samples_avx2(const PixelContext& pixel, int row, int col, int* counts) const {
+    count_samples_scalar(pixel, row, col, counts);
 }
 #endif
 
@@ -875,7 +953,7 @@ void CameraRenderer::mix_samples(const int* counts, double cx, double cy, double
 void CameraRenderer::edge_colour(const PixelContext& pixel, int row, int col, double cx, double cy,
                                  double* rgb) const {
     int counts[kMaterialCount] = {};
-    count_samples(pixel, row, col, counts);
+    count_samples_scalar(pixel, row, col, counts);
     mix_samples(counts, cx, cy, rgb);
 }
 

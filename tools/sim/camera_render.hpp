@@ -264,7 +264,7 @@ private:
     //! A floor run's first pixels with AVX2 (all but the last 2-9): their
     //! cells' words from the table, stored; the pixels written.
     static int floor_run_avx2(const RowLine& line, double jc, int n, const uint32_t* words, app::vision::Rgb* dst);
-    bool m_avx2 = false;  // floor_cells_avx2() and samples_inside_avx2() (use_avx2())
+    bool m_avx2 = false;  // floor_cells_avx2(), samples_inside_avx2(), count_samples_avx2() (use_avx2())
     //! What a pixel's tests need: the pose, and the shapes to test in order.
     struct PixelContext {
         double x_m, y_m, cos_h, sin_h;
@@ -304,7 +304,12 @@ private:
     SampleRow sample_row(const PixelContext& pixel, int row, int col, int a, int s) const;
     //! How many of a row's samples from `first` to s - 1 lie inside the shape.
     static int samples_inside_of_row(const Shape& shape, const SampleRow& samples, int first, int s);
+    //! classify() of each sample, added up per material: with AVX2
+    //! (use_avx2()) four samples a time, else count_samples_scalar(), the
+    //! per-pixel reference's (render_reference()).
     void count_samples(const PixelContext& pixel, int row, int col, int* counts) const;
+    void count_samples_scalar(const PixelContext& pixel, int row, int col, int* counts) const;
+    void count_samples_avx2(const PixelContext& pixel, int row, int col, int* counts) const;
     void count_samples_one_shape(const PixelContext& pixel, int row, int col, int* counts) const;
     template <bool kCircle>
     int samples_inside_avx2(const Shape& shape, const PixelContext& pixel, int row, int col) const;  // of the s * s
