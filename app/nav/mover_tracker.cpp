@@ -45,6 +45,12 @@ constexpr double kLeastWaySpeed_mps = 0.5;
 
 int square_index(int lx, int ly) { return ly * kMoverSquareCells + lx; }
 
+// A blob's size: its cells' extent across, the larger of x and y.
+double blob_size_m(int min_x, int max_x, int min_y, int max_y) {
+    const int across = (max_x - min_x > max_y - min_y ? max_x - min_x : max_y - min_y) + 1;
+    return across * kCellSize_m;
+}
+
 }  // namespace
 
 void MoverTracker::configure(const MoverTrackerConfig& config, const VisionGridConfig& blue_rule) {
@@ -177,24 +183,51 @@ int MoverTracker::find_blobs(const FloorPoint* blue, int count, double dt_s, dou
         sum_x_[b] = sum_y_[b] = 0.0;
         blob_points_[b] = 0;
     }
+    // (The points come in image order, mostly many of one blob in a row:
+    // that blob's sums are carried in registers meanwhile, not stored and
+    // read back a point, the same additions in the same order.)
+    int run_blob = -1;
+    double run_sum_x = 0.0, run_sum_y = 0.0;
+    int run_points = 0;
+    auto end_run = [&]() {
+        if (run_blob >= 0) {
+            sum_x_[run_blob] = run_sum_x;
+            sum_y_[run_blob] = run_sum_y;
+            blob_points_[run_blob] = run_points;
+        }
+    };
     for (int k = 0; k < count; ++k) {
         const int lx = cell_index(blue[k].x_m) - ox, ly = cell_index(blue[k].y_m) - oy;
         if (lx < 0 || lx >= kMoverSquareCells || ly < 0 || ly >= kMoverSquareCells) {
             continue;
         }
         const int b = label_[square_index(lx, ly)] - 1;
-        if (b >= 0) {
-            sum_x_[b] += blue[k].x_m;
-            sum_y_[b] += blue[k].y_m;
-            ++blob_points_[b];
+        if (b < 0) {
+            continue;
         }
+        if (b != run_blob) {
+            end_run();
+            run_blob = b;
+            run_sum_x = sum_x_[b];
+            run_sum_y = sum_y_[b];
+            run_points = blob_points_[b];
+        }
+        run_sum_x += blue[k].x_m;
+        run_sum_y += blue[k].y_m;
+        ++run_points;
     }
+    end_run();
     // Each blob's velocity, from this frame and the last, over the cells
     // round it that both views hold well inside: a part of the base out of
     // either view is left out of both centroids, so the view's own motion
     // does not move them (a base seen in part would seem to move with the
     // view's edge); what moves them is the base.
+    // Not for a blob too large to be a mover (observe() passes it over: a
+    // blue wall's, whose cells are most of the velocity's tests).
     for (int b = 0; b < blobs && have_previous_ && dt_s > 0.0; ++b) {
+        if (blob_size_m(min_x[b], max_x[b], min_y[b], max_y[b]) > config_.max_size_m) {
+            continue;
+        }
         double now_x = 0.0, now_y = 0.0, then_x = 0.0, then_y = 0.0;
         double now_n = 0.0, then_n = 0.0;
         for (int ly = min_y[b] - kVelocityMarginCells; ly <= max_y[b] + kVelocityMarginCells; ++ly) {
@@ -230,8 +263,7 @@ int MoverTracker::find_blobs(const FloorPoint* blue, int count, double dt_s, dou
         FW_ASSERT(blob_points_[b] > 0);  // a labelled cell has more than min_points_exclusive >= 0 points
         blobs_[b].x_m = sum_x_[b] / blob_points_[b];
         blobs_[b].y_m = sum_y_[b] / blob_points_[b];
-        const int across = (max_x[b] - min_x[b] > max_y[b] - min_y[b] ? max_x[b] - min_x[b] : max_y[b] - min_y[b]) + 1;
-        blobs_[b].size_m = across * kCellSize_m;
+        blobs_[b].size_m = blob_size_m(min_x[b], max_x[b], min_y[b], max_y[b]);
     }
     return blobs;
 }
