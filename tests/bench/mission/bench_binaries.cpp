@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <glob.h>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -112,22 +113,30 @@ std::string walled_lab_world() {
 
 constexpr double kSpeedTarget_x = 1000.0;  // a lower bound: bench::report's targets are upper ones
 
-// The median speed of `repeats` runs, the process's start included (what a
-// user of b21r-sim waits for); beside it the median over the CPU time the
+// The speeds of `repeats` runs, sorted, the process's start included (what
+// a user of b21r-sim waits for), and beside them over the CPU time the
 // process used, which another process's load on a shared machine moves less
-// (it still counts the time the CPU itself is slowed or stolen).
+// (it still counts the time the CPU itself is slowed or stolen). False when
+// a run failed.
+bool run_speeds(const std::string& arguments, int repeats, std::vector<double>* speeds,
+                std::vector<double>* cpu_speeds, SimRun* last) {
+    for (int i = 0; i < repeats; ++i) {
+        *last = sim(arguments);
+        if (!last->ok) return false;
+        speeds->push_back(last->virtual_s / last->wall_s);
+        cpu_speeds->push_back(last->cpu_s > 0.0 ? last->virtual_s / last->cpu_s : 0.0);
+    }
+    std::sort(speeds->begin(), speeds->end());
+    std::sort(cpu_speeds->begin(), cpu_speeds->end());
+    return true;
+}
+
+// The median speed of `repeats` runs (run_speeds()).
 void report_speed(const char* name, const std::string& arguments, int repeats) {
     std::vector<double> speeds;
     std::vector<double> cpu_speeds;
     SimRun last;
-    for (int i = 0; i < repeats; ++i) {
-        last = sim(arguments);
-        if (!last.ok) return;
-        speeds.push_back(last.virtual_s / last.wall_s);
-        cpu_speeds.push_back(last.cpu_s > 0.0 ? last.virtual_s / last.cpu_s : 0.0);
-    }
-    std::sort(speeds.begin(), speeds.end());
-    std::sort(cpu_speeds.begin(), cpu_speeds.end());
+    if (!run_speeds(arguments, repeats, &speeds, &cpu_speeds, &last)) return;
     const double median = speeds[speeds.size() / 2];
     char note[224];
     std::snprintf(note, sizeof note,
@@ -136,6 +145,54 @@ void report_speed(const char* name, const std::string& arguments, int repeats) {
                   kSpeedTarget_x, median > kSpeedTarget_x ? "met" : "NOT met", repeats, speeds.back(),
                   cpu_speeds[cpu_speeds.size() / 2], last.virtual_s, last.wall_s, last.result.c_str());
     bench::report(name, median, "x", -1.0, note);
+}
+
+// The scenario suite (tools/worlds/scenarios, the navigation benchmark's)
+// with the camera on, from each world's start: the ordinary worlds a
+// developer runs, most of them 10-35 virtual seconds, where the process's
+// start (some 3 ms with the camera's tables and helper) weighs more. The
+// row is the slowest world's median; the note names the three slowest and
+// gives the worlds' median.
+void report_suite_speed(int repeats) {
+    glob_t found{};
+    if (glob("tools/worlds/scenarios/*.world", 0, nullptr, &found) != 0) {
+        std::fprintf(stderr, "bench: no scenario worlds under tools/worlds/scenarios\n");
+        return;
+    }
+    struct WorldSpeed {
+        double speed;
+        std::string name;
+    };
+    std::vector<WorldSpeed> worlds;
+    for (size_t k = 0; k < found.gl_pathc; ++k) {
+        const std::string path = found.gl_pathv[k];
+        std::vector<double> speeds;
+        std::vector<double> cpu_speeds;
+        SimRun last;
+        if (!run_speeds(path + " --known-start --max-time 300", repeats, &speeds, &cpu_speeds, &last)) {
+            globfree(&found);
+            return;
+        }
+        const size_t slash = path.rfind('/');
+        worlds.push_back(WorldSpeed{speeds[speeds.size() / 2], path.substr(slash + 1, path.size() - slash - 7)});
+    }
+    globfree(&found);
+    if (worlds.size() < 3) {
+        std::fprintf(stderr, "bench: the scenario suite has fewer than three worlds\n");
+        return;
+    }
+    std::sort(worlds.begin(), worlds.end(), [](const WorldSpeed& a, const WorldSpeed& b) { return a.speed < b.speed; });
+    const size_t below = static_cast<size_t>(std::count_if(
+        worlds.begin(), worlds.end(), [](const WorldSpeed& w) { return w.speed <= kSpeedTarget_x; }));
+    char note[320];
+    std::snprintf(note, sizeof note,
+                  "target > %g x: %s (%zu of %zu worlds below; slowest %s, then %s %.0f x, %s %.0f x; the worlds' "
+                  "median %.0f x; medians of %d runs each)",
+                  kSpeedTarget_x, below == 0 ? "met" : "NOT met", below, worlds.size(), worlds[0].name.c_str(),
+                  worlds[1].name.c_str(), worlds[1].speed, worlds[2].name.c_str(), worlds[2].speed,
+                  worlds[worlds.size() / 2].speed, repeats);
+    bench::report("b21r-sim, camera, the scenario suite (--known-start): its slowest world", worlds[0].speed, "x",
+                  -1.0, note);
 }
 
 void bench_sim_speed() {
@@ -163,6 +220,7 @@ void bench_sim_speed() {
     report_speed("b21r-sim, camera, walled lab (--known-start, sensors both)", walled + " --known-start --max-time 300",
                  5);
     unlink(walled.c_str());
+    report_suite_speed(5);
 }
 
 // A section's size from `size -A`: "name size address" rows.
