@@ -388,7 +388,8 @@ bool CameraRenderer::init(const World& world, const CameraRenderConfig& config, 
     for (int8_t& v : m_speckle) {
         v = static_cast<int8_t>(static_cast<int>(speckle_rng.below(255u)) - 127);
     }
-    m_light_factor.assign(static_cast<size_t>(kRows * kCols), 1.0f);
+    // Allocated whole, written as the light needs (update_light_tables()).
+    m_light_factor.reset(new float[static_cast<size_t>(kRows * kCols)]);
     m_floor_levels.assign(m_speckle.size(), app::vision::Rgb{});
     m_floor_words.assign(m_speckle.size(), 0u);
     reseed(config.seed);
@@ -424,12 +425,18 @@ void CameraRenderer::set_illumination(const Illumination& light) {
 }
 
 void CameraRenderer::update_light_tables() {
-    if (m_light_factor.empty()) {
+    if (m_light_factor == nullptr) {
         return;  // before init: init() fills the table
     }
+    // No gradient: every pixel's factor is the gain (1 + 0 x s is 1), and
+    // one row serves every row (the rows of a stride of 0): a frame's
+    // table, 19 pages, is not touched at the start for nothing.
+    const bool one_row = m_light.gradient == 0.0;
+    m_factor_row_stride = one_row ? 0 : kCols;
     const double cos_a = std::cos(m_light.gradient_angle_rad);
     const double sin_a = std::sin(m_light.gradient_angle_rad);
-    for (int row = 0; row < kRows; ++row) {
+    const int rows = one_row ? 1 : kRows;
+    for (int row = 0; row < rows; ++row) {
         for (int col = 0; col < kCols; ++col) {
             // s: -0.5 (left column, bottom row) .. +0.5 (right column, top
             // row), measured at the pixel centres over the image's extent.
@@ -444,8 +451,9 @@ void CameraRenderer::update_light_tables() {
     // material (and the floor's of its speckle cell) alone; the tables hold
     // the bytes finish_pixel() would make, by the same arithmetic.
     const float factor = m_light_factor[0];
+    const float* const factors = m_light_factor.get();
     m_flat_light = !(m_light.noise_sigma_levels > 0.0) &&
-                   std::all_of(m_light_factor.begin(), m_light_factor.end(), [factor](float f) { return f == factor; });
+                   std::all_of(factors, factors + rows * kCols, [factor](float f) { return f == factor; });
     if (!m_flat_light) {
         return;
     }
@@ -983,7 +991,7 @@ void CameraRenderer::render_reference(double x_m, double y_m, double heading_rad
             const double step_x = -m_row_lateral_m[r] * sin_h;
             const double step_y = m_row_lateral_m[r] * cos_h;
             app::vision::Rgb* dst = out.row_pointer(row);
-            const float* factor_row = &m_light_factor[static_cast<size_t>(row * kCols)];
+            const float* factor_row = &m_light_factor[static_cast<size_t>(row * m_factor_row_stride)];
             for (int col = 0; col < kCols; ++col) {
                 const double jc = col + 1.0 - kCols / 2.0;
                 const double cx = base_x + jc * step_x;
@@ -1169,7 +1177,7 @@ uint32_t CameraRenderer::render_band(const FrameJob* job, int band, BandScratch*
         RowShapes row_shapes{};
         classify_row(line, radius, walls, count, scratch, classes, &row_shapes);
         app::vision::Rgb* dst = out.row_pointer(row);
-        const float* factor_row = &m_light_factor[static_cast<size_t>(row * kCols)];
+        const float* factor_row = &m_light_factor[static_cast<size_t>(row * m_factor_row_stride)];
         int col = 0;
         while (col < kCols) {
             const uint8_t c = classes[col];
@@ -1304,7 +1312,10 @@ public:
         for (Slot& slot : m_slots) {
             slot.frame_shapes.assign(renderer.m_shapes.size(), 0u);
         }
-        m_pixels.assign(static_cast<size_t>(kRows * kCols), app::vision::Rgb{});
+        // Not written here: the helper's first bands write it (on its own
+        // thread: the pages' first touches, some 8 us each on this virtual
+        // machine, are not the caller's).
+        m_pixels.reset(new app::vision::Rgb[static_cast<size_t>(kRows * kCols)]);
         const int caller_cpu = sched_getcpu();
         m_thread = std::thread([this] { run(); });
         m_native_thread = m_thread.native_handle();
@@ -1515,7 +1526,7 @@ private:
         }
         Slot& slot = m_slots[serial % kSlots];
         FrameJob job = slot.job;  // its own copy, drawn into its own frame buffer
-        job.out = app::vision::RgbView{m_pixels.data(), kCols, kRows, kCols};
+        job.out = app::vision::RgbView{m_pixels.get(), kCols, kRows, kCols};
         for (int band = kBands - 1; band >= 0; --band) {
             m_drawing.store(true, std::memory_order_seq_cst);
             if (!claim(&slot.band[band], kHelper)) {
@@ -1573,7 +1584,7 @@ private:
     // helper's m_edge_pixels, were a quarter of render()'s own time).
     const CameraRenderer& m_renderer;
     BandScratch m_scratch;                   // the helper's
-    std::vector<app::vision::Rgb> m_pixels;  // the helper's frame buffer: its bands before they are copied
+    std::unique_ptr<app::vision::Rgb[]> m_pixels;  // the helper's frame buffer: its bands before they are copied
     Slot m_slots[kSlots];
     // The helper's.
     alignas(64) uint32_t m_edge_pixels[kBands] = {};  // its bands' edge pixels

@@ -379,7 +379,8 @@ private:
     std::vector<double> m_row_lateral_m;
     std::vector<double> m_row_radius_m;   //!< a pixel's sample spread around its centre, the row's largest
     std::vector<double> m_row_band_corners;  //!< per band: 4 corner points (robot frame), x then y
-    std::vector<float> m_light_factor;       //!< per pixel: gain x (1 + gradient x s)
+    std::unique_ptr<float[]> m_light_factor;  //!< per pixel: gain x (1 + gradient x s), its rows m_factor_row_stride apart
+    int m_factor_row_stride = 0;              //!< kCols, or 0 without a gradient (one row for all)
 
     std::vector<Shape> m_shapes;             //!< movers, obstacles, then tapes, the later ones first
     //! Per mover: its index in m_shapes, or kNotDrawn (glass).
