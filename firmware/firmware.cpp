@@ -32,6 +32,8 @@ FW_STATIC app::vision::FrameMask g_blue_mask;
 constexpr int kMaxBluePoints = 4096;
 FW_STATIC app::vision::HoughPoint g_blue_cells[kMaxBluePoints];
 FW_STATIC app::nav::FloorPoint g_blue_points[kMaxBluePoints];
+// The blue cells' points in the robot frame (the camera's parameters are read at start-up only).
+FW_STATIC app::vision::CellFloorTable g_cell_floor;
 
 // Shut-down: the rFLEX sequence is 8 frames at one per 10 ms tick; 1.5 s
 // covers it with the link's own 1 s timeout inside.
@@ -135,6 +137,7 @@ bool Firmware::start(const FirmwareSetup& setup, const Parameters& parameters) {
     if (!g_tape_finder.configure(finder_config, top_view)) {
         drv::log_printf(drv::LogLevel::error, "localization: the camera geometry does not fit the pipeline");
     }
+    g_cell_floor.configure(parameters.camera);
     app::nav::NavigatorConfig nav_config;
     if (setup.best_method) {
         apply_best_method(&nav_config);
@@ -480,7 +483,7 @@ void Firmware::step_navigation(uint64_t now_us) {
         }
         const double fc = std::cos(frame_pose.theta_rad), fs = std::sin(frame_pose.theta_rad);
         for (int k = 0; k < cells; ++k) {
-            const app::vision::FloorPoint p = app::vision::cell_to_floor(g_blue_cells[k], m_parameters.camera);
+            const app::vision::FloorPoint p = g_cell_floor.floor(g_blue_cells[k]);
             g_blue_points[blue_count++] = app::nav::FloorPoint{frame_pose.x_m + fc * p.x_m - fs * p.y_m,
                                                                frame_pose.y_m + fs * p.x_m + fc * p.y_m};
         }

@@ -68,6 +68,15 @@ FloorPoint cell_to_floor(HoughPoint cell, const ThesisCameraParams& params) {
     return FloorPoint{(cell.x * kTopViewCell_cm + params.mcp_cm) / kCmPerM, cell.y * kTopViewCell_cm / kCmPerM};
 }
 
+void CellFloorTable::configure(const ThesisCameraParams& params) {
+    for (int x = kTopViewXMin_cells; x <= kTopViewXMax_cells; ++x) {
+        x_m_[x - kTopViewXMin_cells] = cell_to_floor(HoughPoint{static_cast<int16_t>(x), 0}, params).x_m;
+    }
+    for (int y = kTopViewYMin_cells; y <= kTopViewYMax_cells; ++y) {
+        y_m_[y - kTopViewYMin_cells] = cell_to_floor(HoughPoint{0, static_cast<int16_t>(y)}, params).y_m;
+    }
+}
+
 int build_topview_table(const ThesisCamera& camera, int width, int height, HoughPoint* cells) {
     FW_ASSERT(width == camera.params().cols && height == camera.params().rows);
     int outside = 0;

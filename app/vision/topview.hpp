@@ -90,6 +90,23 @@ HoughPoint floor_to_cell(const FloorPoint& point, const ThesisCameraParams& para
 //! The centre of a cell back in the robot frame.
 FloorPoint cell_to_floor(HoughPoint cell, const ThesisCameraParams& params);
 
+//! cell_to_floor() of every cell of the grid, worked out once for a
+//! camera's parameters: its x depends on the cell's row of the grid alone,
+//! its y on the column, so a table of each holds the very numbers, and a
+//! frame's thousands of blue cells take two loads each instead of two
+//! divisions. `cell` must be inside the grid.
+class CellFloorTable {
+public:
+    void configure(const ThesisCameraParams& params);
+    FloorPoint floor(HoughPoint cell) const {
+        return FloorPoint{x_m_[cell.x - kTopViewXMin_cells], y_m_[cell.y - kTopViewYMin_cells]};
+    }
+
+private:
+    double x_m_[kTopViewRows] = {};
+    double y_m_[kTopViewCols] = {};
+};
+
 //! The nonzero pixels of `mask` (of the table's size) as floor cells, in
 //! scan order, at most max_points. If class_image and classes are given,
 //! classes[k] receives the class bits of point k's pixel (classify.hpp).

@@ -3,6 +3,7 @@
 #include <CppUTest/TestHarness.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "vision/topview.hpp"
 
@@ -114,4 +115,24 @@ TEST(TopView, GridImageHasTheFarthestLineOnTopAndTheLeftOnTheLeft) {
     CHECK(g_grid.is_marked_at(kTopViewRows - 1, kTopViewCols - 1));
     g_grid.mark(HoughPoint{kTopViewXMin_cells - 1, 0});  // outside: ignored
     LONGS_EQUAL(2, g_grid.count());
+}
+
+TEST(TopView, TheCellFloorTableGivesCellToFloorsPointForEveryCellOfTheGridBitForBit) {
+    static CellFloorTable table;  // 7.6 KB: off the stack
+    ThesisCameraParams params;
+    params.mcp_cm = 31.7;  // not the default: the table follows the parameters
+    table.configure(params);
+    int differing = 0;
+    for (int x = kTopViewXMin_cells; x <= kTopViewXMax_cells; ++x) {
+        for (int y = kTopViewYMin_cells; y <= kTopViewYMax_cells; ++y) {
+            const HoughPoint cell{static_cast<int16_t>(x), static_cast<int16_t>(y)};
+            const FloorPoint want = cell_to_floor(cell, params);
+            const FloorPoint got = table.floor(cell);
+            differing += std::memcmp(&want.x_m, &got.x_m, sizeof want.x_m) != 0 ||
+                                 std::memcmp(&want.y_m, &got.y_m, sizeof want.y_m) != 0
+                             ? 1
+                             : 0;
+        }
+    }
+    LONGS_EQUAL(0, differing);
 }
