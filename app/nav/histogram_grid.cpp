@@ -463,6 +463,33 @@ void PlacedFootprint::place(const CameraFootprint& footprint, double camera_x_m,
     }
 }
 
+bool PlacedFootprint::run_along_x(double py_m, double margin_m, double* lo_m, double* hi_m) const {
+    // Edge k holds where a (py - y_k) - b (px - x_k) >= margin x edge (a, b
+    // its run along x and y): b (px - x_k) <= c, an upper bound on px for
+    // b > 0, a lower one for b < 0. With |b| >= 1 mm the bound's rounding
+    // (some 1e-11 m for coordinates of metres) is far below kUnsureRun_m,
+    // and a point farther than that inside it passes inside()'s test of the
+    // edge, one farther outside fails it.
+    constexpr double kLeastRun_m = 1e-3;
+    double lo = -1e300, hi = 1e300;
+    for (int k = 0; k < 4; ++k) {
+        const int n = (k + 1) & 3;
+        const double a = x_m[n] - x_m[k], b = y_m[n] - y_m[k];
+        if (std::fabs(b) < kLeastRun_m) {
+            return false;
+        }
+        const double bound = x_m[k] + (a * (py_m - y_m[k]) - margin_m * edge_m[k]) / b;
+        if (b > 0.0) {
+            hi = bound < hi ? bound : hi;
+        } else {
+            lo = bound > lo ? bound : lo;
+        }
+    }
+    *lo_m = lo;
+    *hi_m = hi;
+    return true;
+}
+
 int VisionGridUpdater::clear_floor(HistogramGrid& grid, HistogramGrid& floor, const VisionGridConfig& config,
                                    const CameraFootprint& footprint, double robot_x_m, double robot_y_m,
                                    double heading_rad) {
@@ -473,14 +500,23 @@ int VisionGridUpdater::clear_floor(HistogramGrid& grid, HistogramGrid& floor, co
     // part, clear nothing.
     PlacedFootprint view;
     view.place(footprint, robot_x_m, robot_y_m, heading_rad);
+    // (A row's cells are inside between the ends of its run, run_along_x():
+    // only a centre within kUnsureRun_m of an end is tested, and a row with
+    // an edge along it is tested cell by cell.)
+    const double margin_m = 0.5 * kCellSize_m;
+    constexpr double kUnsure_m = PlacedFootprint::kUnsureRun_m;
     int seen = 0;
     for (int dy = 0; dy < last_size_; ++dy) {
         const int iy = last_low_iy_ + dy;
         const double py = cell_centre_m(iy);
+        double lo_m = 0.0, hi_m = 0.0;
+        const bool run = view.run_along_x(py, margin_m, &lo_m, &hi_m);
         for (int dx = 0; dx < last_size_; ++dx) {
             const int ix = last_low_ix_ + dx;
             const double px = cell_centre_m(ix);
-            const bool inside = view.inside(px, py, 0.5 * kCellSize_m);
+            const bool surely_in = run && px > lo_m + kUnsure_m && px < hi_m - kUnsure_m;
+            const bool surely_out = run && (px < lo_m - kUnsure_m || px > hi_m + kUnsure_m);
+            const bool inside = surely_in || (!surely_out && view.inside(px, py, margin_m));
             in_view_[dy * last_size_ + dx] = inside ? 1 : 0;
             if (!inside) {
                 continue;

@@ -212,6 +212,13 @@ struct PlacedFootprint {
     double edge_m[4];  //!< the edge from corner k to corner k + 1
 
     void place(const CameraFootprint& footprint, double camera_x_m, double camera_y_m, double heading_rad);
+    //! Along the line y = py_m, where inside(px, py_m, margin_m) holds: each
+    //! edge bounds px on one side (a convex view: one interval, lo_m to
+    //! hi_m; empty when lo_m > hi_m), up to rounding far below kUnsureRun_m.
+    //! False, and nothing said, when an edge runs within 1 mm of the line's
+    //! direction over its length (a bound from it would be ill-conditioned).
+    bool run_along_x(double py_m, double margin_m, double* lo_m, double* hi_m) const;
+    static constexpr double kUnsureRun_m = 1e-6;
     //! The first edge the point lies less than margin_m inside of says no.
     bool inside(double px_m, double py_m, double margin_m) const {
         for (int k = 0; k < 4; ++k) {

@@ -1932,3 +1932,51 @@ TEST(NavPlanner, ARelaxedPlanAfterAFailedOneGoesToLookAtAWallOnlyTheLookRuleLets
         }
     }
 }
+
+TEST(NavCameraFloor, AViewsRunAlongARowSaysWhatItsInsideTestSaysBeyondTheUnsureMargin) {
+    // Random placements of the view, rows across it, and points along each
+    // row: cell centres, and points just beyond the margin on either side
+    // of each end of the run. Where the run says surely in or surely out,
+    // the per-point test must agree (clear_floor() trusts it there).
+    support::Xorshift64 rng{0x5EEDF00Du};
+    constexpr double kUnsure = app::nav::PlacedFootprint::kUnsureRun_m;
+    const double margin_m = 0.5 * app::nav::kCellSize_m;
+    int disagreements = 0, surely_in = 0, surely_out = 0, rows = 0;
+    for (int placement = 0; placement < 400; ++placement) {
+        app::nav::PlacedFootprint view;
+        const double cx = 20.0 * rng.uniform(), cy = 20.0 * rng.uniform();
+        view.place(footprint, cx, cy, 6.283185307179586 * rng.uniform() - 3.141592653589793);
+        for (int r = 0; r < 40; ++r) {
+            const double py = cy - 2.0 + 4.0 * rng.uniform();
+            double lo = 0.0, hi = 0.0;
+            if (!view.run_along_x(py, margin_m, &lo, &hi)) {
+                continue;
+            }
+            ++rows;
+            double points[64];
+            int n = 0;
+            for (int k = 0; k < 48; ++k) {
+                points[n++] = cx - 2.4 + 0.1 * k;
+            }
+            for (const double end : {lo, hi}) {
+                if (end > -1e100 && end < 1e100) {
+                    for (const double offset : {-2.0, -1.01, 1.01, 2.0}) {
+                        points[n++] = end + offset * kUnsure;
+                    }
+                }
+            }
+            for (int k = 0; k < n; ++k) {
+                const double px = points[k];
+                const bool in = px > lo + kUnsure && px < hi - kUnsure;
+                const bool out = px < lo - kUnsure || px > hi + kUnsure;
+                const bool tested = view.inside(px, py, margin_m);
+                surely_in += in ? 1 : 0;
+                surely_out += out ? 1 : 0;
+                disagreements += (in && !tested) || (out && tested) ? 1 : 0;
+            }
+        }
+    }
+    LONGS_EQUAL(0, disagreements);
+    CHECK(rows > 10000);
+    CHECK(surely_in > 10000 && surely_out > 10000);
+}
