@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "hal/assert.hpp"
 
@@ -89,6 +92,22 @@ void HistogramGrid::decrement_run(int ix0, int ix1, int iy, uint8_t amount) {
     }
     const int lo = std::max(ix0, origin_ix_), hi = std::min(ix1, origin_ix_ + kGridCells - 1);
     uint8_t* row = cells_ + (static_cast<unsigned>(iy) & kGridMask) * kGridCells;
+#if defined(__SSE2__)
+    // A run of up to 16 cells that does not wrap round the row: one masked
+    // saturating subtraction of 16 bytes (the same numbers), without the
+    // loop whose varying length a branch predictor misses (a cone's runs
+    // are 3-4 cells, a row of them per reading).
+    const unsigned start = static_cast<unsigned>(lo) & kGridMask;
+    const int length = hi - lo + 1;
+    if (length > 0 && length <= 16 && start + 16 <= static_cast<unsigned>(kGridCells)) {
+        static const uint8_t kOnes[32] = {255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255};
+        const __m128i in_run = _mm_loadu_si128(reinterpret_cast<const __m128i*>(kOnes + 16 - length));
+        const __m128i by = _mm_and_si128(_mm_set1_epi8(static_cast<char>(amount)), in_run);
+        __m128i* const at = reinterpret_cast<__m128i*>(row + start);
+        _mm_storeu_si128(at, _mm_subs_epu8(_mm_loadu_si128(at), by));
+        return;
+    }
+#endif
     for (int ix = lo; ix <= hi; ++ix) {
         uint8_t& value = row[static_cast<unsigned>(ix) & kGridMask];
         value = static_cast<uint8_t>(value > amount ? value - amount : 0);
