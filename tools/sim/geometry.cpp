@@ -280,7 +280,8 @@ inline bool cannot_be_nearer(const Primitive& p, double x, double y, double boun
 }  // namespace
 
 template <typename Consider, typename Bound>
-void Geometry::search_rings(double x_m, double y_m, double cap_m, Consider consider, Bound bound) const {
+void Geometry::search_rings(double x_m, double y_m, double cap_m, Consider consider, Bound bound,
+                            bool with_movers) const {
     int ci, cj, unused_i, unused_j;
     cell_range(x_m, y_m, x_m, y_m, &ci, &cj, &unused_i, &unused_j);
     // If the point lies outside the grid, the ring bound must allow for it.
@@ -289,7 +290,7 @@ void Geometry::search_rings(double x_m, double y_m, double cap_m, Consider consi
     const double outside_x = std::max(0.0, std::max(gx0 - x_m, x_m - gx1));
     const double outside_y = std::max(0.0, std::max(gy0 - y_m, y_m - gy1));
     const double outside = hypot2(outside_x, outside_y);
-    for (size_t k = m_first_mover; k < m_primitives.size(); ++k) {
+    for (size_t k = m_first_mover; with_movers && k < m_primitives.size(); ++k) {
         consider(k);
     }
     const int max_ring = std::max(m_nx, m_ny);
@@ -529,7 +530,7 @@ double Geometry::cast(const SensorMount& mount, double part_heading_rad, const C
     return std::max(best, cone.min_range_m);
 }
 
-Geometry::NearestTwo Geometry::nearest_two(double x_m, double y_m, double cap_m) const {
+Geometry::NearestTwo Geometry::nearest_two(double x_m, double y_m, double cap_m, bool with_movers) const {
     // nearest()'s rings, pruned by the second distance instead of the best
     // (a primitive beyond it can be neither): every primitive nearest()
     // tests is tested here too, in the same order, so the first of the least
@@ -559,7 +560,7 @@ Geometry::NearestTwo Geometry::nearest_two(double x_m, double y_m, double cap_m)
             second = d;
         }
     };
-    search_rings(x_m, y_m, cap_m, consider, [&second]() { return second; });
+    search_rings(x_m, y_m, cap_m, consider, [&second]() { return second; }, with_movers);
     if (any && best <= cap_m) {
         result.nearest.distance_m = best;
         result.nearest.found = true;
@@ -579,6 +580,14 @@ Clearance Geometry::primitive_clearance(size_t i, double x_m, double y_m) const 
 }
 
 Clearance NearestMemo::nearest(const Geometry& geometry, double x_m, double y_m, double cap_m) {
+    return answer(geometry, x_m, y_m, cap_m, true);
+}
+
+Clearance NearestMemo::nearest_standing(const Geometry& geometry, double x_m, double y_m, double cap_m) {
+    return answer(geometry, x_m, y_m, cap_m, false);
+}
+
+Clearance NearestMemo::answer(const Geometry& geometry, double x_m, double y_m, double cap_m, bool with_movers) {
     // Far above the distances' rounding, far below any clearance that matters.
     constexpr double kRounding_m = 1e-9;
     if (m_valid) {
@@ -594,7 +603,7 @@ Clearance NearestMemo::nearest(const Geometry& geometry, double x_m, double y_m,
     }
     ++m_searches;
     const double search_cap_m = cap_m + kLookahead_m;
-    const Geometry::NearestTwo found = geometry.nearest_two(x_m, y_m, search_cap_m);
+    const Geometry::NearestTwo found = geometry.nearest_two(x_m, y_m, search_cap_m, with_movers);
     m_valid = true;
     m_x_m = x_m;
     m_y_m = y_m;
@@ -605,6 +614,26 @@ Clearance NearestMemo::nearest(const Geometry& geometry, double x_m, double y_m,
         return Clearance{cap_m, 0.0, 0.0, 0.0, false};
     }
     return found.nearest;
+}
+
+Clearance nearest_with_movers(const Geometry& geometry, NearestMemo* standing, double x_m, double y_m, double cap_m) {
+    // nearest() tests the movers first, each kept only when strictly nearer
+    // than the best so far; a standing primitive then wins only when
+    // strictly nearer than the best mover, and nothing is found beyond the cap.
+    Clearance best{cap_m, 0.0, 0.0, 0.0, false};
+    double best_m = 1e300;
+    for (size_t k = 0; k < geometry.mover_count(); ++k) {
+        const Clearance c = geometry.mover_clearance(k, x_m, y_m);
+        if (c.distance_m < best_m) {
+            best_m = c.distance_m;
+            best = c;
+        }
+    }
+    const Clearance standing_nearest = standing->nearest_standing(geometry, x_m, y_m, cap_m);
+    if (best_m <= cap_m && !(standing_nearest.found && standing_nearest.distance_m < best_m)) {
+        return best;  // (mover_clearance() says found)
+    }
+    return standing_nearest;
 }
 
 }  // namespace sim

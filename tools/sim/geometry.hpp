@@ -122,7 +122,8 @@ class Geometry {
         size_t index;        //!< the nearest primitive, when found
         double others_m;     //!< every other primitive is at least this far
     };
-    NearestTwo nearest_two(double x_m, double y_m, double cap_m) const;
+    //! `with_movers` false: the standing primitives alone (the movers left out).
+    NearestTwo nearest_two(double x_m, double y_m, double cap_m, bool with_movers = true) const;
     //! Primitive i's distance from (x, y) (negative inside), its nearest point
     //! and height, as nearest() computes them.
     Clearance primitive_clearance(size_t i, double x_m, double y_m) const;
@@ -156,7 +157,8 @@ class Geometry {
     //! `bound()` (the distance past which no primitive can change the answer)
     //! or beyond cap_m.
     template <typename Consider, typename Bound>
-    void search_rings(double x_m, double y_m, double cap_m, Consider consider, Bound bound) const;
+    void search_rings(double x_m, double y_m, double cap_m, Consider consider, Bound bound,
+                      bool with_movers = true) const;
 
     std::vector<Primitive> m_primitives;
     size_t m_first_mover = 0;
@@ -195,9 +197,13 @@ class NearestMemo {
     static constexpr double kLookahead_m = 0.25;
     void forget() { m_valid = false; }
     Clearance nearest(const Geometry& geometry, double x_m, double y_m, double cap_m);
+    //! The same question of the standing primitives alone (the movers left
+    //! out), which never move: no forget() for a mover's move.
+    Clearance nearest_standing(const Geometry& geometry, double x_m, double y_m, double cap_m);
     size_t searches() const { return m_searches; }
 
    private:
+    Clearance answer(const Geometry& geometry, double x_m, double y_m, double cap_m, bool with_movers);
     bool m_valid = false;
     double m_x_m = 0.0, m_y_m = 0.0;  //!< the last point searched
     bool m_has_nearest = false;       //!< a primitive within the search's reach
@@ -205,5 +211,13 @@ class NearestMemo {
     double m_others_m = 0.0;          //!< every other primitive at least this far from the point
     size_t m_searches = 0;
 };
+
+//! Geometry::nearest() in a world with movers, with its standing primitives
+//! through `standing` (a NearestMemo asked nearest_standing() alone): the
+//! movers as nearest() takes them, first and in their order, so that the
+//! first of the least distance wins a tie, then the standing nearest
+//! within the cap. The same distance and found; the nearest point and
+//! height when found (nearest() leaves them unspecified otherwise).
+Clearance nearest_with_movers(const Geometry& geometry, NearestMemo* standing, double x_m, double y_m, double cap_m);
 
 }  // namespace sim

@@ -228,7 +228,7 @@ void RobotSim::step() {
     const double cap_m = m_config.robot_radius_m + std::max(m_min_clearance, 2.0 * kBumpRelease_m);
     if (moves) {
         contact = m_movers.empty() ? m_nearest.nearest(m_geometry, planned.new_x_m, planned.new_y_m, cap_m)
-                                   : m_geometry.nearest(planned.new_x_m, planned.new_y_m, cap_m);
+                                   : nearest_with_movers(m_geometry, &m_nearest, planned.new_x_m, planned.new_y_m, cap_m);
         blocked = contact.found && contact.distance_m < m_config.robot_radius_m;
         if (!blocked) {
             m_clearance = contact.found ? contact.distance_m - m_config.robot_radius_m : cap_m;
@@ -236,7 +236,7 @@ void RobotSim::step() {
         }
     } else if (!m_movers.empty()) {
         // The world moved round a robot that did not.
-        contact = m_geometry.nearest(m_drive.x_m(), m_drive.y_m(), cap_m);
+        contact = nearest_with_movers(m_geometry, &m_nearest, m_drive.x_m(), m_drive.y_m(), cap_m);
         m_clearance = contact.found ? contact.distance_m - m_config.robot_radius_m : cap_m;
         m_min_clearance = std::min(m_min_clearance, m_clearance);
     }

@@ -291,7 +291,7 @@ class RobotSim {
     std::vector<MoverPoint> m_mover_at;
     double m_clearance = 0.0;  // body's clearance now
     double m_min_clearance = 0.0;
-    NearestMemo m_nearest;  // the robot's clearance query while no mover moves the world
+    NearestMemo m_nearest;  // the robot's clearance query: the world's without movers, its standing part's with them
     DeviceCounters m_counters = {};
 };
 

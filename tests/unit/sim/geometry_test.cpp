@@ -86,6 +86,65 @@ TEST(NearestMemo, AnswersEveryQueryOfAWalkAsTheSearchItselfWouldWithASearchNowAn
     CHECK_TRUE(searches * 10 < not_found);
 }
 
+TEST(NearestMemo, AnswersAWorldWithMoversAsTheSearchOfTheWholeWorldWouldWithTheMemoForItsStandingPart) {
+    // nearest_with_movers(): the movers (a box and a cylinder) go somewhere
+    // new every step, near the walk or anywhere; the standing primitives
+    // through the memo. Distance, found, and (when found) the point and the
+    // height, bit for bit, against Geometry::nearest() of the whole world.
+    Rng rng{0xC0FFEE1234ull};
+    size_t found = 0, not_found = 0, by_mover = 0;
+    for (int world_index = 0; world_index < 4; ++world_index) {
+        sim::World world;
+        CHECK_TRUE(random_world(rng, &world));
+        const std::string movers =
+            "world v1\nbounds 0 0 10 10\nstart 5 5 0\n"
+            "mover box 0.4 0.9 path 1 1 9 9 speed=0.5 mode=once height=1.0 base=blue\n"
+            "mover circle 0.25 path 9 1 1 9 speed=0.5 mode=once height=0.3 base=blue\n";
+        sim::World with_movers;
+        sim::WorldError error;
+        CHECK_TRUE(sim::parse_world_text("m.world", movers.c_str(), movers.size(), nullptr, &with_movers, &error));
+        world.movers = with_movers.movers;
+        sim::Geometry geometry;
+        geometry.init(world);
+        LONGS_EQUAL(2, geometry.mover_count());
+        sim::NearestMemo standing;
+        double x = 5.0, y = 5.0, heading = 0.0, cap = 0.8;
+        for (int step = 0; step < 20000; ++step) {
+            heading += 0.05 * (rng.uniform() - 0.5);
+            const double stride = 0.002 * rng.uniform();
+            x = std::fmin(9.9, std::fmax(0.1, x + stride * std::cos(heading)));
+            y = std::fmin(9.9, std::fmax(0.1, y + stride * std::sin(heading)));
+            if (step % 500 == 0) {
+                cap = std::fmax(0.27, cap - 0.02);
+            }
+            for (size_t k = 0; k < geometry.mover_count(); ++k) {
+                const bool near = rng.uniform() < 0.5;
+                geometry.set_mover_position(k, near ? x - 0.8 + 1.6 * rng.uniform() : 10.0 * rng.uniform(),
+                                            near ? y - 0.8 + 1.6 * rng.uniform() : 10.0 * rng.uniform());
+            }
+            const sim::Clearance expected = geometry.nearest(x, y, cap);
+            const sim::Clearance got = sim::nearest_with_movers(geometry, &standing, x, y, cap);
+            CHECK_EQUAL(expected.found, got.found);
+            DOUBLES_EQUAL(expected.distance_m, got.distance_m, 0.0);
+            if (expected.found) {
+                ++found;
+                DOUBLES_EQUAL(expected.point_x_m, got.point_x_m, 0.0);
+                DOUBLES_EQUAL(expected.point_y_m, got.point_y_m, 0.0);
+                DOUBLES_EQUAL(expected.height_m, got.height_m, 0.0);
+                const double own = geometry.mover_clearance(0, x, y).distance_m;
+                const double other = geometry.mover_clearance(1, x, y).distance_m;
+                by_mover += got.distance_m == own || got.distance_m == other ? 1 : 0;
+            } else {
+                ++not_found;
+            }
+        }
+    }
+    // Answers of every kind: a mover the nearest, a standing primitive, nothing.
+    CHECK_TRUE(by_mover > 1000);
+    CHECK_TRUE(found - by_mover > 1000);
+    CHECK_TRUE(not_found > 1000);
+}
+
 TEST_GROUP(ConeTrig){};
 
 TEST(ConeTrig, ACastWithTheConesTrigonometryGivenReadsAsOneThatWorksItOut) {
