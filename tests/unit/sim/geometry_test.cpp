@@ -31,14 +31,39 @@ bool random_world(Rng& rng, sim::World* world) {
     return sim::parse_world_text("t.world", text.c_str(), text.size(), nullptr, world, &error);
 }
 
+// A walk's next point: steps of up to 2 mm (a 1 ms step at up to 2 m/s)
+// inside the room, and the cap shrinking as the robot's smallest clearance
+// does.
+void walk_step(Rng& rng, int step, double* x, double* y, double* heading, double* cap) {
+    *heading += 0.05 * (rng.uniform() - 0.5);
+    const double stride = 0.002 * rng.uniform();
+    *x = std::fmin(9.9, std::fmax(0.1, *x + stride * std::cos(*heading)));
+    *y = std::fmin(9.9, std::fmax(0.1, *y + stride * std::sin(*heading)));
+    if (step % 500 == 0) {
+        *cap = std::fmax(0.27, *cap - 0.02);
+    }
+}
+
+// The same answer: distance and found, and (when found) the point and the
+// height, bit for bit. Whether it was found.
+bool check_same_clearance(const sim::Clearance& expected, const sim::Clearance& got) {
+    CHECK_EQUAL(expected.found, got.found);
+    DOUBLES_EQUAL(expected.distance_m, got.distance_m, 0.0);
+    if (expected.found) {
+        DOUBLES_EQUAL(expected.point_x_m, got.point_x_m, 0.0);
+        DOUBLES_EQUAL(expected.point_y_m, got.point_y_m, 0.0);
+        DOUBLES_EQUAL(expected.height_m, got.height_m, 0.0);
+    }
+    return expected.found;
+}
+
 }  // namespace
 
 TEST_GROUP(NearestMemo){};
 
 TEST(NearestMemo, AnswersEveryQueryOfAWalkAsTheSearchItselfWouldWithASearchNowAndThen) {
-    // Steps of up to 2 mm (a 1 ms step at up to 2 m/s), some jumps, and the
-    // cap shrinking as the robot's smallest clearance does; distance, found,
-    // and (when found) the point and the height, bit for bit.
+    // A walk (walk_step()) with some jumps; every answer the search's
+    // (check_same_clearance()).
     Rng rng{0x1234567887654321ull};
     size_t queries = 0, searches = 0, found = 0, not_found = 0;
     for (int world_index = 0; world_index < 6; ++world_index) {
@@ -54,23 +79,10 @@ TEST(NearestMemo, AnswersEveryQueryOfAWalkAsTheSearchItselfWouldWithASearchNowAn
                 x = 10.0 * rng.uniform();  // a jump, anywhere (inside a box too)
                 y = 10.0 * rng.uniform();
             }
-            heading += 0.05 * (rng.uniform() - 0.5);
-            const double stride = 0.002 * rng.uniform();
-            x = std::fmin(9.9, std::fmax(0.1, x + stride * std::cos(heading)));
-            y = std::fmin(9.9, std::fmax(0.1, y + stride * std::sin(heading)));
-            if (step % 500 == 0) {
-                cap = std::fmax(0.27, cap - 0.02);
-            }
-            const sim::Clearance expected = geometry.nearest(x, y, cap);
-            const sim::Clearance got = memo.nearest(geometry, x, y, cap);
+            walk_step(rng, step, &x, &y, &heading, &cap);
             ++queries;
-            CHECK_EQUAL(expected.found, got.found);
-            DOUBLES_EQUAL(expected.distance_m, got.distance_m, 0.0);
-            if (expected.found) {
+            if (check_same_clearance(geometry.nearest(x, y, cap), memo.nearest(geometry, x, y, cap))) {
                 ++found;
-                DOUBLES_EQUAL(expected.point_x_m, got.point_x_m, 0.0);
-                DOUBLES_EQUAL(expected.point_y_m, got.point_y_m, 0.0);
-                DOUBLES_EQUAL(expected.height_m, got.height_m, 0.0);
             } else {
                 ++not_found;
             }
@@ -110,27 +122,15 @@ TEST(NearestMemo, AnswersAWorldWithMoversAsTheSearchOfTheWholeWorldWouldWithTheM
         sim::NearestMemo standing;
         double x = 5.0, y = 5.0, heading = 0.0, cap = 0.8;
         for (int step = 0; step < 20000; ++step) {
-            heading += 0.05 * (rng.uniform() - 0.5);
-            const double stride = 0.002 * rng.uniform();
-            x = std::fmin(9.9, std::fmax(0.1, x + stride * std::cos(heading)));
-            y = std::fmin(9.9, std::fmax(0.1, y + stride * std::sin(heading)));
-            if (step % 500 == 0) {
-                cap = std::fmax(0.27, cap - 0.02);
-            }
+            walk_step(rng, step, &x, &y, &heading, &cap);
             for (size_t k = 0; k < geometry.mover_count(); ++k) {
                 const bool near = rng.uniform() < 0.5;
                 geometry.set_mover_position(k, near ? x - 0.8 + 1.6 * rng.uniform() : 10.0 * rng.uniform(),
                                             near ? y - 0.8 + 1.6 * rng.uniform() : 10.0 * rng.uniform());
             }
-            const sim::Clearance expected = geometry.nearest(x, y, cap);
             const sim::Clearance got = sim::nearest_with_movers(geometry, &standing, x, y, cap);
-            CHECK_EQUAL(expected.found, got.found);
-            DOUBLES_EQUAL(expected.distance_m, got.distance_m, 0.0);
-            if (expected.found) {
+            if (check_same_clearance(geometry.nearest(x, y, cap), got)) {
                 ++found;
-                DOUBLES_EQUAL(expected.point_x_m, got.point_x_m, 0.0);
-                DOUBLES_EQUAL(expected.point_y_m, got.point_y_m, 0.0);
-                DOUBLES_EQUAL(expected.height_m, got.height_m, 0.0);
                 const double own = geometry.mover_clearance(0, x, y).distance_m;
                 const double other = geometry.mover_clearance(1, x, y).distance_m;
                 by_mover += got.distance_m == own || got.distance_m == other ? 1 : 0;
