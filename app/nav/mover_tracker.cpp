@@ -3,8 +3,12 @@
 
 #include <cmath>
 #include <cstring>
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include "hal/assert.hpp"
+#include "hal/cpu_features.hpp"
 
 namespace app {
 namespace nav {
@@ -78,6 +82,80 @@ uint16_t MoverTracker::previous_points(int ix, int iy) const {
                : static_cast<uint16_t>(0);
 }
 
+// Where in its cell a point lies, in 1/250 of a cell, as the vision grid
+// measures a cell's spread (VisionGridUpdater::add_frame).
+uint8_t place_in_cell(double coordinate_m, int index) {
+    const double in_cell = coordinate_m / kCellSize_m - index;
+    return static_cast<uint8_t>(in_cell <= 0.0 ? 0.0 : in_cell >= 1.0 ? 249.0 : in_cell * 250.0);
+}
+
+void MoverTracker::point_cells(const FloorPoint* blue, int first, int n, int ox, int oy, PointCells* cells) {
+    for (int k = first; k < n; ++k) {
+        const int ix = cell_index(blue[k].x_m), iy = cell_index(blue[k].y_m);
+        cells->lx[k] = ix - ox;
+        cells->ly[k] = iy - oy;
+        cells->at_x[k] = place_in_cell(blue[k].x_m, ix);
+        cells->at_y[k] = place_in_cell(blue[k].y_m, iy);
+    }
+}
+
+#if defined(__x86_64__)
+namespace {
+
+// cell_index() of four coordinates, one a lane, as doubles (whole numbers):
+// the same product, truncation and step down below a negative one.
+__attribute__((target("avx2"), always_inline)) inline __m256d cell_index_of_four(__m256d coordinate_m) {
+    const __m256d cells = _mm256_mul_pd(coordinate_m, _mm256_set1_pd(1.0 / kCellSize_m));
+    const __m256d truncated = _mm256_cvtepi32_pd(_mm256_cvttpd_epi32(cells));
+    const __m256d above = _mm256_cmp_pd(truncated, cells, _CMP_GT_OQ);
+    return _mm256_sub_pd(truncated, _mm256_and_pd(above, _mm256_set1_pd(1.0)));
+}
+
+// place_in_cell() of four coordinates in their cells: the same quotient,
+// difference, clamps and product, truncated to whole numbers.
+__attribute__((target("avx2"), always_inline)) inline __m128i place_of_four(__m256d coordinate_m, __m256d index) {
+    const __m256d in_cell = _mm256_sub_pd(_mm256_div_pd(coordinate_m, _mm256_set1_pd(kCellSize_m)), index);
+    __m256d place = _mm256_mul_pd(in_cell, _mm256_set1_pd(250.0));
+    place = _mm256_blendv_pd(place, _mm256_set1_pd(249.0), _mm256_cmp_pd(in_cell, _mm256_set1_pd(1.0), _CMP_GE_OQ));
+    place = _mm256_blendv_pd(place, _mm256_setzero_pd(), _mm256_cmp_pd(in_cell, _mm256_setzero_pd(), _CMP_LE_OQ));
+    return _mm256_cvttpd_epi32(place);
+}
+
+}  // namespace
+
+__attribute__((target("avx2"))) void MoverTracker::point_cells_avx2(const FloorPoint* blue, int n, int ox, int oy,
+                                                                    PointCells* cells) {
+    static_assert(sizeof(FloorPoint) == 2 * sizeof(double), "a point is its x and y");
+    const __m128i origin_x = _mm_set1_epi32(ox), origin_y = _mm_set1_epi32(oy);
+    int k = 0;
+    for (; k + 4 <= n; k += 4) {
+        // Four points (x0 y0 x1 y1, x2 y2 x3 y3) into their x's and y's.
+        const __m256d a = _mm256_loadu_pd(&blue[k].x_m), b = _mm256_loadu_pd(&blue[k + 2].x_m);
+        const __m256d x = _mm256_permute4x64_pd(_mm256_unpacklo_pd(a, b), 0xD8);
+        const __m256d y = _mm256_permute4x64_pd(_mm256_unpackhi_pd(a, b), 0xD8);
+        const __m256d ix = cell_index_of_four(x), iy = cell_index_of_four(y);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(&cells->lx[k]), _mm_sub_epi32(_mm256_cvttpd_epi32(ix), origin_x));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(&cells->ly[k]), _mm_sub_epi32(_mm256_cvttpd_epi32(iy), origin_y));
+        int32_t at_x[4], at_y[4];
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(at_x), place_of_four(x, ix));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(at_y), place_of_four(y, iy));
+        for (int j = 0; j < 4; ++j) {
+            cells->at_x[k + j] = static_cast<uint8_t>(at_x[j]);
+            cells->at_y[k + j] = static_cast<uint8_t>(at_y[j]);
+        }
+    }
+    // The upper lanes cleared before the scalar code: GCC leaves out its own
+    // vzeroupper before this tail call, and the SSE code after it then ran
+    // the navigator's loops 1.6x slower on this machine.
+    _mm256_zeroupper();
+    point_cells(blue, k, n, ox, oy, cells);  // the last 0-3
+}
+#else
+void MoverTracker::point_cells_avx2(const FloorPoint* blue, int n, int ox, int oy, PointCells* cells) {
+    point_cells(blue, 0, n, ox, oy, cells);
+}
+#endif
+
 int MoverTracker::find_blobs(const FloorPoint* blue, int count, double dt_s, double robot_x_m, double robot_y_m,
                              double heading_rad, const CameraFootprint& footprint, const HistogramGrid* mapped) {
     const int ox = cell_index(robot_x_m) - kHalfSquare;
@@ -98,27 +176,31 @@ int MoverTracker::find_blobs(const FloorPoint* blue, int count, double dt_s, dou
     std::memset(high_y_, 0, sizeof high_y_);
     // The box of the cells that hold a point (empty: low > high).
     int box_x0 = kMoverSquareCells, box_x1 = -1, box_y0 = kMoverSquareCells, box_y1 = -1;
-    for (int k = 0; k < count; ++k) {
-        const int ix = cell_index(blue[k].x_m), iy = cell_index(blue[k].y_m);
-        const int lx = ix - ox, ly = iy - oy;
-        if (lx >= 0 && lx < kMoverSquareCells && ly >= 0 && ly < kMoverSquareCells) {
-            box_x0 = lx < box_x0 ? lx : box_x0;
-            box_x1 = lx > box_x1 ? lx : box_x1;
-            box_y0 = ly < box_y0 ? ly : box_y0;
-            box_y1 = ly > box_y1 ? ly : box_y1;
-            const int cell = square_index(lx, ly);
-            points_[cell] = points_[cell] < 0xFFFFu ? static_cast<uint16_t>(points_[cell] + 1) : points_[cell];
-            // Where in its cell the point lies, in 1/250 of a cell, as the
-            // vision grid measures a cell's spread (VisionGridUpdater::add_frame).
-            const auto at = [](double coordinate_m, int index) {
-                const double in_cell = coordinate_m / kCellSize_m - index;
-                return static_cast<uint8_t>(in_cell <= 0.0 ? 0.0 : in_cell >= 1.0 ? 249.0 : in_cell * 250.0);
-            };
-            const uint8_t at_x = at(blue[k].x_m, ix), at_y = at(blue[k].y_m, iy);
-            low_x_[cell] = at_x < low_x_[cell] ? at_x : low_x_[cell];
-            high_x_[cell] = at_x > high_x_[cell] ? at_x : high_x_[cell];
-            low_y_[cell] = at_y < low_y_[cell] ? at_y : low_y_[cell];
-            high_y_[cell] = at_y > high_y_[cell] ? at_y : high_y_[cell];
+    // The points a batch at a time: their cells and places in them first
+    // (point_cells(): with AVX2 four points a step), then each counted in.
+    for (int first = 0; first < count; first += kPointBatch) {
+        const int n = count - first < kPointBatch ? count - first : kPointBatch;
+        PointCells cells;
+        if (hal::cpu_has_avx2()) {
+            point_cells_avx2(blue + first, n, ox, oy, &cells);
+        } else {
+            point_cells(blue + first, 0, n, ox, oy, &cells);
+        }
+        for (int k = 0; k < n; ++k) {
+            const int lx = cells.lx[k], ly = cells.ly[k];
+            if (lx >= 0 && lx < kMoverSquareCells && ly >= 0 && ly < kMoverSquareCells) {
+                box_x0 = lx < box_x0 ? lx : box_x0;
+                box_x1 = lx > box_x1 ? lx : box_x1;
+                box_y0 = ly < box_y0 ? ly : box_y0;
+                box_y1 = ly > box_y1 ? ly : box_y1;
+                const int cell = square_index(lx, ly);
+                points_[cell] = points_[cell] < 0xFFFFu ? static_cast<uint16_t>(points_[cell] + 1) : points_[cell];
+                const uint8_t at_x = cells.at_x[k], at_y = cells.at_y[k];
+                low_x_[cell] = at_x < low_x_[cell] ? at_x : low_x_[cell];
+                high_x_[cell] = at_x > high_x_[cell] ? at_x : high_x_[cell];
+                low_y_[cell] = at_y < low_y_[cell] ? at_y : low_y_[cell];
+                high_y_[cell] = at_y > high_y_[cell] ? at_y : high_y_[cell];
+            }
         }
     }
     // A cell is blue by the vision grid's rules: more points than its

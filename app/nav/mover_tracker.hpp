@@ -61,6 +61,7 @@
 
 #include <cstdint>
 
+#include "hal/cpu_features.hpp"
 #include "nav/histogram_grid.hpp"
 
 namespace app {
@@ -120,6 +121,20 @@ public:
 
     const MoverTrack& track(int k) const { return tracks_[k]; }
 
+    //! find_blobs()'s first pass, a batch of points at a time (public for
+    //! the tests): each point's cell in the square from its corner (ox, oy)
+    //! and its place in the cell (1/250 of a cell).
+    static constexpr int kPointBatch = 256;
+    struct PointCells {
+        int32_t lx[kPointBatch], ly[kPointBatch];
+        uint8_t at_x[kPointBatch], at_y[kPointBatch];
+    };
+    //! Points first..n-1 of `blue` into entries first..n-1 (n <= kPointBatch).
+    static void point_cells(const FloorPoint* blue, int first, int n, int ox, int oy, PointCells* cells);
+    //! The same with AVX2, four points a step (the same numbers); call only
+    //! where hal::cpu_has_avx2().
+    static void point_cells_avx2(const FloorPoint* blue, int n, int ox, int oy, PointCells* cells);
+
 private:
     struct Blob {
         double x_m, y_m;
@@ -130,6 +145,7 @@ private:
     };
     int find_blobs(const FloorPoint* blue, int count, double dt_s, double robot_x_m, double robot_y_m,
                    double heading_rad, const CameraFootprint& footprint, const HistogramGrid* mapped);
+
     bool moving(const MoverTrack& track) const;
     uint16_t previous_points(int ix, int iy) const;  // the last frame's count of a world cell
 

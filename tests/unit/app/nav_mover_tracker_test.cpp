@@ -319,3 +319,43 @@ TEST(NavigatorMovers, DrivesOnWithTheTrackerOff) {
     LONGS_EQUAL(0, g_navigator.predicted_cells());
     CHECK_TRUE_TEXT(out.free_ahead_m >= 1.5, std::to_string(out.free_ahead_m).c_str());
 }
+
+TEST(MoverTracker, FindsThePointsCellsAndPlacesWithAvx2AsTheScalarPassDoes) {
+    // Random points round a robot's square, some on cell borders exactly,
+    // some negative, some beyond the square; batches of every length mod 4.
+    if (!hal::cpu_has_avx2()) {
+        UT_PRINT("no AVX2 on this CPU: the scalar pass alone runs");
+        return;
+    }
+    static MoverTracker::PointCells scalar, lanes;
+    static app::nav::FloorPoint points[MoverTracker::kPointBatch];
+    uint64_t state = 0x9E3779B97F4A7C15ull;
+    auto uniform = [&state]() {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        return static_cast<double>(state >> 11) * (1.0 / 9007199254740992.0);
+    };
+    int differing = 0, compared = 0;
+    for (int batch = 0; batch < 200; ++batch) {
+        const int n = MoverTracker::kPointBatch - batch % 7;
+        for (int k = 0; k < n; ++k) {
+            const double x = -3.0 + 12.0 * uniform(), y = -3.0 + 12.0 * uniform();
+            // One point in eight on a cell border (a multiple of 0.1 m).
+            points[k] = k % 8 == 0 ? app::nav::FloorPoint{std::round(x * 10.0) / 10.0, std::round(y * 10.0) / 10.0}
+                                   : app::nav::FloorPoint{x, y};
+        }
+        const int ox = -32 + batch % 5, oy = -29 - batch % 3;
+        MoverTracker::point_cells(points, 0, n, ox, oy, &scalar);
+        MoverTracker::point_cells_avx2(points, n, ox, oy, &lanes);
+        for (int k = 0; k < n; ++k) {
+            ++compared;
+            differing += scalar.lx[k] != lanes.lx[k] || scalar.ly[k] != lanes.ly[k] ||
+                                 scalar.at_x[k] != lanes.at_x[k] || scalar.at_y[k] != lanes.at_y[k]
+                             ? 1
+                             : 0;
+        }
+    }
+    LONGS_EQUAL(0, differing);
+    CHECK(compared > 50000);
+}
