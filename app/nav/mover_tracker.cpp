@@ -49,6 +49,15 @@ constexpr double kLeastWaySpeed_mps = 0.5;
 
 int square_index(int lx, int ly) { return ly * kMoverSquareCells + lx; }
 
+// Where in its cell a point lies, in 1/250 of a cell: the unit of the
+// vision grid's spread rule (VisionGridUpdater::add_frame, which works its
+// places out from the square's corner instead: at a cell's very edge the
+// two can differ by rounding).
+uint8_t place_in_cell(double coordinate_m, int index) {
+    const double in_cell = coordinate_m / kCellSize_m - index;
+    return static_cast<uint8_t>(in_cell <= 0.0 ? 0.0 : in_cell >= 1.0 ? 249.0 : in_cell * 250.0);
+}
+
 // A blob's size: its cells' extent across, the larger of x and y.
 double blob_size_m(int min_x, int max_x, int min_y, int max_y) {
     const int across = (max_x - min_x > max_y - min_y ? max_x - min_x : max_y - min_y) + 1;
@@ -80,13 +89,6 @@ uint16_t MoverTracker::previous_points(int ix, int iy) const {
     return (lx >= 0 && lx < kMoverSquareCells && ly >= 0 && ly < kMoverSquareCells)
                ? previous_points_[square_index(lx, ly)]
                : static_cast<uint16_t>(0);
-}
-
-// Where in its cell a point lies, in 1/250 of a cell, as the vision grid
-// measures a cell's spread (VisionGridUpdater::add_frame).
-uint8_t place_in_cell(double coordinate_m, int index) {
-    const double in_cell = coordinate_m / kCellSize_m - index;
-    return static_cast<uint8_t>(in_cell <= 0.0 ? 0.0 : in_cell >= 1.0 ? 249.0 : in_cell * 250.0);
 }
 
 void MoverTracker::point_cells(const FloorPoint* blue, int first, int n, int ox, int oy, PointCells* cells) {
