@@ -9,6 +9,7 @@
 #endif
 
 #include "hal/assert.hpp"
+#include "nav/blue_cells.hpp"
 
 namespace app {
 namespace nav {
@@ -405,64 +406,25 @@ int add_sonar_readings(HistogramGrid& grid, const SonarGridConfig& config, const
     return incremented;
 }
 
-int VisionGridUpdater::add_frame(HistogramGrid& grid, const VisionGridConfig& config, double robot_x_m,
-                                 double robot_y_m, const FloorPoint* points, int count) {
-    FW_ASSERT(count >= 0 && count <= kMaxBluePoints);
-    FW_ASSERT(count == 0 || points != nullptr);
+int VisionGridUpdater::add_frame(HistogramGrid& grid, const VisionGridConfig& config, const BlueCellCounts& counts) {
     FW_ASSERT(config.window_cells >= 1 && config.window_cells <= kMaxVisionWindowCells && config.window_cells % 2 == 1);
+    // The window is the middle of the counts' square (both centred on the
+    // camera's cell).
     const int size = config.window_cells;
-    const int half = size / 2;
-    const int low_ix = cell_index(robot_x_m) - half;
-    const int low_iy = cell_index(robot_y_m) - half;
-    std::memset(counts_, 0, static_cast<size_t>(size) * static_cast<size_t>(size));
+    const int offset = kBlueSquareHalf - size / 2;
     last_size_ = size;
-    last_low_ix_ = low_ix;
-    last_low_iy_ = low_iy;
-    // Coordinates relative to the square's low corner, in cells: inside the
-    // square they are in [0, size), where truncation is floor.
-    const double low_x_m = static_cast<double>(low_ix) * kCellSize_m;
-    const double low_y_m = static_cast<double>(low_iy) * kCellSize_m;
-    const double extent = static_cast<double>(size);
-    const bool spread = config.min_spread_m > 0.0;
-    const size_t cells = static_cast<size_t>(size) * static_cast<size_t>(size);
-    if (spread) {
-        std::memset(low_x_, 255, cells);
-        std::memset(low_y_, 255, cells);
-        std::memset(high_x_, 0, cells);
-        std::memset(high_y_, 0, cells);
-    }
-    for (int i = 0; i < count; ++i) {
-        const double fx = (points[i].x_m - low_x_m) * (1.0 / kCellSize_m);
-        const double fy = (points[i].y_m - low_y_m) * (1.0 / kCellSize_m);
-        if (!(fx >= 0.0 && fx < extent && fy >= 0.0 && fy < extent)) {
-            continue;
-        }
-        const int column = static_cast<int>(fx), row = static_cast<int>(fy);
-        const int index = row * size + column;
-        uint8_t& n = counts_[index];
-        if (n < 255) {
-            ++n;
-        }
-        if (spread) {
-            // Where in its cell the point lies, in 1/250 of a cell (0.4 mm).
-            const uint8_t at_x = static_cast<uint8_t>((fx - column) * 250.0);
-            const uint8_t at_y = static_cast<uint8_t>((fy - row) * 250.0);
-            low_x_[index] = at_x < low_x_[index] ? at_x : low_x_[index];
-            high_x_[index] = at_x > high_x_[index] ? at_x : high_x_[index];
-            low_y_[index] = at_y < low_y_[index] ? at_y : low_y_[index];
-            high_y_[index] = at_y > high_y_[index] ? at_y : high_y_[index];
-        }
-    }
-    const int min_spread = static_cast<int>(config.min_spread_m / kCellSize_m * 250.0);
+    last_low_ix_ = counts.low_ix() + offset;
+    last_low_iy_ = counts.low_iy() + offset;
+    const int min_spread = BlueCellCounts::spread_places(config.min_spread_m);
     int incremented = 0;
-    for (int index = 0; index < size * size; ++index) {
-        bool blue = counts_[index] > config.min_points_exclusive;
-        if (blue && spread) {
-            blue = high_x_[index] - low_x_[index] >= min_spread && high_y_[index] - low_y_[index] >= min_spread;
-        }
-        blue_[index] = blue ? 1 : 0;
-        if (blue && grid.increment(low_ix + index % size, low_iy + index / size)) {
-            ++incremented;
+    for (int dy = 0; dy < size; ++dy) {
+        for (int dx = 0; dx < size; ++dx) {
+            const int cell = BlueCellCounts::index(dx + offset, dy + offset);
+            const bool blue = counts.is_blue(cell, config.min_points_exclusive, min_spread);
+            blue_[dy * size + dx] = blue ? 1 : 0;
+            if (blue && grid.increment(last_low_ix_ + dx, last_low_iy_ + dy)) {
+                ++incremented;
+            }
         }
     }
     return incremented;

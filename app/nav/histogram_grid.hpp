@@ -232,14 +232,16 @@ struct PlacedFootprint {
     }
 };
 
+class BlueCellCounts;  // nav/blue_cells.hpp: a frame's blue points per cell
+
 class VisionGridUpdater {
 public:
-    //! Counts a frame's blue floor points per cell in the square around the
-    //! robot's cell and increments each cell with more than
-    //! min_points_exclusive of them. Call once per frame. Returns the number
-    //! of cells incremented. The counting scratch is a member: fixed memory.
-    int add_frame(HistogramGrid& grid, const VisionGridConfig& config, double robot_x_m, double robot_y_m,
-                  const FloorPoint* points, int count);
+    //! Increments each cell of the window (config.window_cells, the middle
+    //! of the counts' square, centred on the camera's cell) whose count
+    //! holds more than min_points_exclusive blue points, spread across it at
+    //! least min_spread_m when that rule is on. Call once per frame, with
+    //! that frame's counts. Returns the number of cells incremented.
+    int add_frame(HistogramGrid& grid, const VisionGridConfig& config, const BlueCellCounts& counts);
 
     //! Option beyond the thesis (issue 8 item 1), after add_frame() of the
     //! same frame: the square's cells whose centre the camera saw (inside
@@ -321,15 +323,8 @@ private:
     int last_size_ = 0;  // the square of the last add_frame()
     int last_low_ix_ = 0;
     int last_low_iy_ = 0;
-    uint8_t counts_[kMaxVisionWindowCells * kMaxVisionWindowCells] = {};
     //! Per cell of the last square: 1 when add_frame() found it blue.
     uint8_t blue_[kMaxVisionWindowCells * kMaxVisionWindowCells] = {};
-    //! min_spread_m: the extent of the cell's points this frame, in 1/250
-    //! of a cell from its low corner.
-    uint8_t low_x_[kMaxVisionWindowCells * kMaxVisionWindowCells] = {};
-    uint8_t high_x_[kMaxVisionWindowCells * kMaxVisionWindowCells] = {};
-    uint8_t low_y_[kMaxVisionWindowCells * kMaxVisionWindowCells] = {};
-    uint8_t high_y_[kMaxVisionWindowCells * kMaxVisionWindowCells] = {};
     //! Per cell of the last square: 1 when clear_floor() found its centre
     //! inside the camera's view (seen this frame, blue or bare).
     uint8_t in_view_[kMaxVisionWindowCells * kMaxVisionWindowCells] = {};

@@ -3,12 +3,8 @@
 
 #include <cmath>
 #include <cstring>
-#if defined(__x86_64__)
-#include <immintrin.h>
-#endif
 
 #include "hal/assert.hpp"
-#include "hal/cpu_features.hpp"
 
 namespace app {
 namespace nav {
@@ -47,16 +43,11 @@ constexpr int kMaxStampSteps = 64;
 // part seen moves less than the base), its direction is not.
 constexpr double kLeastWaySpeed_mps = 0.5;
 
-int square_index(int lx, int ly) { return ly * kMoverSquareCells + lx; }
-
-// Where in its cell a point lies, in 1/250 of a cell: the unit of the
-// vision grid's spread rule (VisionGridUpdater::add_frame, which works its
-// places out from the square's corner instead: at a cell's very edge the
-// two can differ by rounding).
-uint8_t place_in_cell(double coordinate_m, int index) {
-    const double in_cell = coordinate_m / kCellSize_m - index;
-    return static_cast<uint8_t>(in_cell <= 0.0 ? 0.0 : in_cell >= 1.0 ? 249.0 : in_cell * 250.0);
-}
+// The tracker's square is the counts' less their last column and row
+// (BlueCellCounts: the same corner); its cells are indexed as theirs.
+static_assert(kMoverSquareCells < kBlueSquareCells && kHalfSquare == kBlueSquareHalf,
+              "the counts' square holds the tracker's");
+int square_index(int lx, int ly) { return BlueCellCounts::index(lx, ly); }
 
 // A blob's size: its cells' extent across, the larger of x and y.
 double blob_size_m(int min_x, int max_x, int min_y, int max_y) {
@@ -91,77 +82,14 @@ uint16_t MoverTracker::previous_points(int ix, int iy) const {
                : static_cast<uint16_t>(0);
 }
 
-void MoverTracker::point_cells(const FloorPoint* blue, int first, int n, int ox, int oy, PointCells* cells) {
-    for (int k = first; k < n; ++k) {
-        const int ix = cell_index(blue[k].x_m), iy = cell_index(blue[k].y_m);
-        cells->lx[k] = ix - ox;
-        cells->ly[k] = iy - oy;
-        cells->at_x[k] = place_in_cell(blue[k].x_m, ix);
-        cells->at_y[k] = place_in_cell(blue[k].y_m, iy);
-    }
-}
-
-#if defined(__x86_64__)
-namespace {
-
-// cell_index() of four coordinates, one a lane, as doubles (whole numbers):
-// the same product, truncation and step down below a negative one.
-__attribute__((target("avx2"), always_inline)) inline __m256d cell_index_of_four(__m256d coordinate_m) {
-    const __m256d cells = _mm256_mul_pd(coordinate_m, _mm256_set1_pd(1.0 / kCellSize_m));
-    const __m256d truncated = _mm256_cvtepi32_pd(_mm256_cvttpd_epi32(cells));
-    const __m256d above = _mm256_cmp_pd(truncated, cells, _CMP_GT_OQ);
-    return _mm256_sub_pd(truncated, _mm256_and_pd(above, _mm256_set1_pd(1.0)));
-}
-
-// place_in_cell() of four coordinates in their cells: the same quotient,
-// difference, clamps and product, truncated to whole numbers.
-__attribute__((target("avx2"), always_inline)) inline __m128i place_of_four(__m256d coordinate_m, __m256d index) {
-    const __m256d in_cell = _mm256_sub_pd(_mm256_div_pd(coordinate_m, _mm256_set1_pd(kCellSize_m)), index);
-    __m256d place = _mm256_mul_pd(in_cell, _mm256_set1_pd(250.0));
-    place = _mm256_blendv_pd(place, _mm256_set1_pd(249.0), _mm256_cmp_pd(in_cell, _mm256_set1_pd(1.0), _CMP_GE_OQ));
-    place = _mm256_blendv_pd(place, _mm256_setzero_pd(), _mm256_cmp_pd(in_cell, _mm256_setzero_pd(), _CMP_LE_OQ));
-    return _mm256_cvttpd_epi32(place);
-}
-
-}  // namespace
-
-__attribute__((target("avx2"))) void MoverTracker::point_cells_avx2(const FloorPoint* blue, int n, int ox, int oy,
-                                                                    PointCells* cells) {
-    static_assert(sizeof(FloorPoint) == 2 * sizeof(double), "a point is its x and y");
-    const __m128i origin_x = _mm_set1_epi32(ox), origin_y = _mm_set1_epi32(oy);
-    int k = 0;
-    for (; k + 4 <= n; k += 4) {
-        // Four points (x0 y0 x1 y1, x2 y2 x3 y3) into their x's and y's.
-        const __m256d a = _mm256_loadu_pd(&blue[k].x_m), b = _mm256_loadu_pd(&blue[k + 2].x_m);
-        const __m256d x = _mm256_permute4x64_pd(_mm256_unpacklo_pd(a, b), 0xD8);
-        const __m256d y = _mm256_permute4x64_pd(_mm256_unpackhi_pd(a, b), 0xD8);
-        const __m256d ix = cell_index_of_four(x), iy = cell_index_of_four(y);
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(&cells->lx[k]), _mm_sub_epi32(_mm256_cvttpd_epi32(ix), origin_x));
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(&cells->ly[k]), _mm_sub_epi32(_mm256_cvttpd_epi32(iy), origin_y));
-        int32_t at_x[4], at_y[4];
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(at_x), place_of_four(x, ix));
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(at_y), place_of_four(y, iy));
-        for (int j = 0; j < 4; ++j) {
-            cells->at_x[k + j] = static_cast<uint8_t>(at_x[j]);
-            cells->at_y[k + j] = static_cast<uint8_t>(at_y[j]);
-        }
-    }
-    // The upper lanes cleared before the scalar code: GCC leaves out its own
-    // vzeroupper before this tail call, and the SSE code after it then ran
-    // the navigator's loops 1.6x slower on this machine.
-    _mm256_zeroupper();
-    point_cells(blue, k, n, ox, oy, cells);  // the last 0-3
-}
-#else
-void MoverTracker::point_cells_avx2(const FloorPoint* blue, int n, int ox, int oy, PointCells* cells) {
-    point_cells(blue, 0, n, ox, oy, cells);
-}
-#endif
-
-int MoverTracker::find_blobs(const FloorPoint* blue, int count, double dt_s, double robot_x_m, double robot_y_m,
-                             double heading_rad, const CameraFootprint& footprint, const HistogramGrid* mapped) {
-    const int ox = cell_index(robot_x_m) - kHalfSquare;
-    const int oy = cell_index(robot_y_m) - kHalfSquare;
+int MoverTracker::find_blobs(const BlueCellCounts& counts, const FloorPoint* blue, int count, double dt_s,
+                             double robot_x_m, double robot_y_m, double heading_rad, const CameraFootprint& footprint,
+                             const HistogramGrid* mapped) {
+    // The counts are this frame's, round the same cell.
+    FW_ASSERT(counts.point_count() == count && counts.low_ix() == cell_index(robot_x_m) - kHalfSquare &&
+              counts.low_iy() == cell_index(robot_y_m) - kHalfSquare);
+    const int ox = counts.low_ix();
+    const int oy = counts.low_iy();
     // The view in the world, this frame's and the last's; a cell is well
     // inside one with its centre a whole cell from every edge.
     PlacedFootprint view, last_view;
@@ -170,50 +98,18 @@ int MoverTracker::find_blobs(const FloorPoint* blue, int count, double dt_s, dou
     auto well_inside = [](const PlacedFootprint& v, int ix, int iy) {
         return v.inside(cell_centre_m(ix), cell_centre_m(iy), kCellSize_m);
     };
-    std::memset(points_, 0, sizeof points_);
     std::memset(label_, 0, sizeof label_);
-    std::memset(low_x_, 255, sizeof low_x_);
-    std::memset(low_y_, 255, sizeof low_y_);
-    std::memset(high_x_, 0, sizeof high_x_);
-    std::memset(high_y_, 0, sizeof high_y_);
-    // The box of the cells that hold a point (empty: low > high).
-    int box_x0 = kMoverSquareCells, box_x1 = -1, box_y0 = kMoverSquareCells, box_y1 = -1;
-    // The points a batch at a time: their cells and places in them first
-    // (point_cells(): with AVX2 four points a step), then each counted in.
-    for (int first = 0; first < count; first += kPointBatch) {
-        const int n = count - first < kPointBatch ? count - first : kPointBatch;
-        PointCells cells;
-        if (hal::cpu_has_avx2()) {
-            point_cells_avx2(blue + first, n, ox, oy, &cells);
-        } else {
-            point_cells(blue + first, 0, n, ox, oy, &cells);
-        }
-        for (int k = 0; k < n; ++k) {
-            const int lx = cells.lx[k], ly = cells.ly[k];
-            if (lx >= 0 && lx < kMoverSquareCells && ly >= 0 && ly < kMoverSquareCells) {
-                box_x0 = lx < box_x0 ? lx : box_x0;
-                box_x1 = lx > box_x1 ? lx : box_x1;
-                box_y0 = ly < box_y0 ? ly : box_y0;
-                box_y1 = ly > box_y1 ? ly : box_y1;
-                const int cell = square_index(lx, ly);
-                points_[cell] = points_[cell] < 0xFFFFu ? static_cast<uint16_t>(points_[cell] + 1) : points_[cell];
-                const uint8_t at_x = cells.at_x[k], at_y = cells.at_y[k];
-                low_x_[cell] = at_x < low_x_[cell] ? at_x : low_x_[cell];
-                high_x_[cell] = at_x > high_x_[cell] ? at_x : high_x_[cell];
-                low_y_[cell] = at_y < low_y_[cell] ? at_y : low_y_[cell];
-                high_y_[cell] = at_y > high_y_[cell] ? at_y : high_y_[cell];
-            }
-        }
-    }
+    // The box of the cells that hold a point, within the tracker's square
+    // (empty: low > high).
+    const int box_x0 = counts.box_x0(), box_y0 = counts.box_y0();
+    const int box_x1 = counts.box_x1() < kMoverSquareCells ? counts.box_x1() : kMoverSquareCells - 1;
+    const int box_y1 = counts.box_y1() < kMoverSquareCells ? counts.box_y1() : kMoverSquareCells - 1;
     // A cell is blue by the vision grid's rules: more points than its
     // threshold, spread across it at least min_spread_m in x and y (a
     // base's edge on a cell border puts a sliver into the next cell, which
     // grows and shrinks as the view moves: not a base's leading edge).
-    const int min_spread = static_cast<int>(min_spread_m_ / kCellSize_m * 250.0);
-    auto is_blue = [&](int cell) {
-        return points_[cell] > min_points_exclusive_ && high_x_[cell] - low_x_[cell] >= min_spread &&
-               high_y_[cell] - low_y_[cell] >= min_spread;
-    };
+    const int min_spread = BlueCellCounts::spread_places(min_spread_m_);
+    auto is_blue = [&](int cell) { return counts.is_blue(cell, min_points_exclusive_, min_spread); };
     // 8-connected blobs of blue cells, labelled 1..kMaxBlobs; cells beyond
     // the last blob a frame can hold stay unlabelled (ignored). A blob
     // starts at its first cell in row order; a blue cell holds points, so
@@ -230,14 +126,14 @@ int MoverTracker::find_blobs(const FloorPoint* blue, int count, double dt_s, dou
         }
         const int b = blobs++;
         blobs_[b] = Blob{0.0, 0.0, 0.0, 0, false, 0.0, 0.0};
-        min_x[b] = max_x[b] = start % kMoverSquareCells;
-        min_y[b] = max_y[b] = start / kMoverSquareCells;
+        min_x[b] = max_x[b] = start % kBlueSquareCells;
+        min_y[b] = max_y[b] = start / kBlueSquareCells;
         int head = 0, tail = 0;
         queue_[tail++] = static_cast<int16_t>(start);
         label_[start] = static_cast<int16_t>(b + 1);
         while (head < tail) {  // each cell enters the queue once: bounded by the square
             const int cell = queue_[head++];
-            const int lx = cell % kMoverSquareCells, ly = cell / kMoverSquareCells;
+            const int lx = cell % kBlueSquareCells, ly = cell / kBlueSquareCells;
             min_x[b] = lx < min_x[b] ? lx : min_x[b];
             max_x[b] = lx > max_x[b] ? lx : max_x[b];
             min_y[b] = ly < min_y[b] ? ly : min_y[b];
@@ -280,12 +176,14 @@ int MoverTracker::find_blobs(const FloorPoint* blue, int count, double dt_s, dou
             blob_points_[run_blob] = run_points;
         }
     };
+    // (A point's cell is the counts'; a cell outside the tracker's square
+    // has no label.)
     for (int k = 0; k < count; ++k) {
-        const int lx = cell_index(blue[k].x_m) - ox, ly = cell_index(blue[k].y_m) - oy;
-        if (lx < 0 || lx >= kMoverSquareCells || ly < 0 || ly >= kMoverSquareCells) {
+        const int cell = counts.point_cell(k);
+        if (cell == BlueCellCounts::kNotInSquare) {
             continue;
         }
-        const int b = label_[square_index(lx, ly)] - 1;
+        const int b = label_[cell] - 1;
         if (b < 0) {
             continue;
         }
@@ -320,7 +218,7 @@ int MoverTracker::find_blobs(const FloorPoint* blue, int count, double dt_s, dou
                     continue;
                 }
                 const int cx = lx + ox, cy = ly + oy;
-                const double now = points_[square_index(lx, ly)], then = previous_points(cx, cy);
+                const double now = counts.points_in(square_index(lx, ly)), then = previous_points(cx, cy);
                 if ((now == 0.0 && then == 0.0) || !well_inside(view, cx, cy) ||
                     !well_inside(last_view, cx, cy)) {
                     continue;
@@ -340,7 +238,7 @@ int MoverTracker::find_blobs(const FloorPoint* blue, int count, double dt_s, dou
         }
     }
     // This frame's counts, for the next frame's fresh cells and velocity.
-    std::memcpy(previous_points_, points_, sizeof previous_points_);
+    std::memcpy(previous_points_, counts.points_per_cell(), sizeof previous_points_);
     previous_ox_ = ox;
     previous_oy_ = oy;
     for (int b = 0; b < blobs; ++b) {
@@ -364,13 +262,14 @@ void MoverTracker::coast(double dt_s) {
     }
 }
 
-void MoverTracker::observe(const FloorPoint* blue, int count, double dt_s, double robot_x_m, double robot_y_m,
-                           double heading_rad, const CameraFootprint& footprint, const HistogramGrid* mapped) {
+void MoverTracker::observe(const BlueCellCounts& counts, const FloorPoint* blue, int count, double dt_s,
+                           double robot_x_m, double robot_y_m, double heading_rad, const CameraFootprint& footprint,
+                           const HistogramGrid* mapped) {
     coast(dt_s);
     if (config_.horizon_s <= 0.0) {
         return;
     }
-    const int blobs = find_blobs(blue, count, dt_s, robot_x_m, robot_y_m, heading_rad, footprint, mapped);
+    const int blobs = find_blobs(counts, blue, count, dt_s, robot_x_m, robot_y_m, heading_rad, footprint, mapped);
     have_previous_ = true;
     previous_x_m_ = robot_x_m;
     previous_y_m_ = robot_y_m;

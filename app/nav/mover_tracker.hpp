@@ -11,8 +11,9 @@
 //! passing on the side the mover was heading for).
 //!
 //! What it does, once a frame (observe()):
-//! - the frame's blue floor points are counted into 10 cm cells of a
-//!   6.4 m square round the robot; a cell is blue by the vision grid's own
+//! - the frame's blue floor points, counted into 10 cm cells once for the
+//!   tracker and the vision grid (BlueCellCounts), are read in a 6.4 m
+//!   square round the robot; a cell is blue by the vision grid's own
 //!   rules (more points than VisionGridConfig::min_points_exclusive, spread
 //!   at least its min_spread_m across it: a sliver of a static base's face on
 //!   a cell border, growing as the robot nears, is not a leading edge);
@@ -53,15 +54,14 @@
 //! the way is at most kMaxStampSteps long). The misses left are mostly the
 //! crossings at 1.2 m/s, faster than the robot.
 //!
-//! Memory: fixed (the cell counts of this frame and the last, the points'
-//! extent in each cell, labels and flood queue of the 64 x 64 square, 16
-//! tracks, 32 blobs a frame: 56 KB); bounded: one flood over the square a
-//! frame.
+//! Memory: fixed (the last frame's cell counts, the labels and flood queue
+//! of the square, 16 tracks, 32 blobs a frame: 33 KB; this frame's counts
+//! are the caller's); bounded: one flood over the square a frame.
 #pragma once
 
 #include <cstdint>
 
-#include "hal/cpu_features.hpp"
+#include "nav/blue_cells.hpp"
 #include "nav/histogram_grid.hpp"
 
 namespace app {
@@ -98,7 +98,8 @@ public:
     const MoverTrackerConfig& config() const { return config_; }
     void reset();
 
-    //! One frame's blue points (world frame), dt_s after the last call
+    //! One frame's blue points (world frame), counted into `counts` round
+    //! the camera's cell (BlueCellCounts::count), dt_s after the last call
     //! (observe() or coast()), seen from the camera at (robot_x_m, robot_y_m,
     //! heading_rad), which centres the square the tracker looks in.
     //! `footprint` is the camera's view on the floor (robot frame), placed
@@ -107,8 +108,9 @@ public:
     //! inside both (see the header).
     //! `mapped` (may be null): the vision grid before the frame went in; a
     //! cell it holds at all (certainty above 0) is not fresh.
-    void observe(const FloorPoint* blue, int count, double dt_s, double robot_x_m, double robot_y_m,
-                 double heading_rad, const CameraFootprint& footprint, const HistogramGrid* mapped = nullptr);
+    void observe(const BlueCellCounts& counts, const FloorPoint* blue, int count, double dt_s, double robot_x_m,
+                 double robot_y_m, double heading_rad, const CameraFootprint& footprint,
+                 const HistogramGrid* mapped = nullptr);
     //! Carries the tracks along dt_s without a frame (cycles without one).
     void coast(double dt_s);
 
@@ -121,20 +123,6 @@ public:
 
     const MoverTrack& track(int k) const { return tracks_[k]; }
 
-    //! find_blobs()'s first pass, a batch of points at a time (public for
-    //! the tests): each point's cell in the square from its corner (ox, oy)
-    //! and its place in the cell (1/250 of a cell).
-    static constexpr int kPointBatch = 256;
-    struct PointCells {
-        int32_t lx[kPointBatch], ly[kPointBatch];
-        uint8_t at_x[kPointBatch], at_y[kPointBatch];
-    };
-    //! Points first..n-1 of `blue` into entries first..n-1 (n <= kPointBatch).
-    static void point_cells(const FloorPoint* blue, int first, int n, int ox, int oy, PointCells* cells);
-    //! The same with AVX2, four points a step (the same numbers); call only
-    //! where hal::cpu_has_avx2().
-    static void point_cells_avx2(const FloorPoint* blue, int n, int ox, int oy, PointCells* cells);
-
 private:
     struct Blob {
         double x_m, y_m;
@@ -143,8 +131,9 @@ private:
         bool has_velocity;  //!< measured this frame (see the .cpp)
         double vx_mps, vy_mps;
     };
-    int find_blobs(const FloorPoint* blue, int count, double dt_s, double robot_x_m, double robot_y_m,
-                   double heading_rad, const CameraFootprint& footprint, const HistogramGrid* mapped);
+    int find_blobs(const BlueCellCounts& counts, const FloorPoint* blue, int count, double dt_s, double robot_x_m,
+                   double robot_y_m, double heading_rad, const CameraFootprint& footprint,
+                   const HistogramGrid* mapped);
 
     bool moving(const MoverTrack& track) const;
     uint16_t previous_points(int ix, int iy) const;  // the last frame's count of a world cell
@@ -156,21 +145,17 @@ private:
     double previous_x_m_ = 0.0, previous_y_m_ = 0.0, previous_heading_rad_ = 0.0;
     MoverTrack tracks_[kMaxMoverTracks] = {};
     // The per-frame scratch below is written before it is read (find_blobs()
-    // clears what it counts into; the last frame's counts are read only
+    // clears its labels; the last frame's counts are read only
     // after a first frame, have_previous_), so it carries no initialiser: in
     // the firmware's static navigator a zeroing constructor would touch its
-    // 56 KB of pages at start for nothing.
+    // 33 KB of pages at start for nothing.
     static constexpr int kMaxBlobs = 32;
     Blob blobs_[kMaxBlobs];
-    uint16_t points_[kMoverSquareCells * kMoverSquareCells];
-    int16_t label_[kMoverSquareCells * kMoverSquareCells];
-    int16_t queue_[kMoverSquareCells * kMoverSquareCells];
-    uint16_t previous_points_[kMoverSquareCells * kMoverSquareCells];
-    // This frame's points' extent in each cell, 1/250 of a cell (the spread rule).
-    uint8_t low_x_[kMoverSquareCells * kMoverSquareCells];
-    uint8_t high_x_[kMoverSquareCells * kMoverSquareCells];
-    uint8_t low_y_[kMoverSquareCells * kMoverSquareCells];
-    uint8_t high_y_[kMoverSquareCells * kMoverSquareCells];
+    // Indexed as the counts' square (BlueCellCounts::index), whose last
+    // column and row the tracker leaves out.
+    int16_t label_[BlueCellCounts::kSquareCellCount];
+    int16_t queue_[kMoverSquareCells * kMoverSquareCells];  // the cells of one blob, each once
+    uint16_t previous_points_[BlueCellCounts::kSquareCellCount];
     int previous_ox_ = 0, previous_oy_ = 0;
     double sum_x_[kMaxBlobs];
     double sum_y_[kMaxBlobs];

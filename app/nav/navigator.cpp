@@ -296,13 +296,15 @@ NavOutput Navigator::step(const NavInput& input) {
         // Where the camera was when it took the frame: its footprint, bare
         // floor and doubt go where its blue points went.
         const Pose2& camera = input.has_frame_pose ? input.frame_pose : pose;
+        // The frame's blue points into cells, once for both readers.
+        blue_counts_.count(camera.x_m, camera.y_m, input.blue_points, input.blue_count);
         if (config_.movers.horizon_s > 0.0) {
-            // Which of the frame's blue bases move (the tracker keeps its own last frame).
-            mover_tracker_.observe(input.blue_points, input.blue_count, config_.cycle_s, camera.x_m, camera.y_m,
-                                   camera.theta_rad, config_.camera_footprint, &vision_grid_);
+            // Which of the frame's blue bases move (the tracker keeps its own
+            // last frame; the grid is read before this frame goes in).
+            mover_tracker_.observe(blue_counts_, input.blue_points, input.blue_count, config_.cycle_s, camera.x_m,
+                                   camera.y_m, camera.theta_rad, config_.camera_footprint, &vision_grid_);
         }
-        out.vision_cells_incremented = vision_updater_.add_frame(vision_grid_, config_.vision, camera.x_m, camera.y_m,
-                                                                 input.blue_points, input.blue_count);
+        out.vision_cells_incremented = vision_updater_.add_frame(vision_grid_, config_.vision, blue_counts_);
         if (config_.camera_clears_floor) {
             (void)vision_updater_.clear_floor(vision_grid_, floor_grid_, config_.vision, config_.camera_footprint,
                                               camera.x_m, camera.y_m, camera.theta_rad);

@@ -23,6 +23,7 @@
 
 #include <cstdint>
 
+#include "nav/blue_cells.hpp"
 #include "nav/histogram_grid.hpp"
 #include "nav/law.hpp"
 #include "nav/mover_tracker.hpp"
@@ -289,6 +290,8 @@ private:
     HistogramGrid sonar_grid_;
     HistogramGrid vision_grid_;
     HistogramGrid floor_grid_;  //!< frames the camera saw each cell bare (camera_clears_floor)
+    //! The frame's blue points per cell, for the tracker and the vision grid.
+    BlueCellCounts blue_counts_;
     VisionGridUpdater vision_updater_;
     Vfh sonar_vfh_;
     Vfh vision_vfh_;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "blue_counts.hpp"
 #include "nav/histogram_grid.hpp"
 
 using app::nav::FloorPoint;
@@ -209,12 +210,12 @@ TEST(NavGrid, IncrementsAVisionCellOnlyWithMoreThanFivePoints) {
         points[i] = FloorPoint{1.71 + 0.01 * (i - 6), 1.21};  // cell (17, 12): five points
     }
     const VisionGridConfig vision;
-    LONGS_EQUAL(1, g_vision.add_frame(g_grid, vision, 1.05, 1.05, points, 11));
+    LONGS_EQUAL(1, nav_test::add_frame_counted(g_vision, g_grid, vision, 1.05, 1.05, points, 11));
     LONGS_EQUAL(1, g_grid.at(15, 12));
     LONGS_EQUAL(0, g_grid.at(17, 12));
     // Counts do not carry over between frames: five more points in (17, 12)
     // are again five.
-    LONGS_EQUAL(1, g_vision.add_frame(g_grid, vision, 1.05, 1.05, points, 11));
+    LONGS_EQUAL(1, nav_test::add_frame_counted(g_vision, g_grid, vision, 1.05, 1.05, points, 11));
     LONGS_EQUAL(2, g_grid.at(15, 12));
     LONGS_EQUAL(0, g_grid.at(17, 12));
 }
@@ -226,9 +227,9 @@ TEST(NavGrid, CountsVisionPointsOnlyInsideTheActiveWindowByDefault) {
         points[i] = FloorPoint{2.75, 1.05};
     }
     VisionGridConfig vision;
-    LONGS_EQUAL(0, g_vision.add_frame(g_grid, vision, 1.05, 1.05, points, 6));
+    LONGS_EQUAL(0, nav_test::add_frame_counted(g_vision, g_grid, vision, 1.05, 1.05, points, 6));
     vision.window_cells = 65;
-    LONGS_EQUAL(1, g_vision.add_frame(g_grid, vision, 1.05, 1.05, points, 6));
+    LONGS_EQUAL(1, nav_test::add_frame_counted(g_vision, g_grid, vision, 1.05, 1.05, points, 6));
     LONGS_EQUAL(1, g_grid.at(27, 10));
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "blue_counts.hpp"
 #include "nav/histogram_grid.hpp"
 #include "nav/mover_tracker.hpp"
 #include "nav/navigator.hpp"
@@ -73,7 +74,7 @@ MoverTrackerConfig tracker_on() {
 void watch_a_crossing(double speed_mps, int frames) {
     for (int k = 0; k < frames; ++k) {
         const int n = frame_points(2.0, -0.4 + speed_mps * kFrame_s * k, 0.25);
-        g_tracker.observe(g_points, n, kFrame_s, 0.0, 0.0, 0.0, thesis_footprint());
+        nav_test::observe_counted(g_tracker, g_points, n, kFrame_s, 0.0, 0.0, 0.0, thesis_footprint());
     }
 }
 
@@ -124,7 +125,7 @@ TEST(MoverTracker, TakesNoCellTheVisionGridHoldsForALeadingEdge) {
     }
     for (int k = 0; k < 8; ++k) {
         const int n = frame_points(2.0, -0.4 + 0.04 * k, 0.25);
-        g_tracker.observe(g_points, n, kFrame_s, 0.0, 0.0, 0.0, thesis_footprint(), &g_grid);
+        nav_test::observe_counted(g_tracker, g_points, n, kFrame_s, 0.0, 0.0, 0.0, thesis_footprint(), &g_grid);
     }
     LONGS_EQUAL(0, g_tracker.moving_count());
 }
@@ -133,7 +134,7 @@ TEST(MoverTracker, TakesABaseThatStaysPutAsTheRobotDrivesAtItForStatic) {
     for (int k = 0; k < 15; ++k) {
         const double robot_x = 0.05 * k;  // 0.5 m/s towards it
         const int n = frame_points(2.3, 0.1, 0.25, robot_x);
-        g_tracker.observe(g_points, n, kFrame_s, robot_x, 0.0, 0.0, thesis_footprint());
+        nav_test::observe_counted(g_tracker, g_points, n, kFrame_s, robot_x, 0.0, 0.0, thesis_footprint());
     }
     LONGS_EQUAL(0, g_tracker.moving_count());
 }
@@ -143,7 +144,7 @@ TEST(MoverTracker, TakesABaseThatStaysPutAsTheViewTurnsPastItForStatic) {
     for (int k = 0; k < 20; ++k) {
         const double heading = -0.3 + 0.05 * k;
         const int n = frame_points(1.6, 1.2, 0.25, 0.0, 0.0, heading);
-        g_tracker.observe(g_points, n, kFrame_s, 0.0, 0.0, heading, thesis_footprint());
+        nav_test::observe_counted(g_tracker, g_points, n, kFrame_s, 0.0, 0.0, heading, thesis_footprint());
     }
     LONGS_EQUAL(0, g_tracker.moving_count());
 }
@@ -156,7 +157,7 @@ TEST(MoverTracker, MeasuresNoSpeedOfAStaticBaseTheViewsEdgeSweepsAcross) {
     for (int k = 0; k < 12; ++k) {
         const double robot_x = 0.05 * k;
         const int n = frame_points(2.2, 1.1, 0.25, robot_x, 0.0, 0.0);
-        g_tracker.observe(g_points, n, kFrame_s, robot_x, 0.0, 0.0, thesis_footprint());
+        nav_test::observe_counted(g_tracker, g_points, n, kFrame_s, robot_x, 0.0, 0.0, thesis_footprint());
         for (int t = 0; t < app::nav::kMaxMoverTracks; ++t) {
             const app::nav::MoverTrack& track = g_tracker.track(t);
             if (track.active) {
@@ -189,8 +190,8 @@ double evidence_of_the_box(double min_spread_m) {
     blue_rule.min_spread_m = min_spread_m;
     g_tracker.configure(tracker_on(), blue_rule);
     g_tracker.reset();
-    g_tracker.observe(g_points, box_with_sliver(false), kFrame_s, 0.0, 0.0, 0.0, thesis_footprint());
-    g_tracker.observe(g_points, box_with_sliver(true), kFrame_s, 0.0, 0.0, 0.0, thesis_footprint());
+    nav_test::observe_counted(g_tracker, g_points, box_with_sliver(false), kFrame_s, 0.0, 0.0, 0.0, thesis_footprint());
+    nav_test::observe_counted(g_tracker, g_points, box_with_sliver(true), kFrame_s, 0.0, 0.0, 0.0, thesis_footprint());
     double most = 0.0;
     for (int k = 0; k < app::nav::kMaxMoverTracks; ++k) {
         most = std::fmax(most, g_tracker.track(k).evidence);
@@ -268,8 +269,8 @@ TEST(MoverTracker, NeverGivesATrackSeenThisFrameToANewBlob) {
         }
         return n;
     };
-    g_tracker.observe(g_points, frame(16), kFrame_s, 0.0, 0.0, 0.0, thesis_footprint());
-    g_tracker.observe(g_points, frame(17), kFrame_s, 0.0, 0.0, 0.0, thesis_footprint());
+    nav_test::observe_counted(g_tracker, g_points, frame(16), kFrame_s, 0.0, 0.0, 0.0, thesis_footprint());
+    nav_test::observe_counted(g_tracker, g_points, frame(17), kFrame_s, 0.0, 0.0, 0.0, thesis_footprint());
     for (int k = 0; k < app::nav::kMaxMoverTracks; ++k) {
         const app::nav::MoverTrack& t = g_tracker.track(k);
         CHECK_TRUE(t.active);
@@ -320,42 +321,34 @@ TEST(NavigatorMovers, DrivesOnWithTheTrackerOff) {
     CHECK_TRUE_TEXT(out.free_ahead_m >= 1.5, std::to_string(out.free_ahead_m).c_str());
 }
 
-TEST(MoverTracker, FindsThePointsCellsAndPlacesWithAvx2AsTheScalarPassDoes) {
-    // Random points round a robot's square, some on cell borders exactly,
-    // some negative, some beyond the square; batches of every length mod 4.
-    if (!hal::cpu_has_avx2()) {
-        UT_PRINT("no AVX2 on this CPU: the scalar pass alone runs");
-        return;
+namespace {
+
+int active_tracks() {
+    int n = 0;
+    for (int k = 0; k < app::nav::kMaxMoverTracks; ++k) {
+        n += g_tracker.track(k).active ? 1 : 0;
     }
-    static MoverTracker::PointCells scalar, lanes;
-    static app::nav::FloorPoint points[MoverTracker::kPointBatch];
-    uint64_t state = 0x9E3779B97F4A7C15ull;
-    auto uniform = [&state]() {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        return static_cast<double>(state >> 11) * (1.0 / 9007199254740992.0);
-    };
-    int differing = 0, compared = 0;
-    for (int batch = 0; batch < 200; ++batch) {
-        const int n = MoverTracker::kPointBatch - batch % 7;
-        for (int k = 0; k < n; ++k) {
-            const double x = -3.0 + 12.0 * uniform(), y = -3.0 + 12.0 * uniform();
-            // One point in eight on a cell border (a multiple of 0.1 m).
-            points[k] = k % 8 == 0 ? app::nav::FloorPoint{std::round(x * 10.0) / 10.0, std::round(y * 10.0) / 10.0}
-                                   : app::nav::FloorPoint{x, y};
-        }
-        const int ox = -32 + batch % 5, oy = -29 - batch % 3;
-        MoverTracker::point_cells(points, 0, n, ox, oy, &scalar);
-        MoverTracker::point_cells_avx2(points, n, ox, oy, &lanes);
-        for (int k = 0; k < n; ++k) {
-            ++compared;
-            differing += scalar.lx[k] != lanes.lx[k] || scalar.ly[k] != lanes.ly[k] ||
-                                 scalar.at_x[k] != lanes.at_x[k] || scalar.at_y[k] != lanes.at_y[k]
-                             ? 1
-                             : 0;
-        }
+    return n;
+}
+
+}  // namespace
+
+TEST(MoverTracker, LooksForBasesOnlyInItsSquareOfSixtyFourCells) {
+    // The camera's cell (0, 0): the square's corner is cell (-32, -32) and
+    // its last column cell 31; the counts' square has one more, cell 32.
+    FloorPoint points[6];
+    for (int k = 0; k < 6; ++k) {
+        points[k] = FloorPoint{3.315 + 0.01 * k, 0.05};  // cell (33, 0): beyond both
     }
-    LONGS_EQUAL(0, differing);
-    CHECK(compared > 50000);
+    nav_test::observe_counted(g_tracker, points, 6, kFrame_s, 0.05, 0.05, 0.0, thesis_footprint());
+    for (int k = 0; k < 6; ++k) {
+        points[k] = FloorPoint{3.215 + 0.01 * k, 0.05};  // cell (32, 0): the counts' last column
+    }
+    nav_test::observe_counted(g_tracker, points, 6, kFrame_s, 0.05, 0.05, 0.0, thesis_footprint());
+    LONGS_EQUAL(0, active_tracks());
+    for (int k = 0; k < 6; ++k) {
+        points[k] = FloorPoint{3.115 + 0.01 * k, 0.05};  // cell (31, 0): the tracker's last column
+    }
+    nav_test::observe_counted(g_tracker, points, 6, kFrame_s, 0.05, 0.05, 0.0, thesis_footprint());
+    LONGS_EQUAL(1, active_tracks());
 }

@@ -10,6 +10,7 @@
 #include <tuple>
 #include <utility>
 
+#include "blue_counts.hpp"
 #include "nav/histogram_grid.hpp"
 #include "nav/navigator.hpp"
 #include "nav/planner.hpp"
@@ -825,7 +826,7 @@ TEST_GROUP(NavCameraFloor) {
 
 TEST(NavCameraFloor, ClearsTheCameraGridWhereTheFloorInViewIsBare) {
     g_vision.set(61, 50, 5);  // 1.1 m ahead, in view, no blue this frame
-    (void)updater.add_frame(g_vision, config, 5.05, 5.05, nullptr, 0);
+    (void)nav_test::add_frame_counted(updater, g_vision, config, 5.05, 5.05, nullptr, 0);
     CHECK_TRUE(updater.clear_floor(g_vision, g_sonar, config, footprint, 5.05, 5.05, 0.0) > 0);
     LONGS_EQUAL(4, g_vision.at(61, 50));
     LONGS_EQUAL(1, g_sonar.at(61, 50));
@@ -833,7 +834,7 @@ TEST(NavCameraFloor, ClearsTheCameraGridWhereTheFloorInViewIsBare) {
 
 TEST(NavCameraFloor, LeavesCellsOutsideTheViewAlone) {
     g_vision.set(45, 50, 5);  // behind the robot
-    (void)updater.add_frame(g_vision, config, 5.05, 5.05, nullptr, 0);
+    (void)nav_test::add_frame_counted(updater, g_vision, config, 5.05, 5.05, nullptr, 0);
     (void)updater.clear_floor(g_vision, g_sonar, config, footprint, 5.05, 5.05, 0.0);
     LONGS_EQUAL(5, g_vision.at(45, 50));
 }
@@ -844,7 +845,7 @@ TEST(NavCameraFloor, ResetsTheFloorCountOfACellWithBlueInIt) {
         p = app::nav::FloorPoint{6.15, 5.05};
     }
     g_sonar.set(61, 50, 7);
-    (void)updater.add_frame(g_vision, config, 5.05, 5.05, blue, 6);
+    (void)nav_test::add_frame_counted(updater, g_vision, config, 5.05, 5.05, blue, 6);
     (void)updater.clear_floor(g_vision, g_sonar, config, footprint, 5.05, 5.05, 0.0);
     LONGS_EQUAL(0, g_sonar.at(61, 50));
     LONGS_EQUAL(1, g_vision.at(61, 50));
@@ -859,7 +860,7 @@ void see_strip(app::nav::VisionGridUpdater& updater, const app::nav::VisionGridC
     for (int k = 0; k < 10; ++k) {
         blue[k] = app::nav::FloorPoint{6.1005 + depth_m * k / 9.0, 5.0005 + 0.0099 * k};
     }
-    (void)updater.add_frame(g_vision, config, 5.05, 5.05, blue, 10);
+    (void)nav_test::add_frame_counted(updater, g_vision, config, 5.05, 5.05, blue, 10);
 }
 }  // namespace
 
@@ -897,7 +898,7 @@ void see_blue_at(app::nav::VisionGridUpdater& updater, const app::nav::VisionGri
     for (auto& p : blue) {
         p = app::nav::FloorPoint{x_m, y_m};
     }
-    (void)updater.add_frame(g_vision, config, 5.05, 5.05, blue, 6);
+    (void)nav_test::add_frame_counted(updater, g_vision, config, 5.05, 5.05, blue, 6);
     (void)updater.clear_floor(g_vision, g_sonar, config, footprint, 5.05, 5.05, 0.0);
 }
 constexpr double kDoubt_m = 0.3;
@@ -927,7 +928,7 @@ TEST(NavCameraFloor, LeavesTheCellsInViewThisFrameAsTheCameraSawThem) {
     for (int k = 0; k < 12; ++k) {
         blue[k] = app::nav::FloorPoint{k < 6 ? 5.95 : 6.05, 5.05};
     }
-    (void)updater.add_frame(g_vision, config, 5.05, 5.05, blue, 12);
+    (void)nav_test::add_frame_counted(updater, g_vision, config, 5.05, 5.05, blue, 12);
     (void)updater.clear_floor(g_vision, g_sonar, config, footprint, 5.05, 5.05, 0.0);
     (void)updater.mark_doubt_beside_blue(g_vision, g_sonar, nullptr, config, footprint, kDoubt_m, kDoubtLevel, 5.05, 5.05, 0.0,
                                          kRobotRadius_m);
@@ -1040,7 +1041,7 @@ TEST(NavCameraFloor, LeavesACellBehindABlueCellThatIsInViewThisFrameAsTheCameraS
     for (int k = 0; k < 12; ++k) {
         blue[k] = app::nav::FloorPoint{k < 6 ? 6.05 : 6.15, 5.05};
     }
-    (void)updater.add_frame(g_vision, config, 5.05, 5.05, blue, 12);
+    (void)nav_test::add_frame_counted(updater, g_vision, config, 5.05, 5.05, blue, 12);
     (void)updater.clear_floor(g_vision, g_sonar, config, footprint, 5.05, 5.05, 0.0);
     (void)doubt_behind(updater, empty_sonar(), 3.0, 0.0);
     LONGS_EQUAL(1, g_vision.at(61, 50));  // one frame's blue, not raised to the doubt's level
