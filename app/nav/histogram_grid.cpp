@@ -7,8 +7,12 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include "hal/assert.hpp"
+#include "hal/cpu_features.hpp"
 #include "nav/blue_cells.hpp"
 
 namespace app {
@@ -199,6 +203,103 @@ bool edges_cross_rows(double c, double s, double cos_half, double sin_half) {
     return std::fabs(s * cos_half + c * sin_half) >= 1e-3 && std::fabs(-(s * cos_half - c * sin_half)) >= 1e-3;
 }
 
+// What a cone's rows (or columns: see clear_cone_lines()) meet it in, the
+// numbers that are the same on every row.
+struct ConeLines {
+    double sensor_x_m, sensor_y_m;
+    double reach2;                     // the reach squared
+    double lower_slopes[2], upper_slopes[2];
+    int lower_edges, upper_edges;      // how many slopes of each
+    int x0, x1;                        // the bounding box's columns
+};
+
+// A batch of rows' meeting with the cone: for each, its offset from the
+// sensor (oy), the interval of x the sector holds ([lo_m, hi_m], before
+// the widening for rounding) and the first and last cells whose centres
+// are not surely outside it (clamped to the box).
+constexpr int kConeRowBatch = 4;
+struct ConeRowBatch {
+    double oy[kConeRowBatch];
+    double lo_m[kConeRowBatch], hi_m[kConeRowBatch];
+    int first[kConeRowBatch], last[kConeRowBatch];
+};
+
+// One row of the batch, entry j: the sector's chord, cut by each edge that
+// bounds an end (x = slope * oy: a multiplication a row, not a division).
+void cone_row(const ConeLines& cone, int iy, int j, ConeRowBatch* rows) {
+    const double oy = cell_centre_m(iy) - cone.sensor_y_m;
+    const double half_chord2 = cone.reach2 - oy * oy;
+    const double half_chord = half_chord2 > 0.0 ? std::sqrt(half_chord2) : 0.0;
+    double lo = -half_chord, hi = half_chord;
+    // (Comparisons, not fmax/fmin: those are calls at -O2, and nothing here is NaN.)
+    for (int k = 0; k < cone.lower_edges; ++k) {
+        const double bound = cone.lower_slopes[k] * oy;
+        lo = bound > lo ? bound : lo;
+    }
+    for (int k = 0; k < cone.upper_edges; ++k) {
+        const double bound = cone.upper_slopes[k] * oy;
+        hi = bound < hi ? bound : hi;
+    }
+    rows->oy[j] = oy;
+    rows->lo_m[j] = cone.sensor_x_m + lo;
+    rows->hi_m[j] = cone.sensor_x_m + hi;
+    rows->first[j] = std::max(cone.x0, first_centre_at_or_above(rows->lo_m[j] - kUnsure_m));
+    rows->last[j] = std::min(cone.x1, last_centre_at_or_below(rows->hi_m[j] + kUnsure_m));
+}
+
+#if defined(__x86_64__)
+// cell_index() of four coordinates, one a lane: the same product,
+// truncation and step down below a negative whole number.
+__attribute__((target("avx2"), always_inline)) inline __m128i cell_index_of_four(__m256d coordinate_m) {
+    const __m256d cells = _mm256_mul_pd(coordinate_m, _mm256_set1_pd(1.0 / kCellSize_m));
+    const __m128i truncated = _mm256_cvttpd_epi32(cells);
+    const __m256d above = _mm256_cmp_pd(_mm256_cvtepi32_pd(truncated), cells, _CMP_GT_OQ);
+    // The compare's 64-bit lanes (all ones: -1) as 32-bit ones.
+    const __m128i step_down = _mm256_castsi256_si128(
+        _mm256_permutevar8x32_epi32(_mm256_castpd_si256(above), _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6)));
+    return _mm_add_epi32(truncated, step_down);
+}
+
+// cone_row() of rows iy .. iy + 3, a row a lane: the same operations in
+// the same order (the square root is exact in both; max and min pick as
+// the comparisons do, the second operand when equal).
+__attribute__((target("avx2"))) void cone_rows_avx2(const ConeLines& cone, int iy, ConeRowBatch* rows) {
+    const __m256d row = _mm256_cvtepi32_pd(_mm_add_epi32(_mm_set1_epi32(iy), _mm_setr_epi32(0, 1, 2, 3)));
+    // cell_centre_m(iy) - sensor_y_m.
+    const __m256d centre = _mm256_mul_pd(_mm256_add_pd(row, _mm256_set1_pd(0.5)), _mm256_set1_pd(kCellSize_m));
+    const __m256d oy = _mm256_sub_pd(centre, _mm256_set1_pd(cone.sensor_y_m));
+    const __m256d half_chord2 = _mm256_sub_pd(_mm256_set1_pd(cone.reach2), _mm256_mul_pd(oy, oy));
+    // (0 where the square is not positive: the root of a negative, NaN, masked away.)
+    const __m256d half_chord = _mm256_and_pd(_mm256_sqrt_pd(half_chord2),
+                                             _mm256_cmp_pd(half_chord2, _mm256_setzero_pd(), _CMP_GT_OQ));
+    __m256d lo = _mm256_xor_pd(half_chord, _mm256_set1_pd(-0.0)), hi = half_chord;
+    for (int k = 0; k < cone.lower_edges; ++k) {
+        lo = _mm256_max_pd(_mm256_mul_pd(_mm256_set1_pd(cone.lower_slopes[k]), oy), lo);
+    }
+    for (int k = 0; k < cone.upper_edges; ++k) {
+        hi = _mm256_min_pd(_mm256_mul_pd(_mm256_set1_pd(cone.upper_slopes[k]), oy), hi);
+    }
+    const __m256d lo_m = _mm256_add_pd(_mm256_set1_pd(cone.sensor_x_m), lo);
+    const __m256d hi_m = _mm256_add_pd(_mm256_set1_pd(cone.sensor_x_m), hi);
+    _mm256_storeu_pd(rows->oy, oy);
+    _mm256_storeu_pd(rows->lo_m, lo_m);
+    _mm256_storeu_pd(rows->hi_m, hi_m);
+    // first_centre_at_or_above(lo_m - kUnsure_m) and last_centre_at_or_below(hi_m + kUnsure_m).
+    const __m256d half_cell = _mm256_set1_pd(0.5 * kCellSize_m), unsure = _mm256_set1_pd(kUnsure_m);
+    const __m128i first = _mm_add_epi32(
+        cell_index_of_four(_mm256_sub_pd(_mm256_sub_pd(lo_m, unsure), half_cell)), _mm_set1_epi32(1));
+    const __m128i last = cell_index_of_four(_mm256_sub_pd(_mm256_add_pd(hi_m, unsure), half_cell));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(rows->first), _mm_max_epi32(_mm_set1_epi32(cone.x0), first));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(rows->last), _mm_min_epi32(_mm_set1_epi32(cone.x1), last));
+}
+#else
+void cone_rows_avx2(const ConeLines& cone, int iy, ConeRowBatch* rows) {
+    for (int j = 0; j < kConeRowBatch; ++j) {
+        cone_row(cone, iy + j, j, rows);
+    }
+}
+#endif
+
 // clear_cone()'s cells, line by line: the rows (x along them) or, with
 // kByColumns, the columns, the caller having swapped x and y (the sensor's
 // coordinates and the axis's cosine and sine): then "x" below is y, "iy" a
@@ -206,16 +307,20 @@ bool edges_cross_rows(double c, double s, double cos_half, double sin_half) {
 // inside() (see clear_cone()).
 template <bool kByColumns>
 void clear_cone_lines(HistogramGrid& grid, double sensor_x_m, double sensor_y_m, double c, double s,
-                      const ConeTrig& trig, double reach_m, uint8_t amount) {
+                      const ConeTrig& trig, double reach_m, uint8_t amount, bool lanes) {
     const double cos_half = trig.cos_half;
     const double spread_m = reach_m * trig.sin_half;
     // The cone's bounding box: the apex, and the far ends of its two edges and axis.
     const double far_x = sensor_x_m + reach_m * c, far_y = sensor_y_m + reach_m * s;
-    const int x0 = cell_index(std::fmin(sensor_x_m, far_x) - spread_m);
-    const int x1 = cell_index(std::fmax(sensor_x_m, far_x) + spread_m);
+    ConeLines cone;
+    cone.sensor_x_m = sensor_x_m;
+    cone.sensor_y_m = sensor_y_m;
+    cone.x0 = cell_index(std::fmin(sensor_x_m, far_x) - spread_m);
+    cone.x1 = cell_index(std::fmax(sensor_x_m, far_x) + spread_m);
     const int y0 = cell_index(std::fmin(sensor_y_m, far_y) - spread_m);
     const int y1 = cell_index(std::fmax(sensor_y_m, far_y) + spread_m);
     const double reach2 = reach_m * reach_m;
+    cone.reach2 = reach2;
     // Each row meets the cone (a sector: the disc of the reach and the wedge
     // between the two edges) in one interval of x. It is computed first,
     // widened by a cell on each side for rounding, and only its cells are
@@ -226,10 +331,10 @@ void clear_cone_lines(HistogramGrid& grid, double sensor_x_m, double sensor_y_m,
     const double sin_half = trig.sin_half;
     const double n1x = s * cos_half + c * sin_half, n1y = -(c * cos_half - s * sin_half);
     const double n2x = -(s * cos_half - c * sin_half), n2y = c * cos_half + s * sin_half;
-    // Where an edge meets a row: x = slope * oy, slope = -ny / nx (a
-    // multiplication a row, not a division; the interval's widening by a
-    // cell covers its rounding many times over). An edge along the rows
-    // (|nx| < 1e-9) bounds nothing; nx > 0 bounds x from below.
+    // Where an edge meets a row: x = slope * oy, slope = -ny / nx (the
+    // interval's widening by a cell covers its rounding many times over).
+    // An edge along the rows (|nx| < 1e-9) bounds nothing; nx > 0 bounds x
+    // from below.
     struct EdgeBound {
         bool bounds;
         bool lower;
@@ -241,13 +346,13 @@ void clear_cone_lines(HistogramGrid& grid, double sensor_x_m, double sensor_y_m,
     const EdgeBound edges[2] = {edge_bound(n1x, n1y), edge_bound(n2x, n2y)};
     // The slopes of the edges that bound each end, in the edges' order (the
     // same on every row: sorted out once, not tested a row).
-    double lower_slopes[2], upper_slopes[2];
-    int lower_edges = 0, upper_edges = 0;
+    cone.lower_edges = 0;
+    cone.upper_edges = 0;
     for (const EdgeBound& edge : edges) {
         if (edge.bounds && edge.lower) {
-            lower_slopes[lower_edges++] = edge.slope;
+            cone.lower_slopes[cone.lower_edges++] = edge.slope;
         } else if (edge.bounds) {
-            upper_slopes[upper_edges++] = edge.slope;
+            cone.upper_slopes[cone.upper_edges++] = edge.slope;
         }
     }
     // An edge nearly along the rows meets a row at an x that rounding moves
@@ -256,73 +361,76 @@ void clear_cone_lines(HistogramGrid& grid, double sensor_x_m, double sensor_y_m,
     // the interval's ends are good to far better than kUnsure_m (the chord's
     // square root near the tangent rows included: about 1e-7 m at worst).
     const bool well_conditioned = edges_cross_rows(c, s, cos_half, sin_half);
-    for (int iy = y0; iy <= y1; ++iy) {
-        const double oy = cell_centre_m(iy) - sensor_y_m;
-        const double half_chord2 = reach2 - oy * oy;
-        const double half_chord = half_chord2 > 0.0 ? std::sqrt(half_chord2) : 0.0;
-        double lo = -half_chord, hi = half_chord;
-        // (Comparisons, not fmax/fmin: those are calls at -O2, and nothing here is NaN.)
-        for (int k = 0; k < lower_edges; ++k) {
-            const double bound = lower_slopes[k] * oy;
-            lo = bound > lo ? bound : lo;
-        }
-        for (int k = 0; k < upper_edges; ++k) {
-            const double bound = upper_slopes[k] * oy;
-            hi = bound < hi ? bound : hi;
-        }
-        auto inside = [&](int ix) {
-            const double ox = cell_centre_m(ix) - sensor_x_m;
-            const double d2 = ox * ox + oy * oy;
-            const double along = ox * c + oy * s;
-            // Inside the cone: along > 0 and along / d >= cos(half angle).
-            return !(d2 > reach2 || along <= 0.0 || along * along < cos_half * cos_half * d2);
-        };
-        // The cells inside are one run (a sector of less than a half disc is
-        // convex, and so is its meeting with a row): its ends are found with
-        // the exact test, and the cells between them are inside without a
-        // test of their own.
-        int first = 0, last = 0;
-        if (well_conditioned) {
-            // The interval [lo, hi] is where the exact test holds, up to
-            // rounding far below kUnsure_m: a centre farther than that inside
-            // it passes the test, one farther outside fails it. Only centres
-            // within kUnsure_m of an end are tested (a cell in a hundred
-            // thousand); the ends start at the first and last centres not
-            // surely outside.
-            // (Those lie inside the widened interval below, so only the
-            // bounding box clamps them.)
-            const double lo_m = sensor_x_m + lo, hi_m = sensor_x_m + hi;
-            first = std::max(x0, first_centre_at_or_above(lo_m - kUnsure_m));
-            last = std::min(x1, last_centre_at_or_below(hi_m + kUnsure_m));
-            while (first <= last && cell_centre_m(first) <= lo_m + kUnsure_m && !inside(first)) {
-                ++first;
-            }
-            while (last >= first && cell_centre_m(last) >= hi_m - kUnsure_m && !inside(last)) {
-                --last;
-            }
-            if (first > last) {
-                continue;
-            }
+    // The rows' intervals a batch at a time, with `lanes` (AVX2) a row a
+    // lane (a cone's rows are independent; the same numbers either way).
+    const int x0 = cone.x0, x1 = cone.x1;
+    for (int batch_y = y0; batch_y <= y1; batch_y += kConeRowBatch) {
+        ConeRowBatch rows;
+        const int in_batch = std::min(kConeRowBatch, y1 - batch_y + 1);
+        if (lanes) {
+            cone_rows_avx2(cone, batch_y, &rows);
         } else {
-            // From each end of the interval widened by a cell inwards.
-            const int row_x0 = std::max(x0, cell_index(sensor_x_m + lo) - 1);
-            const int row_x1 = std::min(x1, cell_index(sensor_x_m + hi) + 1);
-            first = row_x0;
-            last = row_x1;
-            while (first <= row_x1 && !inside(first)) {
-                ++first;
-            }
-            if (first > row_x1) {
-                continue;
-            }
-            while (last > first && !inside(last)) {
-                --last;
+            for (int j = 0; j < in_batch; ++j) {
+                cone_row(cone, batch_y + j, j, &rows);
             }
         }
-        if (kByColumns) {
-            grid.decrement_column_run(iy, first, last, amount);
-        } else {
-            grid.decrement_run(first, last, iy, amount);
+        for (int j = 0; j < in_batch; ++j) {
+            const int iy = batch_y + j;
+            const double oy = rows.oy[j];
+            auto inside = [&](int ix) {
+                const double ox = cell_centre_m(ix) - sensor_x_m;
+                const double d2 = ox * ox + oy * oy;
+                const double along = ox * c + oy * s;
+                // Inside the cone: along > 0 and along / d >= cos(half angle).
+                return !(d2 > reach2 || along <= 0.0 || along * along < cos_half * cos_half * d2);
+            };
+            // The cells inside are one run (a sector of less than a half disc
+            // is convex, and so is its meeting with a row): its ends are found
+            // with the exact test, and the cells between them are inside
+            // without a test of their own.
+            int first = 0, last = 0;
+            const double lo_m = rows.lo_m[j], hi_m = rows.hi_m[j];
+            if (well_conditioned) {
+                // The interval [lo, hi] is where the exact test holds, up to
+                // rounding far below kUnsure_m: a centre farther than that
+                // inside it passes the test, one farther outside fails it.
+                // Only centres within kUnsure_m of an end are tested (a cell
+                // in a hundred thousand); the ends start at the first and
+                // last centres not surely outside.
+                // (Those lie inside the widened interval below, so only the
+                // bounding box clamps them.)
+                first = rows.first[j];
+                last = rows.last[j];
+                while (first <= last && cell_centre_m(first) <= lo_m + kUnsure_m && !inside(first)) {
+                    ++first;
+                }
+                while (last >= first && cell_centre_m(last) >= hi_m - kUnsure_m && !inside(last)) {
+                    --last;
+                }
+                if (first > last) {
+                    continue;
+                }
+            } else {
+                // From each end of the interval widened by a cell inwards.
+                const int row_x0 = std::max(x0, cell_index(lo_m) - 1);
+                const int row_x1 = std::min(x1, cell_index(hi_m) + 1);
+                first = row_x0;
+                last = row_x1;
+                while (first <= row_x1 && !inside(first)) {
+                    ++first;
+                }
+                if (first > row_x1) {
+                    continue;
+                }
+                while (last > first && !inside(last)) {
+                    --last;
+                }
+            }
+            if (kByColumns) {
+                grid.decrement_column_run(iy, first, last, amount);
+            } else {
+                grid.decrement_run(first, last, iy, amount);
+            }
         }
     }
 }
@@ -340,7 +448,7 @@ void clear_cone_lines(HistogramGrid& grid, double sensor_x_m, double sensor_y_m,
 // decides the cells on it and a line's run is its hull) the rows, as ever.
 // (Measured: the walled lab's cones 33.0 M instructions to 27.6 M, its whole run
 // 302.6 M to 297.1 M; the lab mission's 86.8 M to 84.8 M.)
-void clear_cone(HistogramGrid& grid, const SonarSample& sample, const ConeTrig& trig, uint8_t amount) {
+void clear_cone(HistogramGrid& grid, const SonarSample& sample, const ConeTrig& trig, uint8_t amount, bool lanes) {
     const double reach_m = sample.range_m - kCellSize_m;
     if (reach_m <= 0.0) {
         return;
@@ -352,9 +460,9 @@ void clear_cone(HistogramGrid& grid, const SonarSample& sample, const ConeTrig& 
     const bool rows_conditioned = edges_cross_rows(c, s, cos_half, sin_half);
     const bool columns_conditioned = edges_cross_rows(s, c, cos_half, sin_half);
     if (std::fabs(s) > std::fabs(c) && rows_conditioned && columns_conditioned) {
-        clear_cone_lines<true>(grid, sample.sensor_y_m, sample.sensor_x_m, s, c, trig, reach_m, amount);
+        clear_cone_lines<true>(grid, sample.sensor_y_m, sample.sensor_x_m, s, c, trig, reach_m, amount, lanes);
     } else {
-        clear_cone_lines<false>(grid, sample.sensor_x_m, sample.sensor_y_m, c, s, trig, reach_m, amount);
+        clear_cone_lines<false>(grid, sample.sensor_x_m, sample.sensor_y_m, c, s, trig, reach_m, amount, lanes);
     }
 }
 
@@ -366,6 +474,7 @@ int add_sonar_readings(HistogramGrid& grid, const SonarGridConfig& config, const
     FW_ASSERT(config.max_range_m <= 4.0 + 1e-9);  // clear_beam's step bound
     FW_ASSERT(config.cone_half_angle_rad > 0.0 && config.cone_half_angle_rad < 1.5707963267948966);  // convex: clear_cone's runs
     ConeTrig trig{0.0, 0.0, std::cos(config.cone_half_angle_rad), std::sin(config.cone_half_angle_rad)};
+    const bool lanes = config.cone_lanes && hal::cpu_has_avx2();
     int incremented = 0;
     for (int i = 0; i < count; ++i) {
         const SonarSample& sample = samples[i];
@@ -375,7 +484,7 @@ int add_sonar_readings(HistogramGrid& grid, const SonarGridConfig& config, const
             trig.c = std::cos(silent.axis_rad);
             trig.s = std::sin(silent.axis_rad);
             if (config.clear_cone) {
-                clear_cone(grid, silent, trig, config.clear_amount);
+                clear_cone(grid, silent, trig, config.clear_amount, lanes);
             } else {
                 const int far_ix = cell_index(silent.sensor_x_m + silent.range_m * trig.c);
                 const int far_iy = cell_index(silent.sensor_y_m + silent.range_m * trig.s);
@@ -392,7 +501,7 @@ int add_sonar_readings(HistogramGrid& grid, const SonarGridConfig& config, const
         const int hit_ix = cell_index(sample.sensor_x_m + sample.range_m * trig.c);
         const int hit_iy = cell_index(sample.sensor_y_m + sample.range_m * trig.s);
         if (config.clear_cone) {
-            clear_cone(grid, sample, trig, config.clear_amount);
+            clear_cone(grid, sample, trig, config.clear_amount, lanes);
         } else if (config.clear_along_beam) {
             clear_beam(grid, sample, hit_ix, hit_iy, config.clear_amount);
         }

@@ -156,6 +156,9 @@ struct SonarGridConfig {
     bool weigh_by_range = false;
     double far_range_m = 1.5;
     uint8_t far_increment = 1;
+    //! Where the CPU has AVX2, a cone's rows are met four at a time, a row a
+    //! lane; off, one by one: the same cells either way (the tests run both).
+    bool cone_lanes = true;
 };
 
 //! The sonar update of section 5.3.1: for each valid reading inside the band,

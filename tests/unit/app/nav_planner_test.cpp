@@ -787,6 +787,51 @@ TEST(NavSonarCone, ClearsExactlyTheCellsATestOfItsWholeBoundingBoxFindsWhereCell
     CHECK_TRUE(boundary_cases >= 100);
 }
 
+TEST(NavSonarCone, ClearsTheSameCellsWithItsRowsInAvx2LanesAsOneByOne) {
+    // Random readings and the boundary cases above (sensors on centres and
+    // corners, axes at multiples of 7.5 deg, ranges of whole cells), round
+    // the origin (cones across negative coordinates, where a cell's index
+    // steps down from the truncation), each into two grids alike: the rows
+    // met four at a time and one by one.
+    if (!hal::cpu_has_avx2()) {
+        UT_PRINT("no AVX2 on this CPU: the rows are met one by one alone");
+        return;
+    }
+    static HistogramGrid before, one_by_one;
+    support::Xorshift64 rng{0xD1B54A32D192ED03ull};
+    app::nav::SonarGridConfig by_rows = config;
+    by_rows.cone_lanes = false;
+    config.clear_amount = by_rows.clear_amount = 1;
+    int differing = 0, cleared = 0;
+    for (int k = 0; k < 600; ++k) {
+        g_sonar.recenter(0.05, 0.05);
+        for (int iy = g_sonar.origin_iy(); iy < g_sonar.origin_iy() + 128; ++iy) {
+            for (int ix = g_sonar.origin_ix(); ix < g_sonar.origin_ix() + 128; ++ix) {
+                g_sonar.set(ix, iy, 40);
+            }
+        }
+        before = g_sonar;
+        one_by_one = g_sonar;
+        const bool boundary = k % 2 == 1;
+        const double axis = boundary ? (kPi / 24.0) * rng.below(48) : 2.0 * kPi * rng.uniform();
+        const double offset = rng.below(2) == 0 ? 0.05 : 0.0;
+        const double x = boundary ? 0.1 * (rng.below(20) - 10) + offset : 2.0 * rng.uniform() - 1.0;
+        const double y = boundary ? 0.1 * (rng.below(20) - 10) + offset : 2.0 * rng.uniform() - 1.0;
+        const double range = boundary ? 0.1 * (3 + rng.below(36)) : 0.25 + 3.7 * rng.uniform();
+        const app::nav::SonarSample sample{range, x, y, axis, true};
+        (void)app::nav::add_sonar_readings(g_sonar, config, &sample, 1);
+        (void)app::nav::add_sonar_readings(one_by_one, by_rows, &sample, 1);
+        for (int iy = g_sonar.origin_iy(); iy < g_sonar.origin_iy() + 128; ++iy) {
+            for (int ix = g_sonar.origin_ix(); ix < g_sonar.origin_ix() + 128; ++ix) {
+                differing += g_sonar.at(ix, iy) != one_by_one.at(ix, iy) ? 1 : 0;
+                cleared += g_sonar.at(ix, iy) < before.at(ix, iy) ? 1 : 0;
+            }
+        }
+    }
+    LONGS_EQUAL(0, differing);
+    CHECK_TRUE(cleared > 10000);
+}
+
 TEST(NavSonarCone, ASilentSonarClearsItsConeOutToTheNoEchoRangeWhenTheOptionIsOn) {
     config.clear_on_no_echo = true;
     config.no_echo_clear_range_m = 1.0;
