@@ -103,9 +103,15 @@ bool SimCameraSource::capture(uint64_t, int slot, uint8_t* rgb, size_t bytes) {
     // virtual time, tens of microseconds of the simulator's, later). Only
     // the likely ones: a frame begun costs its caller the frame's setup
     // (the culling of the shapes), and two frames of three are given back
-    // unread. Not with movers (they are placed when the frame is rendered,
-    // and placing one leaves a frame begun).
-    if (movers == 0 && bytes >= kFrameBytes && likely_read(m_captures)) {
+    // unread. The movers are placed where they are now first (as a frame
+    // rendered at its read places them where they were at its capture;
+    // placing one leaves an open frame, so another frame rendered before
+    // this one is read leaves this one to be rendered at its read too).
+    if (bytes >= kFrameBytes && likely_read(m_captures)) {
+        for (size_t k = 0; k < movers; ++k) {
+            const MoverPoint at = m_mover_places[static_cast<size_t>(slot) * movers + k];
+            m_renderer.set_mover_position(k, at.x_m, at.y_m);
+        }
         exposure.ticket = m_renderer.begin_frame(exposure.pose.x_m, exposure.pose.y_m, exposure.pose.theta_rad,
                                                  frame_view(rgb));
         exposure.begun_into = rgb;

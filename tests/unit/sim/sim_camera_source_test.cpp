@@ -72,6 +72,34 @@ TEST_GROUP(SimCameraSource) {
         CHECK_TRUE(source->renderer().start_band_helper());
         return true;
     }
+    // The room with the mover crossing the view, the robot at its start.
+    void use_mover_world() {
+        delete robot_sim;
+        world = mover_world();
+        robot_sim = new sim::RobotSim;
+        CHECK_TRUE(robot().init(world, sim::SimConfig{}, error, sizeof error));
+    }
+    // Captures 1-4, slot 0's (2 and 4) into g_frame and read, slot 1's into
+    // `other`: capture 6 is then likely read, 5 is not.
+    void read_captures_two_and_four(sim::SimCameraSource* source, uint8_t* other) {
+        for (int capture = 1; capture <= 4; ++capture) {
+            const int slot = capture % 2;
+            CHECK_TRUE(source->capture(0, slot, slot == 0 ? g_frame : other, sizeof g_frame));
+            if (slot == 0) {
+                CHECK_TRUE(source->develop(0, g_frame, sizeof g_frame));
+            }
+        }
+    }
+    // g_frame is the frame a fresh renderer of `config` draws of the robot's
+    // true pose with the mover at `at`.
+    bool frame_shows_the_mover_at(const sim::SimCameraSourceConfig& config, sim::MoverPoint at) {
+        sim::CameraRenderer reference;
+        CHECK_TRUE(reference.init(world, config.render, error, sizeof error));
+        const sim::Pose pose = robot().true_pose();
+        reference.set_mover_position(0, at.x_m, at.y_m);
+        reference.render(pose.x_m, pose.y_m, pose.theta_rad, g_expected.view());
+        return std::memcmp(g_expected.pixels, g_frame, sizeof g_frame) == 0;
+    }
     // g_frame is the first frame a renderer of `config` draws of the robot's true pose.
     bool frame_is_a_fresh_renderers(const sim::SimCameraSourceConfig& config) {
         sim::CameraRenderer reference;
@@ -98,10 +126,7 @@ TEST(SimCameraSource, RendersTheRobotsTruePose) {
 }
 
 TEST(SimCameraSource, AFrameIsRenderedOnlyWhenDevelopedAndShowsTheSceneAtItsCapture) {
-    delete robot_sim;
-    world = mover_world();
-    robot_sim = new sim::RobotSim;
-    CHECK_TRUE(robot().init(world, sim::SimConfig{}, error, sizeof error));
+    use_mover_world();
     sim::SimCameraSource source;
     sim::SimCameraSourceConfig config;
     CHECK_TRUE(source.init(world, &robot(), config, error, sizeof error));
@@ -114,17 +139,9 @@ TEST(SimCameraSource, AFrameIsRenderedOnlyWhenDevelopedAndShowsTheSceneAtItsCapt
     CHECK(std::fabs(robot().mover_position(0).y_m - taken.y_m) > 0.25);
     CHECK_TRUE(source.develop(2, g_frame, sizeof g_frame));
     CHECK_EQUAL(1u, source.frames_rendered());
-    sim::CameraRenderer reference;
-    CHECK_TRUE(reference.init(world, config.render, error, sizeof error));
-    const sim::Pose pose = robot().true_pose();
-    reference.set_mover_position(0, taken.x_m, taken.y_m);
-    reference.render(pose.x_m, pose.y_m, pose.theta_rad, g_expected.view());
-    MEMCMP_EQUAL(g_expected.pixels, g_frame, sizeof g_frame);
+    CHECK_TRUE(frame_shows_the_mover_at(config, taken));
     // ... and not the scene now.
-    const sim::MoverPoint now = robot().mover_position(0);
-    reference.set_mover_position(0, now.x_m, now.y_m);
-    reference.render(pose.x_m, pose.y_m, pose.theta_rad, g_expected.view());
-    CHECK(std::memcmp(g_expected.pixels, g_frame, sizeof g_frame) != 0);
+    CHECK_FALSE(frame_shows_the_mover_at(config, robot().mover_position(0)));
     // A second develop of the same capture renders nothing again.
     CHECK_TRUE(source.develop(2, g_frame, sizeof g_frame));
     CHECK_EQUAL(1u, source.frames_rendered());
@@ -163,14 +180,7 @@ TEST(SimCameraSource, DrawsAtItsReadAFrameBegunAtItsCaptureThatAnotherFramesRead
         return;
     }
     static uint8_t other[hal::sim::kSimCameraFrameBytes];
-    // Captures 2 and 4 (slot 0) read: capture 6 is likely read, 5 is not.
-    for (int capture = 1; capture <= 4; ++capture) {
-        const int slot = capture % 2;
-        CHECK_TRUE(source.capture(0, slot, slot == 0 ? g_frame : other, sizeof g_frame));
-        if (slot == 0) {
-            CHECK_TRUE(source.develop(0, g_frame, sizeof g_frame));
-        }
-    }
+    read_captures_two_and_four(&source, other);
     CHECK_EQUAL(0u, source.frames_begun());
     CHECK_TRUE(source.capture(0, 1, other, sizeof other));      // capture 5
     CHECK_TRUE(source.capture(0, 0, g_frame, sizeof g_frame));  // capture 6: begun
@@ -234,4 +244,58 @@ TEST(SimCameraSource, DrawsARandomLightFromTheSeed) {
     config.render.seed = 10;
     CHECK_TRUE(b.init(world, &robot(), config, error, sizeof error));
     CHECK(a.renderer().illumination().gain != b.renderer().illumination().gain);
+}
+
+TEST(SimCameraSource, BeginsAFrameWithAMoverAtItsCaptureAndShowsTheMoverWhereItWasThen) {
+    use_mover_world();
+    sim::SimCameraSource source;
+    sim::SimCameraSourceConfig config;
+    if (!noiseless_source_with_helper(&source, &config)) {
+        return;
+    }
+    // Every third capture read, as the firmware does; the mover walks on
+    // 33 ms between captures, and 20 ms more before a read.
+    int reads = 0, compared = 0;
+    for (int capture = 1; capture <= 18; ++capture) {
+        const int slot = capture % 2;
+        robot().advance_to(static_cast<uint64_t>(capture) * 33333u);
+        std::memset(g_frame, 0xA5, sizeof g_frame);
+        CHECK_TRUE(source.capture(0, slot, g_frame, sizeof g_frame));
+        const sim::MoverPoint taken = robot().mover_position(0);
+        if (capture % 3 != 0) {
+            continue;
+        }
+        robot().advance_to(static_cast<uint64_t>(capture) * 33333u + 20000u);
+        CHECK_TRUE(source.develop(slot, g_frame, sizeof g_frame));
+        ++reads;
+        compared += frame_shows_the_mover_at(config, taken) ? 1 : 0;
+    }
+    LONGS_EQUAL(reads, compared);
+    CHECK_EQUAL(static_cast<uint32_t>(reads - 2), source.frames_begun());
+    CHECK_EQUAL(source.frames_begun(), source.frames_begun_and_read());
+}
+
+TEST(SimCameraSource, DrawsAtItsReadWithItsOwnMoverPlacesAFrameBegunThatAnotherFramesReadLeft) {
+    use_mover_world();
+    sim::SimCameraSource source;
+    sim::SimCameraSourceConfig config;
+    if (!noiseless_source_with_helper(&source, &config)) {
+        return;
+    }
+    static uint8_t other[hal::sim::kSimCameraFrameBytes];
+    read_captures_two_and_four(&source, other);
+    robot().advance_to(100000);
+    CHECK_TRUE(source.capture(0, 1, other, sizeof other));  // capture 5
+    robot().advance_to(300000);  // the mover 0.2 m on
+    CHECK_TRUE(source.capture(0, 0, g_frame, sizeof g_frame));  // capture 6: begun, the mover placed
+    const sim::MoverPoint taken = robot().mover_position(0);
+    CHECK_EQUAL(1u, source.frames_begun());
+    // Capture 5 read first: its mover placed where it was then, which
+    // leaves capture 6's frame; that one is drawn whole at its own read,
+    // with capture 6's place.
+    CHECK_TRUE(source.develop(1, other, sizeof other));
+    std::memset(g_frame, 0xA5, sizeof g_frame);
+    CHECK_TRUE(source.develop(0, g_frame, sizeof g_frame));
+    CHECK_EQUAL(0u, source.frames_begun_and_read());
+    CHECK_TRUE(frame_shows_the_mover_at(config, taken));
 }
