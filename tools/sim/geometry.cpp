@@ -279,6 +279,10 @@ inline bool cannot_be_nearer(const Primitive& p, double x, double y, double boun
 
 }  // namespace
 
+bool Geometry::mover_surely_beyond(size_t k, double x_m, double y_m, double bound_m) const {
+    return cannot_be_nearer(m_primitives[m_first_mover + k], x_m, y_m, bound_m);
+}
+
 template <typename Consider, typename Bound>
 void Geometry::search_rings(double x_m, double y_m, double cap_m, Consider consider, Bound bound,
                             bool with_movers) const {
@@ -623,6 +627,12 @@ Clearance nearest_with_movers(const Geometry& geometry, NearestMemo* standing, d
     Clearance best{cap_m, 0.0, 0.0, 0.0, false};
     double best_m = 1e300;
     for (size_t k = 0; k < geometry.mover_count(); ++k) {
+        // A mover beyond the cap is never the one returned: not measured
+        // (whether one within the cap is, or a standing primitive, it
+        // decides nothing).
+        if (geometry.mover_surely_beyond(k, x_m, y_m, cap_m)) {
+            continue;
+        }
         const Clearance c = geometry.mover_clearance(k, x_m, y_m);
         if (c.distance_m < best_m) {
             best_m = c.distance_m;

@@ -107,6 +107,10 @@ class Geometry {
     //! The distance from (x, y) to mover k alone (negative inside it), with
     //! the nearest point of it.
     Clearance mover_clearance(size_t k, double x_m, double y_m) const;
+    //! Whether mover k surely lies farther than bound_m from (x, y): beyond
+    //! its bounding circle by more than a rounding error (its exact distance
+    //! then need not be worked out).
+    bool mover_surely_beyond(size_t k, double x_m, double y_m, double bound_m) const;
     const Primitive& primitive(size_t i) const { return m_primitives[i]; }
 
     //! Nearest obstacle to (x, y); exact when it is within `cap_m` of the

@@ -668,8 +668,9 @@ bool RobotSim::move_movers(Clearance* contact) {
         const double travelled = m_mover_travelled_m[k] + mover.speed_mps * kStep_s;
         const MoverPoint next = sim::mover_position(mover, travelled);
         m_geometry.set_mover_position(k, next.x_m, next.y_m);
-        const Clearance c = m_geometry.mover_clearance(k, x, y);
-        if (c.distance_m < m_config.robot_radius_m) {
+        // (Measured only when it may be within the robot's radius.)
+        if (!m_geometry.mover_surely_beyond(k, x, y, m_config.robot_radius_m) &&
+            m_geometry.mover_clearance(k, x, y).distance_m < m_config.robot_radius_m) {
             // It would enter the robot: it stays where it was, touching.
             const MoverPoint& at = m_mover_at[k];
             m_geometry.set_mover_position(k, at.x_m, at.y_m);
