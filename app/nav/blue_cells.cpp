@@ -12,10 +12,10 @@
 namespace app {
 namespace nav {
 void BlueCellCounts::place_points(const FloorPoint* points, int first, int n, double low_x_m, double low_y_m,
-                                  int16_t* cells, Placed* placed) {
+                                  int size, int16_t* cells, Placed* placed) {
     // Coordinates from the square's corner, in cells: inside the square they
-    // are in [0, kBlueSquareCells), where truncation is floor.
-    const double extent = static_cast<double>(kBlueSquareCells);
+    // are in [0, size), where truncation is floor.
+    const double extent = static_cast<double>(size);
     for (int k = first; k < n; ++k) {
         const double fx = (points[k].x_m - low_x_m) * (1.0 / kCellSize_m);
         const double fy = (points[k].y_m - low_y_m) * (1.0 / kCellSize_m);
@@ -24,7 +24,7 @@ void BlueCellCounts::place_points(const FloorPoint* points, int first, int n, do
             continue;
         }
         const int column = static_cast<int>(fx), row = static_cast<int>(fy);
-        cells[k] = static_cast<int16_t>(index(column, row));
+        cells[k] = static_cast<int16_t>(row * size + column);
         placed->at_x[k] = static_cast<uint8_t>((fx - column) * kPlacesPerCell);
         placed->at_y[k] = static_cast<uint8_t>((fy - row) * kPlacesPerCell);
         placed->box_x0 = column < placed->box_x0 ? column : placed->box_x0;
@@ -67,14 +67,15 @@ __attribute__((target("avx2"), always_inline)) inline void store_four_bytes(uint
 }  // namespace
 
 __attribute__((target("avx2"))) void BlueCellCounts::place_points_avx2(const FloorPoint* points, int n, double low_x_m,
-                                                                      double low_y_m, int16_t* cells, Placed* placed) {
+                                                                      double low_y_m, int size, int16_t* cells,
+                                                                      Placed* placed) {
     static_assert(sizeof(FloorPoint) == 2 * sizeof(double), "a point is its x and y");
     const __m256d corner_x = _mm256_set1_pd(low_x_m), corner_y = _mm256_set1_pd(low_y_m);
     const __m256d per_metre = _mm256_set1_pd(1.0 / kCellSize_m);
-    const __m256d extent = _mm256_set1_pd(static_cast<double>(kBlueSquareCells));
+    const __m256d extent = _mm256_set1_pd(static_cast<double>(size));
     const __m256d places = _mm256_set1_pd(kPlacesPerCell);
     const __m256d zero = _mm256_setzero_pd();
-    const __m128i none_low = _mm_set1_epi32(kBlueSquareCells), none_high = _mm_set1_epi32(-1);
+    const __m128i none_low = _mm_set1_epi32(size), none_high = _mm_set1_epi32(-1);
     __m128i box_x0 = _mm_set1_epi32(placed->box_x0), box_x1 = _mm_set1_epi32(placed->box_x1);
     __m128i box_y0 = _mm_set1_epi32(placed->box_y0), box_y1 = _mm_set1_epi32(placed->box_y1);
     int k = 0;
@@ -94,7 +95,7 @@ __attribute__((target("avx2"))) void BlueCellCounts::place_points_avx2(const Flo
         fy = _mm256_and_pd(fy, inside);
         const __m128i column = _mm256_cvttpd_epi32(fx), row = _mm256_cvttpd_epi32(fy);
         const __m128i in = narrow_mask(inside);
-        const __m128i cell = _mm_add_epi32(_mm_mullo_epi32(row, _mm_set1_epi32(kBlueSquareCells)), column);
+        const __m128i cell = _mm_add_epi32(_mm_mullo_epi32(row, _mm_set1_epi32(size)), column);
         const __m128i cell_or_none = _mm_blendv_epi8(_mm_set1_epi32(kNotInSquare), cell, in);
         _mm_storel_epi64(reinterpret_cast<__m128i*>(&cells[k]), _mm_packs_epi32(cell_or_none, cell_or_none));
         store_four_bytes(&placed->at_x[k],
@@ -113,43 +114,78 @@ __attribute__((target("avx2"))) void BlueCellCounts::place_points_avx2(const Flo
     // The upper lanes cleared before the scalar code: GCC may leave out its
     // own vzeroupper before a tail call (the SSE code after it then runs slow).
     _mm256_zeroupper();
-    place_points(points, k, n, low_x_m, low_y_m, cells, placed);  // the last 0-3
+    place_points(points, k, n, low_x_m, low_y_m, size, cells, placed);  // the last 0-3
 }
 #else
-void BlueCellCounts::place_points_avx2(const FloorPoint* points, int n, double low_x_m, double low_y_m, int16_t* cells,
-                                       Placed* placed) {
-    place_points(points, 0, n, low_x_m, low_y_m, cells, placed);
+void BlueCellCounts::place_points_avx2(const FloorPoint* points, int n, double low_x_m, double low_y_m, int size,
+                                       int16_t* cells, Placed* placed) {
+    place_points(points, 0, n, low_x_m, low_y_m, size, cells, placed);
 }
 #endif
 
 // A frame's points, all in one cell, fit the count.
 static_assert(kMaxBluePoints <= 0xFFFF, "a cell's count is a uint16_t");
 
-void BlueCellCounts::count(double centre_x_m, double centre_y_m, const FloorPoint* points, int count) {
+void BlueCellCounts::count(double centre_x_m, double centre_y_m, const FloorPoint* points, int count,
+                           const Wanted& wanted) {
     FW_ASSERT(count >= 0 && count <= kMaxBluePoints);
     FW_ASSERT(count == 0 || points != nullptr);
-    low_ix_ = cell_index(centre_x_m) - kBlueSquareHalf;
-    low_iy_ = cell_index(centre_y_m) - kBlueSquareHalf;
+    const int square_cells = wanted.square_cells;
+    FW_ASSERT(square_cells >= 1 && square_cells <= kBlueSquareCells && square_cells % 2 == 1);
+    const bool places = wanted.places;
+    size_ = square_cells;
+    places_ = places;
+    point_cells_ = places || wanted.point_cells;  // (the places' pass finds the cells too)
+    low_ix_ = cell_index(centre_x_m) - square_cells / 2;
+    low_iy_ = cell_index(centre_y_m) - square_cells / 2;
     point_count_ = count;
-    std::memset(points_, 0, sizeof points_);
-    std::memset(low_x_, 255, sizeof low_x_);
-    std::memset(low_y_, 255, sizeof low_y_);
-    std::memset(high_x_, 0, sizeof high_x_);
-    std::memset(high_y_, 0, sizeof high_y_);
+    const size_t cells_in_square = static_cast<size_t>(square_cells) * static_cast<size_t>(square_cells);
+    std::memset(points_, 0, cells_in_square * sizeof points_[0]);
+    // (Without places every extent reads 0: is_blue()'s rule off passes.)
+    std::memset(low_x_, places ? 255 : 0, cells_in_square);
+    std::memset(low_y_, places ? 255 : 0, cells_in_square);
+    std::memset(high_x_, 0, cells_in_square);
+    std::memset(high_y_, 0, cells_in_square);
     const double low_x_m = static_cast<double>(low_ix_) * kCellSize_m;
     const double low_y_m = static_cast<double>(low_iy_) * kCellSize_m;
     Placed placed;
-    placed.box_x0 = placed.box_y0 = kBlueSquareCells;
+    placed.box_x0 = placed.box_y0 = square_cells;
     placed.box_x1 = placed.box_y1 = -1;
+    if (!places) {
+        // The counts (and the points' cells) alone: place_points()'s cells,
+        // each counted in as it is found.
+        const double extent = static_cast<double>(square_cells);
+        const bool cells_wanted = point_cells_;
+        for (int k = 0; k < count; ++k) {
+            const double fx = (points[k].x_m - low_x_m) * (1.0 / kCellSize_m);
+            const double fy = (points[k].y_m - low_y_m) * (1.0 / kCellSize_m);
+            if (!(fx >= 0.0 && fx < extent && fy >= 0.0 && fy < extent)) {
+                if (cells_wanted) {
+                    point_cell_[k] = kNotInSquare;
+                }
+                continue;
+            }
+            const int column = static_cast<int>(fx), row = static_cast<int>(fy);
+            const int cell = row * square_cells + column;
+            ++points_[cell];
+            if (cells_wanted) {
+                point_cell_[k] = static_cast<int16_t>(cell);
+                placed.box_x0 = column < placed.box_x0 ? column : placed.box_x0;
+                placed.box_x1 = column > placed.box_x1 ? column : placed.box_x1;
+                placed.box_y0 = row < placed.box_y0 ? row : placed.box_y0;
+                placed.box_y1 = row > placed.box_y1 ? row : placed.box_y1;
+            }
+        }
+    }
     // A batch at a time: the points' cells and places first (with AVX2 four
     // points a step), then each counted in.
-    for (int first = 0; first < count; first += kBatch) {
+    for (int first = 0; first < count && places; first += kBatch) {
         const int n = count - first < kBatch ? count - first : kBatch;
         int16_t* cells = &point_cell_[first];
         if (hal::cpu_has_avx2()) {
-            place_points_avx2(points + first, n, low_x_m, low_y_m, cells, &placed);
+            place_points_avx2(points + first, n, low_x_m, low_y_m, square_cells, cells, &placed);
         } else {
-            place_points(points + first, 0, n, low_x_m, low_y_m, cells, &placed);
+            place_points(points + first, 0, n, low_x_m, low_y_m, square_cells, cells, &placed);
         }
         for (int k = 0; k < n; ++k) {
             const int cell = cells[k];

@@ -518,18 +518,22 @@ int add_sonar_readings(HistogramGrid& grid, const SonarGridConfig& config, const
 int VisionGridUpdater::add_frame(HistogramGrid& grid, const VisionGridConfig& config, const BlueCellCounts& counts) {
     FW_ASSERT(config.window_cells >= 1 && config.window_cells <= kMaxVisionWindowCells && config.window_cells % 2 == 1);
     // The window is the middle of the counts' square (both centred on the
-    // camera's cell).
+    // camera's cell), or the square itself.
     const int size = config.window_cells;
-    const int offset = kBlueSquareHalf - size / 2;
+    FW_ASSERT(counts.size() >= size);
+    const int offset = (counts.size() - size) / 2;
     last_size_ = size;
     last_low_ix_ = counts.low_ix() + offset;
     last_low_iy_ = counts.low_iy() + offset;
     const int min_spread = BlueCellCounts::spread_places(config.min_spread_m);
+    FW_ASSERT(min_spread == 0 || counts.has_places());
     int incremented = 0;
     for (int dy = 0; dy < size; ++dy) {
         for (int dx = 0; dx < size; ++dx) {
-            const int cell = BlueCellCounts::index(dx + offset, dy + offset);
-            const bool blue = counts.is_blue(cell, config.min_points_exclusive, min_spread);
+            const int cell = counts.index(dx + offset, dy + offset);
+            // (Without the rule the count alone: the same answer, one array read.)
+            const bool blue = min_spread > 0 ? counts.is_blue(cell, config.min_points_exclusive, min_spread)
+                                             : counts.points_in(cell) > config.min_points_exclusive;
             blue_[dy * size + dx] = blue ? 1 : 0;
             if (blue && grid.increment(last_low_ix_ + dx, last_low_iy_ + dy)) {
                 ++incremented;

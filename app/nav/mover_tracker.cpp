@@ -43,11 +43,11 @@ constexpr int kMaxStampSteps = 64;
 // part seen moves less than the base), its direction is not.
 constexpr double kLeastWaySpeed_mps = 0.5;
 
-// The tracker's square is the counts' less their last column and row
-// (BlueCellCounts: the same corner); its cells are indexed as theirs.
+// The tracker's square is the largest counts' less their last column and
+// row (BlueCellCounts: the same corner); its cells are indexed as theirs.
 static_assert(kMoverSquareCells < kBlueSquareCells && kHalfSquare == kBlueSquareHalf,
               "the counts' square holds the tracker's");
-int square_index(int lx, int ly) { return BlueCellCounts::index(lx, ly); }
+int square_index(int lx, int ly) { return ly * kBlueSquareCells + lx; }
 
 // A blob's size: its cells' extent across, the larger of x and y.
 double blob_size_m(int min_x, int max_x, int min_y, int max_y) {
@@ -85,8 +85,9 @@ uint16_t MoverTracker::previous_points(int ix, int iy) const {
 int MoverTracker::find_blobs(const BlueCellCounts& counts, const FloorPoint* blue, int count, double dt_s,
                              double robot_x_m, double robot_y_m, double heading_rad, const CameraFootprint& footprint,
                              const HistogramGrid* mapped) {
-    // The counts are this frame's, round the same cell.
-    FW_ASSERT(counts.point_count() == count && counts.low_ix() == cell_index(robot_x_m) - kHalfSquare &&
+    // The counts are this frame's, in the largest square round the same cell.
+    FW_ASSERT(counts.point_count() == count && counts.size() == kBlueSquareCells && counts.has_point_cells() &&
+              counts.low_ix() == cell_index(robot_x_m) - kHalfSquare &&
               counts.low_iy() == cell_index(robot_y_m) - kHalfSquare);
     const int ox = counts.low_ix();
     const int oy = counts.low_iy();
@@ -109,6 +110,7 @@ int MoverTracker::find_blobs(const BlueCellCounts& counts, const FloorPoint* blu
     // base's edge on a cell border puts a sliver into the next cell, which
     // grows and shrinks as the view moves: not a base's leading edge).
     const int min_spread = BlueCellCounts::spread_places(min_spread_m_);
+    FW_ASSERT(min_spread == 0 || counts.has_places());
     auto is_blue = [&](int cell) { return counts.is_blue(cell, min_points_exclusive_, min_spread); };
     // 8-connected blobs of blue cells, labelled 1..kMaxBlobs; cells beyond
     // the last blob a frame can hold stay unlabelled (ignored). A blob

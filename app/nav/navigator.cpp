@@ -296,9 +296,16 @@ NavOutput Navigator::step(const NavInput& input) {
         // Where the camera was when it took the frame: its footprint, bare
         // floor and doubt go where its blue points went.
         const Pose2& camera = input.has_frame_pose ? input.frame_pose : pose;
-        // The frame's blue points into cells, once for both readers.
-        blue_counts_.count(camera.x_m, camera.y_m, input.blue_points, input.blue_count);
-        if (config_.movers.horizon_s > 0.0) {
+        // The frame's blue points into cells, once for both readers: in the
+        // tracker's square when it is on, else in the vision grid's window;
+        // their extents across the cells for the spread rule alone.
+        const bool tracking = config_.movers.horizon_s > 0.0;
+        BlueCellCounts::Wanted wanted;
+        wanted.square_cells = tracking ? kBlueSquareCells : config_.vision.window_cells;
+        wanted.places = config_.vision.min_spread_m > 0.0;
+        wanted.point_cells = tracking;
+        blue_counts_.count(camera.x_m, camera.y_m, input.blue_points, input.blue_count, wanted);
+        if (tracking) {
             // Which of the frame's blue bases move (the tracker keeps its own
             // last frame; the grid is read before this frame goes in).
             mover_tracker_.observe(blue_counts_, input.blue_points, input.blue_count, config_.cycle_s, camera.x_m,

@@ -28,7 +28,7 @@ TEST(BlueCellCounts, CountsAPointInTheCellItLiesInFromTheSquaresCorner) {
     g_counts.count(kCentre_m, kCentre_m, &point, 1);
     LONGS_EQUAL(-22, g_counts.low_ix());
     LONGS_EQUAL(-22, g_counts.low_iy());
-    const int cell = BlueCellCounts::index(37, 34);
+    const int cell = g_counts.index(37, 34);
     LONGS_EQUAL(cell, g_counts.point_cell(0));
     LONGS_EQUAL(1, g_counts.points_in(cell));
     // 3 cm and 7 cm into the cell: 75 and 175 of its 250 places (give or
@@ -57,7 +57,7 @@ TEST(BlueCellCounts, ForgetsTheLastFramesCounts) {
     }
     g_counts.count(kCentre_m, kCentre_m, points, 6);
     g_counts.count(kCentre_m, kCentre_m, nullptr, 0);
-    LONGS_EQUAL(0, g_counts.points_in(BlueCellCounts::index(37, 34)));
+    LONGS_EQUAL(0, g_counts.points_in(g_counts.index(37, 34)));
     CHECK(g_counts.box_x0() > g_counts.box_x1());
 }
 
@@ -68,7 +68,7 @@ TEST(BlueCellCounts, JudgesACellBlueByItsCountAndTheSpreadOfItsPoints) {
         points[k] = FloorPoint{1.52 + 0.01 * k, 1.25};
     }
     g_counts.count(kCentre_m, kCentre_m, points, 6);
-    const int cell = BlueCellCounts::index(37, 34);
+    const int cell = g_counts.index(37, 34);
     CHECK_TRUE(g_counts.is_blue(cell, 5, 0));
     CHECK_FALSE(g_counts.is_blue(cell, 6, 0));   // not more than six points
     CHECK_FALSE(g_counts.is_blue(cell, 5, 50));  // 2 cm: 50 places, none in y
@@ -94,17 +94,21 @@ TEST(BlueCellCounts, FindsThePointsCellsPlacesAndBoxWithAvx2AsTheScalarPassDoes)
     int differing = 0, compared = 0, outside = 0;
     for (int batch = 0; batch < 200; ++batch) {
         const int n = BlueCellCounts::kBatch - batch % 7;
+        // Squares of the tracker's size and the vision grid's window; the
+        // points round them, 1.5 m beyond each side.
+        const int size = batch % 2 == 0 ? app::nav::kBlueSquareCells : 33;
+        const double low_x_m = (-32 + batch % 5) * 0.1, low_y_m = (-29 - batch % 3) * 0.1;
+        const double span_m = 0.1 * size + 3.0;
         for (int k = 0; k < n; ++k) {
-            const double x = -3.0 + 12.0 * uniform(), y = -3.0 + 12.0 * uniform();
+            const double x = low_x_m - 1.5 + span_m * uniform(), y = low_y_m - 1.5 + span_m * uniform();
             // One point in eight on a cell border (a multiple of 0.1 m).
             points[k] = k % 8 == 0 ? FloorPoint{std::round(x * 10.0) / 10.0, std::round(y * 10.0) / 10.0}
                                    : FloorPoint{x, y};
         }
-        const double low_x_m = (-32 + batch % 5) * 0.1, low_y_m = (-29 - batch % 3) * 0.1;
-        scalar.box_x0 = lanes.box_x0 = scalar.box_y0 = lanes.box_y0 = app::nav::kBlueSquareCells;
+        scalar.box_x0 = lanes.box_x0 = scalar.box_y0 = lanes.box_y0 = 99;
         scalar.box_x1 = lanes.box_x1 = scalar.box_y1 = lanes.box_y1 = -1;
-        BlueCellCounts::place_points(points, 0, n, low_x_m, low_y_m, scalar_cells, &scalar);
-        BlueCellCounts::place_points_avx2(points, n, low_x_m, low_y_m, lane_cells, &lanes);
+        BlueCellCounts::place_points(points, 0, n, low_x_m, low_y_m, size, scalar_cells, &scalar);
+        BlueCellCounts::place_points_avx2(points, n, low_x_m, low_y_m, size, lane_cells, &lanes);
         for (int k = 0; k < n; ++k) {
             ++compared;
             const bool in = scalar_cells[k] != BlueCellCounts::kNotInSquare;
@@ -122,4 +126,29 @@ TEST(BlueCellCounts, FindsThePointsCellsPlacesAndBoxWithAvx2AsTheScalarPassDoes)
     LONGS_EQUAL(0, differing);
     CHECK(compared > 50000);
     CHECK(outside > compared / 4 && outside < compared * 3 / 4);  // both kinds, many of each
+}
+
+TEST(BlueCellCounts, CountsIntoASmallerSquareWithoutPlacesOrPointCellsWhenNoReaderWantsThem) {
+    // The vision grid's window alone (33 cells round the camera's cell
+    // (10, 10): the corner is cell (-6, -6)), and no spread rule.
+    FloorPoint points[6];
+    for (int k = 0; k < 6; ++k) {
+        points[k] = FloorPoint{1.52, 1.25};  // one place: no spread at all
+    }
+    BlueCellCounts::Wanted window;
+    window.square_cells = 33;
+    window.places = false;
+    g_counts.count(kCentre_m, kCentre_m, points, 6, window);
+    LONGS_EQUAL(33, g_counts.size());
+    CHECK_FALSE(g_counts.has_places());
+    LONGS_EQUAL(-6, g_counts.low_ix());
+    const int cell = g_counts.index(21, 18);  // world cell (15, 12)
+    LONGS_EQUAL(cell, g_counts.point_cell(0));
+    LONGS_EQUAL(6, g_counts.points_in(cell));
+    CHECK_TRUE(g_counts.is_blue(cell, 5, 0));  // the rule off: the count alone
+    // Without the point cells (no tracker) the counts are the same.
+    window.point_cells = false;
+    g_counts.count(kCentre_m, kCentre_m, points, 6, window);
+    CHECK_FALSE(g_counts.has_point_cells());
+    LONGS_EQUAL(6, g_counts.points_in(cell));
 }
