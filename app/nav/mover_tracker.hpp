@@ -55,7 +55,7 @@
 //! crossings at 1.2 m/s, faster than the robot.
 //!
 //! Memory: fixed (the last frame's cell counts, the labels and flood queue
-//! of the square, 16 tracks, 32 blobs a frame: 33 KB; this frame's counts
+//! of the square, 16 tracks, 32 blobs a frame: 28 KB; this frame's counts
 //! are the caller's); bounded: one flood over the square a frame.
 #pragma once
 
@@ -148,7 +148,7 @@ private:
     // clears its labels; the last frame's counts are read only
     // after a first frame, have_previous_), so it carries no initialiser: in
     // the firmware's static navigator a zeroing constructor would touch its
-    // 33 KB of pages at start for nothing.
+    // 28 KB of pages at start for nothing.
     static constexpr int kMaxBlobs = 32;
     Blob blobs_[kMaxBlobs];
     // Indexed as the counts' square (BlueCellCounts::index), whose last
