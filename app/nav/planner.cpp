@@ -5,6 +5,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <type_traits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "hal/assert.hpp"
 #include "hal/cpu_features.hpp"
@@ -916,6 +919,18 @@ int Planner::connected_by_rows(int goal_local, int stop_local) {
     for (int y = region_y0_; y <= region_y1_; ++y) {
         const uint8_t* costs = cell_cost_ + y * kGridCells;
         RowBits bits = 0;
+#if defined(__SSE2__)
+        // Sixteen cells a step: a byte compare with 255 (impassable) and the
+        // bytes' high bits gathered into a 16-bit mask (SSE2, every x86-64).
+        uint64_t halves[2] = {0, 0};
+        for (int x = 0; x < kGridCells; x += 16) {
+            const __m128i cells = _mm_loadu_si128(reinterpret_cast<const __m128i*>(costs + x));
+            const unsigned blocked = static_cast<unsigned>(
+                _mm_movemask_epi8(_mm_cmpeq_epi8(cells, _mm_set1_epi8(static_cast<char>(kImpassable)))));
+            halves[x / 64] |= static_cast<uint64_t>(~blocked & 0xFFFFu) << (x % 64);
+        }
+        bits = (static_cast<RowBits>(halves[1]) << 64) | halves[0];
+#else
         // Eight cells a step: a byte of 255 (impassable) is the only one whose
         // complement is 0; the exact zero-byte test marks those bytes' high
         // bits, and a multiplication gathers the eight marks into one byte.
@@ -928,6 +943,7 @@ int Planner::connected_by_rows(int goal_local, int stop_local) {
             const uint64_t impassable = ((zero_bytes >> 7) * 0x0102040810204080ull) >> 56;  // byte k's mark at bit k
             bits |= static_cast<RowBits>(~impassable & 0xFFu) << x;
         }
+#endif
         passable_rows_[y] = bits & region_columns;
         reached_rows_[y] = 0;
     }
