@@ -240,10 +240,11 @@ class BlueCellCounts;  // nav/blue_cells.hpp: a frame's blue points per cell
 class VisionGridUpdater {
 public:
     //! Increments each cell of the window (config.window_cells, the middle
-    //! of the counts' square, centred on the camera's cell) whose count
-    //! holds more than min_points_exclusive blue points, spread across it at
-    //! least min_spread_m when that rule is on. Call once per frame, with
-    //! that frame's counts. Returns the number of cells incremented.
+    //! of the counts' square or the square itself, centred on the camera's
+    //! cell) whose count holds more than min_points_exclusive blue points,
+    //! spread across it at least min_spread_m when that rule is on (the
+    //! counts then with their extents). Call once per frame, with that
+    //! frame's counts. Returns the number of cells incremented.
     int add_frame(HistogramGrid& grid, const VisionGridConfig& config, const BlueCellCounts& counts);
 
     //! Option beyond the thesis (issue 8 item 1), after add_frame() of the

@@ -99,7 +99,8 @@ public:
     void reset();
 
     //! One frame's blue points (world frame), counted into `counts` round
-    //! the camera's cell (BlueCellCounts::count), dt_s after the last call
+    //! the camera's cell (BlueCellCounts::count: the largest square, with
+    //! the points' cells, and their extents for a spread rule), dt_s after the last call
     //! (observe() or coast()), seen from the camera at (robot_x_m, robot_y_m,
     //! heading_rad), which centres the square the tracker looks in.
     //! `footprint` is the camera's view on the floor (robot frame), placed
