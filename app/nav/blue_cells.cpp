@@ -11,26 +11,40 @@
 
 namespace app {
 namespace nav {
+namespace {
+
+// A point in a square of `size` cells from its corner at (low_x_m,
+// low_y_m): its coordinates from the corner in cells (fx, fy) and its
+// column and row, or false outside. Inside the square the coordinates are
+// in [0, size), where truncation is floor.
+inline bool in_square(const FloorPoint& point, double low_x_m, double low_y_m, int size, double* fx, double* fy,
+                      int* column, int* row) {
+    const double extent = static_cast<double>(size);
+    *fx = (point.x_m - low_x_m) * (1.0 / kCellSize_m);
+    *fy = (point.y_m - low_y_m) * (1.0 / kCellSize_m);
+    if (!(*fx >= 0.0 && *fx < extent && *fy >= 0.0 && *fy < extent)) {
+        return false;
+    }
+    *column = static_cast<int>(*fx);
+    *row = static_cast<int>(*fy);
+    return true;
+}
+
+}  // namespace
+
 void BlueCellCounts::place_points(const FloorPoint* points, int first, int n, double low_x_m, double low_y_m,
                                   int size, int16_t* cells, Placed* placed) {
-    // Coordinates from the square's corner, in cells: inside the square they
-    // are in [0, size), where truncation is floor.
-    const double extent = static_cast<double>(size);
     for (int k = first; k < n; ++k) {
-        const double fx = (points[k].x_m - low_x_m) * (1.0 / kCellSize_m);
-        const double fy = (points[k].y_m - low_y_m) * (1.0 / kCellSize_m);
-        if (!(fx >= 0.0 && fx < extent && fy >= 0.0 && fy < extent)) {
+        double fx = 0.0, fy = 0.0;
+        int column = 0, row = 0;
+        if (!in_square(points[k], low_x_m, low_y_m, size, &fx, &fy, &column, &row)) {
             cells[k] = kNotInSquare;
             continue;
         }
-        const int column = static_cast<int>(fx), row = static_cast<int>(fy);
         cells[k] = static_cast<int16_t>(row * size + column);
         placed->at_x[k] = static_cast<uint8_t>((fx - column) * kPlacesPerCell);
         placed->at_y[k] = static_cast<uint8_t>((fy - row) * kPlacesPerCell);
-        placed->box_x0 = column < placed->box_x0 ? column : placed->box_x0;
-        placed->box_x1 = column > placed->box_x1 ? column : placed->box_x1;
-        placed->box_y0 = row < placed->box_y0 ? row : placed->box_y0;
-        placed->box_y1 = row > placed->box_y1 ? row : placed->box_y1;
+        placed->widen(column, row);
     }
 }
 
@@ -154,50 +168,46 @@ void BlueCellCounts::count(double centre_x_m, double centre_y_m, const FloorPoin
     if (!places) {
         // The counts (and the points' cells) alone: place_points()'s cells,
         // each counted in as it is found.
-        const double extent = static_cast<double>(square_cells);
         const bool cells_wanted = point_cells_;
         for (int k = 0; k < count; ++k) {
-            const double fx = (points[k].x_m - low_x_m) * (1.0 / kCellSize_m);
-            const double fy = (points[k].y_m - low_y_m) * (1.0 / kCellSize_m);
-            if (!(fx >= 0.0 && fx < extent && fy >= 0.0 && fy < extent)) {
+            double fx = 0.0, fy = 0.0;
+            int column = 0, row = 0;
+            if (!in_square(points[k], low_x_m, low_y_m, square_cells, &fx, &fy, &column, &row)) {
                 if (cells_wanted) {
                     point_cell_[k] = kNotInSquare;
                 }
                 continue;
             }
-            const int column = static_cast<int>(fx), row = static_cast<int>(fy);
             const int cell = row * square_cells + column;
             ++points_[cell];
             if (cells_wanted) {
                 point_cell_[k] = static_cast<int16_t>(cell);
-                placed.box_x0 = column < placed.box_x0 ? column : placed.box_x0;
-                placed.box_x1 = column > placed.box_x1 ? column : placed.box_x1;
-                placed.box_y0 = row < placed.box_y0 ? row : placed.box_y0;
-                placed.box_y1 = row > placed.box_y1 ? row : placed.box_y1;
+                placed.widen(column, row);
             }
         }
-    }
-    // A batch at a time: the points' cells and places first (with AVX2 four
-    // points a step), then each counted in.
-    for (int first = 0; first < count && places; first += kBatch) {
-        const int n = count - first < kBatch ? count - first : kBatch;
-        int16_t* cells = &point_cell_[first];
-        if (hal::cpu_has_avx2()) {
-            place_points_avx2(points + first, n, low_x_m, low_y_m, square_cells, cells, &placed);
-        } else {
-            place_points(points + first, 0, n, low_x_m, low_y_m, square_cells, cells, &placed);
-        }
-        for (int k = 0; k < n; ++k) {
-            const int cell = cells[k];
-            if (cell == kNotInSquare) {
-                continue;
+    } else {
+        // A batch at a time: the points' cells and places first (with AVX2
+        // four points a step), then each counted in.
+        for (int first = 0; first < count; first += kBatch) {
+            const int n = count - first < kBatch ? count - first : kBatch;
+            int16_t* cells = &point_cell_[first];
+            if (hal::cpu_has_avx2()) {
+                place_points_avx2(points + first, n, low_x_m, low_y_m, square_cells, cells, &placed);
+            } else {
+                place_points(points + first, 0, n, low_x_m, low_y_m, square_cells, cells, &placed);
             }
-            ++points_[cell];
-            const uint8_t at_x = placed.at_x[k], at_y = placed.at_y[k];
-            low_x_[cell] = at_x < low_x_[cell] ? at_x : low_x_[cell];
-            high_x_[cell] = at_x > high_x_[cell] ? at_x : high_x_[cell];
-            low_y_[cell] = at_y < low_y_[cell] ? at_y : low_y_[cell];
-            high_y_[cell] = at_y > high_y_[cell] ? at_y : high_y_[cell];
+            for (int k = 0; k < n; ++k) {
+                const int cell = cells[k];
+                if (cell == kNotInSquare) {
+                    continue;
+                }
+                ++points_[cell];
+                const uint8_t at_x = placed.at_x[k], at_y = placed.at_y[k];
+                low_x_[cell] = at_x < low_x_[cell] ? at_x : low_x_[cell];
+                high_x_[cell] = at_x > high_x_[cell] ? at_x : high_x_[cell];
+                low_y_[cell] = at_y < low_y_[cell] ? at_y : low_y_[cell];
+                high_y_[cell] = at_y > high_y_[cell] ? at_y : high_y_[cell];
+            }
         }
     }
     box_x0_ = placed.box_x0;

@@ -104,6 +104,12 @@ public:
     struct Placed {
         uint8_t at_x[kBatch], at_y[kBatch];  //!< unspecified for a point outside
         int box_x0, box_x1, box_y0, box_y1;  //!< widened by the batch's points inside
+        void widen(int column, int row) {
+            box_x0 = column < box_x0 ? column : box_x0;
+            box_x1 = column > box_x1 ? column : box_x1;
+            box_y0 = row < box_y0 ? row : box_y0;
+            box_y1 = row > box_y1 ? row : box_y1;
+        }
     };
     //! Points first..n-1 (n <= kBatch): cells into cells[first..n-1],
     //! places into `placed`'s entries first..n-1.

@@ -208,8 +208,11 @@ int MoverTracker::find_blobs(const BlueCellCounts& counts, const FloorPoint* blu
     // view's edge); what moves them is the base.
     // Not for a blob too large to be a mover (observe() passes it over: a
     // blue wall's, whose cells are most of the velocity's tests).
+    for (int b = 0; b < blobs; ++b) {
+        blobs_[b].size_m = blob_size_m(min_x[b], max_x[b], min_y[b], max_y[b]);
+    }
     for (int b = 0; b < blobs && have_previous_ && dt_s > 0.0; ++b) {
-        if (blob_size_m(min_x[b], max_x[b], min_y[b], max_y[b]) > config_.max_size_m) {
+        if (blobs_[b].size_m > config_.max_size_m) {
             continue;
         }
         double now_x = 0.0, now_y = 0.0, then_x = 0.0, then_y = 0.0;
@@ -247,7 +250,6 @@ int MoverTracker::find_blobs(const BlueCellCounts& counts, const FloorPoint* blu
         FW_ASSERT(blob_points_[b] > 0);  // a labelled cell has more than min_points_exclusive >= 0 points
         blobs_[b].x_m = sum_x_[b] / blob_points_[b];
         blobs_[b].y_m = sum_y_[b] / blob_points_[b];
-        blobs_[b].size_m = blob_size_m(min_x[b], max_x[b], min_y[b], max_y[b]);
     }
     return blobs;
 }

@@ -42,7 +42,8 @@ TEST(BlueCellCounts, CountsAPointInTheCellItLiesInFromTheSquaresCorner) {
 }
 
 TEST(BlueCellCounts, LeavesAPointBeyondTheSquareOutOfEveryCell) {
-    // 32.5 cells each way from the centre cell's centre: 4.3 m is beyond.
+    // The square reaches 32.5 cells (3.25 m) each way from the centre
+    // cell's centre: 3.3 m from it is beyond.
     const FloorPoint points[2] = {{kCentre_m + 3.3, kCentre_m}, {kCentre_m, kCentre_m - 3.3}};
     g_counts.count(kCentre_m, kCentre_m, points, 2);
     LONGS_EQUAL(BlueCellCounts::kNotInSquare, g_counts.point_cell(0));
