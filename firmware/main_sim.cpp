@@ -56,12 +56,17 @@ public:
     }
     void set_origin(uint64_t origin_us) { m_origin_us = origin_us; }
     void set_realtime(bool realtime) { m_realtime = realtime; }
+    //! The camera whose next frame read is begun ahead (SimCameraSource::anticipate()).
+    void set_camera(sim::SimCameraSource* camera) { m_camera = camera; }
 
     void host_to_device(const uint8_t* bytes, size_t length) override { m_robot.host_to_robot(bytes, length); }
     size_t device_to_host(uint8_t* dst, size_t max_bytes) override { return m_robot.robot_to_host(dst, max_bytes); }
     void advance_to(uint64_t now_us) override {
         const uint64_t sim_us = now_us > m_origin_us ? now_us - m_origin_us : 0;
         m_robot.advance_to(sim_us);
+        if (m_camera != nullptr) {
+            m_camera->anticipate();
+        }
         const sim::Pose pose = m_robot.true_pose();
         m_path_m += std::hypot(pose.x_m - m_last.x_m, pose.y_m - m_last.y_m);
         m_last = pose;
@@ -95,6 +100,7 @@ private:
     }
 
     sim::RobotSim m_robot;
+    sim::SimCameraSource* m_camera = nullptr;
     sim::Pose m_last{};
     uint64_t m_origin_us = 0;
     uint64_t m_sim_us = 0;
@@ -309,6 +315,7 @@ int main(int argc, char** argv) {
         if (options.render_threads > 1) {
             (void)g_camera.renderer().start_band_helper();  // false on a single CPU: one thread draws
         }
+        g_robot.set_camera(&g_camera);
     }
 
     const fw::FirmwareSetup setup{"sim:rflex", options.console_stdio ? "stdio" : nullptr,

@@ -1362,15 +1362,25 @@ public:
             m_wake.notify_one();
         }
         m_opened = serial;
+        m_opened_out = out;
         return serial;
     }
     // The frame open() opened last, if it is still open (0: none).
     uint64_t opened() const { return m_opened; }
+    // The open frame's pixels go to `out` instead (nothing has been written
+    // to the old one: the helper draws into its own buffer, and the caller
+    // only in finish()).
+    void redirect(const app::vision::RgbView& out) {
+        FW_ASSERT(m_opened != 0);
+        m_opened_out = out;
+    }
     uint32_t finish(BandScratch* scratch, Rng* noise) {
         FW_ASSERT(m_opened != 0);
         Slot& slot = m_slots[m_opened % kSlots];
         m_opened = 0;
-        FrameJob& job = slot.job;
+        // (A copy: the helper may be reading the slot's job as well.)
+        FrameJob job = slot.job;
+        job.out = m_opened_out;
         // The tests' slowed helper (delay_bands()): wait for its claim of the
         // bottom band, so that a band is taken back whatever the scheduler does.
         for (int spins = 0; m_band_delay_us > 0 && slot.band[kBands - 1].load(std::memory_order_acquire) == kFree;
@@ -1385,7 +1395,7 @@ public:
             edge_pixels += m_renderer.render_band(&job, band, scratch, noise);
         }
         for (; band < kBands; ++band) {
-            edge_pixels += finish_helper_band(slot, band, scratch, noise);
+            edge_pixels += finish_helper_band(slot, job, band, scratch, noise);
         }
         return edge_pixels;
     }
@@ -1454,7 +1464,7 @@ private:
     // A band the caller did not claim at first, free or the helper's: copy
     // it if the helper has finished it, else take it and draw it (the
     // helper's copy is then thrown away). Its edge pixels.
-    uint32_t finish_helper_band(Slot& slot, int band, BandScratch* scratch, Rng* noise) {
+    uint32_t finish_helper_band(Slot& slot, const FrameJob& job, int band, BandScratch* scratch, Rng* noise) {
         std::atomic<uint8_t>& state = slot.band[band];
         uint8_t seen = state.load(std::memory_order_acquire);
         for (int spins = 0; seen != kReady; ++spins) {
@@ -1470,11 +1480,11 @@ private:
                 if (seen == kHelper) {
                     ++m_bands_taken_back;
                 }
-                return m_renderer.render_band(&slot.job, band, scratch, noise);
+                return m_renderer.render_band(&job, band, scratch, noise);
             }
             // (a failed exchange loads the state anew into `seen`)
         }
-        const app::vision::RgbView& out = slot.job.out;
+        const app::vision::RgbView& out = job.out;
         for (int row = band * kBandRows; row < (band + 1) * kBandRows; ++row) {
             std::memcpy(out.row_pointer(row), &m_pixels[static_cast<size_t>(row * kCols)],
                         sizeof(app::vision::Rgb) * kCols);
@@ -1593,6 +1603,7 @@ private:
     // The caller's (the counts only it writes and reads: plain integers).
     alignas(64) uint64_t m_serial = 0;   // the caller's frames
     uint64_t m_opened = 0;               // the frame opened and not yet finished or abandoned (0: none)
+    app::vision::RgbView m_opened_out{};  // where its pixels go (open(), redirect())
     std::atomic<uint64_t> m_writing{0};  // the frame whose slot the caller fills
     uint32_t m_bands_drawn = 0;          // bands of the helper's that were copied
     uint32_t m_bands_taken_back = 0;     // claimed by the helper, drawn by the caller
@@ -1667,6 +1678,15 @@ uint64_t CameraRenderer::begin_frame(double x_m, double y_m, double heading_rad,
         return 0;
     }
     return m_helper->open(x_m, y_m, std::cos(heading_rad), std::sin(heading_rad), out);
+}
+
+bool CameraRenderer::redirect_frame(uint64_t ticket, const app::vision::RgbView& out) {
+    FW_ASSERT(out.width == kCols && out.height == kRows);
+    if (ticket == 0 || m_helper == nullptr || m_helper->opened() != ticket) {
+        return false;
+    }
+    m_helper->redirect(out);
+    return true;
 }
 
 bool CameraRenderer::finish_frame(uint64_t ticket) {

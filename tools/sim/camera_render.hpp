@@ -154,6 +154,10 @@ public:
     //! with nothing drawn (render() it).
     uint64_t begin_frame(double x_m, double y_m, double heading_rad, const app::vision::RgbView& out);
     bool finish_frame(uint64_t ticket);
+    //! The open frame `ticket` is to be finished into `out` instead of the
+    //! buffer begin_frame() was given (nothing has been written to either
+    //! yet); false, and nothing changed, when that frame is not open.
+    bool redirect_frame(uint64_t ticket, const app::vision::RgbView& out);
     //! The same frame, byte for byte, by the per-pixel method render() used
     //! before its spans (every pixel's centre tested against every shape of
     //! its band): the reference the tests hold render() to. Slower.

@@ -189,6 +189,42 @@ void RobotSim::advance_to(uint64_t now_us) {
 
 Pose RobotSim::true_pose() const { return Pose{m_drive.x_m(), m_drive.y_m(), m_drive.heading_rad()}; }
 
+// step()'s motion alone, on copies: the watchdog, the movers' travel and
+// the drive's plan and commit, in step()'s order and arithmetic (a mover's
+// travel is summed a step at a time, as step() sums it).
+bool RobotSim::predict_motion(uint64_t at_us, Pose* pose, MoverPoint* movers) const {
+    if (!m_started || at_us <= m_time_us || m_rx_read != m_rx_written) {
+        return false;
+    }
+    const uint64_t watchdog_us = static_cast<uint64_t>(m_config.watchdog_s * kMicrosecondsPerSecond);
+    SynchroDrive drive = m_drive;
+    bool watchdog_armed = m_watchdog_armed;
+    for (uint64_t time_us = m_time_us + kStep_us; time_us <= at_us; time_us += kStep_us) {
+        if (m_config.watchdog_s > 0.0 && watchdog_armed && time_us - m_last_set_dir_us >= watchdog_us) {
+            watchdog_armed = false;
+            if (drive.target_speed_mps() != 0.0 || drive.target_omega_radps() != 0.0 || drive.speed_mps() != 0.0 ||
+                drive.omega_radps() != 0.0) {
+                drive.halt();
+            }
+        }
+        drive.commit(drive.plan(kStep_s), false);
+    }
+    for (size_t k = 0; k < m_movers.size(); ++k) {
+        const Mover& mover = m_movers[k];
+        double travelled = m_mover_travelled_m[k];
+        bool moved = false;
+        for (uint64_t time_us = m_time_us + kStep_us; time_us <= at_us; time_us += kStep_us) {
+            if (static_cast<double>(time_us) / kMicrosecondsPerSecond > mover.delay_s) {
+                travelled = travelled + mover.speed_mps * kStep_s;
+                moved = true;
+            }
+        }
+        movers[k] = moved ? sim::mover_position(mover, travelled) : m_mover_at[k];
+    }
+    *pose = Pose{drive.x_m(), drive.y_m(), drive.heading_rad()};
+    return true;
+}
+
 bool RobotSim::hang_up_due() const { return m_started && m_faults.hang_up_due(m_time_us); }
 
 DeviceCounters RobotSim::counters() const {

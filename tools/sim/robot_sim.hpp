@@ -185,6 +185,18 @@ class RobotSim {
     void advance_to(uint64_t now_us);
 
     Pose true_pose() const;
+    //! The pose and the movers' centres (mover_count() of them, into
+    //! `movers`; null where there are none) at virtual time at_us (since
+    //! power-on, as sim_time_us()), if nothing more comes over the link,
+    //! nothing stops the robot's translation and no mover is held up by the
+    //! robot: advance_to()'s physics steps with those three assumed, so
+    //! where they hold, bit for bit what true_pose() and mover_position()
+    //! will say then. False (nothing written) while bytes from the host
+    //! wait to be decoded (a command may change the motion) or when at_us is
+    //! not ahead. The simulated camera draws the frame it expects to be read
+    //! next before its capture, and checks there that it was right
+    //! (SimCameraSource::anticipate()).
+    bool predict_motion(uint64_t at_us, Pose* pose, MoverPoint* movers) const;
     double base_heading_rad() const { return m_base_heading; }
     uint32_t collisions() const { return m_collisions; }
     //! Contacts a mover began with the robot standing still (not collisions()).

@@ -3,6 +3,7 @@
 #include "sim/sim_camera_source.hpp"
 
 #include <cstdio>
+#include <cstring>
 
 #include "vision/image.hpp"
 
@@ -21,6 +22,10 @@ app::vision::RgbView frame_view(uint8_t* rgb) {
     return app::vision::RgbView{reinterpret_cast<app::vision::Rgb*>(rgb), app::vision::kFrameWidth,
                                 app::vision::kFrameHeight, app::vision::kFrameWidth};
 }
+
+// Bit for bit: a frame is a function of the doubles themselves (a -0.0
+// and a 0.0 compare equal, and their sines differ in sign).
+bool same_bits(const double& a, const double& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 }  // namespace
 
@@ -64,8 +69,18 @@ bool SimCameraSource::init(const World& world, const RobotSim* robot, const SimC
     m_robot = robot;
     m_mover_places.assign(static_cast<size_t>(hal::sim::kSimCameraSlots) * robot->mover_count(), MoverPoint{0.0, 0.0});
     for (Exposure& exposure : m_exposures) {
-        exposure = Exposure{Pose{}, false, 0, 0, nullptr};
+        exposure = Exposure{Pose{}, false, 0, 0, nullptr, 0};
     }
+    m_anticipated_movers.assign(robot->mover_count(), MoverPoint{0.0, 0.0});
+    if (m_anticipated_frame == nullptr) {
+        m_anticipated_frame.reset(new uint8_t[kFrameBytes]);  // (not value-initialised: see the header)
+    }
+    m_last_read_at_us = 0;
+    m_read_period_us = 0;
+    m_anticipated_ticket = 0;
+    m_anticipated_at_us = 0;
+    m_anticipated = 0;
+    m_anticipated_kept = 0;
     m_captures = 0;
     m_last_read_capture = 0;
     m_read_interval = 0;
@@ -94,9 +109,13 @@ bool SimCameraSource::capture(uint64_t, int slot, uint8_t* rgb, size_t bytes) {
     exposure.pending = true;
     exposure.capture = m_captures;
     exposure.ticket = 0;
+    exposure.captured_at_us = m_robot->sim_time_us();
     // Noise: the stream's draws must come in the order of the captures.
     if (m_renderer.draws_noise()) {
         return render_exposure(slot, rgb, bytes);
+    }
+    if (bytes >= kFrameBytes && keep_anticipated(&exposure, static_cast<size_t>(slot), rgb)) {
+        return true;
     }
     // A frame the firmware will likely read: the band helper starts on it
     // now, while the firmware goes on to its read (up to a frame period of
@@ -120,6 +139,58 @@ bool SimCameraSource::capture(uint64_t, int slot, uint8_t* rgb, size_t bytes) {
     return true;
 }
 
+bool SimCameraSource::keep_anticipated(Exposure* exposure, size_t slot, uint8_t* rgb) {
+    if (m_anticipated_ticket == 0 || exposure->captured_at_us != m_anticipated_at_us) {
+        return false;
+    }
+    const uint64_t ticket = m_anticipated_ticket;
+    m_anticipated_ticket = 0;
+    const size_t movers = m_robot->mover_count();
+    const MoverPoint* places = &m_mover_places[slot * movers];
+    const Pose& pose = exposure->pose;
+    if (!same_bits(pose.x_m, m_anticipated_pose.x_m) || !same_bits(pose.y_m, m_anticipated_pose.y_m) ||
+        !same_bits(pose.theta_rad, m_anticipated_pose.theta_rad)) {
+        return false;
+    }
+    for (size_t k = 0; k < movers; ++k) {
+        if (!same_bits(places[k].x_m, m_anticipated_movers[k].x_m) ||
+            !same_bits(places[k].y_m, m_anticipated_movers[k].y_m)) {
+            return false;
+        }
+    }
+    if (!m_renderer.redirect_frame(ticket, frame_view(rgb))) {
+        return false;  // left since (another frame drawn, a mover moved in the renderer)
+    }
+    exposure->ticket = ticket;
+    exposure->begun_into = rgb;
+    ++m_begun;
+    ++m_anticipated_kept;
+    return true;
+}
+
+void SimCameraSource::anticipate() {
+    if (!m_anticipation || m_robot == nullptr || m_read_period_us == 0 || m_renderer.draws_noise() ||
+        !m_renderer.band_helper_running()) {
+        return;
+    }
+    const uint64_t at_us = m_last_read_at_us + m_read_period_us;
+    if (at_us == m_anticipated_at_us || at_us <= m_robot->sim_time_us()) {
+        return;  // begun already, or due
+    }
+    Pose pose{};
+    if (!m_robot->predict_motion(at_us, &pose, m_anticipated_movers.data())) {
+        return;  // bytes on their way: the next advance tries again
+    }
+    for (size_t k = 0; k < m_anticipated_movers.size(); ++k) {
+        m_renderer.set_mover_position(k, m_anticipated_movers[k].x_m, m_anticipated_movers[k].y_m);
+    }
+    m_anticipated_ticket =
+        m_renderer.begin_frame(pose.x_m, pose.y_m, pose.theta_rad, frame_view(m_anticipated_frame.get()));
+    m_anticipated_at_us = at_us;
+    m_anticipated_pose = pose;
+    m_anticipated += m_anticipated_ticket != 0 ? 1u : 0u;
+}
+
 bool SimCameraSource::likely_read(uint32_t capture) const {
     return m_read_interval > 0 && capture == m_last_read_capture + m_read_interval;
 }
@@ -134,7 +205,9 @@ bool SimCameraSource::develop(int slot, uint8_t* rgb, size_t bytes) {
     }
     if (exposure.capture > m_last_read_capture) {
         m_read_interval = m_last_read_capture > 0 ? exposure.capture - m_last_read_capture : 0;
+        m_read_period_us = m_last_read_capture > 0 ? exposure.captured_at_us - m_last_read_at_us : 0;
         m_last_read_capture = exposure.capture;
+        m_last_read_at_us = exposure.captured_at_us;
     }
     if (exposure.ticket != 0 && exposure.begun_into == rgb && m_renderer.finish_frame(exposure.ticket)) {
         exposure.ticket = 0;

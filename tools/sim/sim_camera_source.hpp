@@ -16,6 +16,12 @@
 //! the firmware reads one in three at 30 fps). With sensor noise on, a
 //! frame's noise depends on the frames rendered before it, so capture()
 //! renders at once, every frame, as before.
+//! Without noise, the band helper draws a frame before it is read: from its
+//! capture, when the reads' rhythm says it is the next one read, and from
+//! earlier still when anticipate() can predict the robot's pose at that
+//! capture (the firmware reads at its control cycle, 30 ms after the
+//! capture, and the capture comes 60 ms after the cycle before; at the
+//! simulator's speed, the ticks between are some 20 us of its time).
 //!
 //! Memory: init() allocates (the renderer's tables, the movers' places per
 //! slot); capture() and develop() never do.
@@ -23,6 +29,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "../../hal/sim/sim_device.hpp"
@@ -57,6 +64,18 @@ public:
     bool develop(int slot, uint8_t* rgb, size_t bytes) override;
     //! A capture and its develop at once: the frame at the robot's true pose now.
     bool render(uint64_t now_us, uint8_t* rgb, size_t bytes);
+    //! Called after each advance of the robot's clock (b21r-sim's device):
+    //! once the firmware's reads have shown their rhythm, the frame it will
+    //! read next is begun, at the robot's predicted pose, as soon as
+    //! nothing is on its way over the link (RobotSim::predict_motion()),
+    //! tens of milliseconds of virtual time before its capture; the capture
+    //! keeps it when the pose and the movers' places are bit for bit the
+    //! predicted ones, and otherwise begins it at once as before. The same
+    //! frames either way: a frame is a function of those alone.
+    void anticipate();
+    //! Whether anticipate() does anything (the default; for the tests and
+    //! the benchmarks).
+    void set_anticipation(bool on) { m_anticipation = on; }
 
     CameraRenderer& renderer() { return m_renderer; }
     uint32_t frames_captured() const { return m_captures; }
@@ -65,6 +84,9 @@ public:
     //! start), and of those the ones read, so finished then (tests).
     uint32_t frames_begun() const { return m_begun; }
     uint32_t frames_begun_and_read() const { return m_begun_read; }
+    //! Frames anticipate() began, and of those the ones their capture kept (tests).
+    uint32_t frames_anticipated() const { return m_anticipated; }
+    uint32_t frames_anticipated_and_kept() const { return m_anticipated_kept; }
 
 private:
     // What a capture took: enough to render its frame later.
@@ -74,7 +96,11 @@ private:
         uint32_t capture;  // its number among the captures (m_captures)
         uint64_t ticket;   // begun at the capture (CameraRenderer::begin_frame), or 0
         const uint8_t* begun_into;  // the buffer it was begun into
+        uint64_t captured_at_us;    // the robot's clock at the capture (RobotSim::sim_time_us())
     };
+    // The captured frame in `exposure` is the anticipated one, as predicted:
+    // it takes over that frame (into rgb). False: begin it as before.
+    bool keep_anticipated(Exposure* exposure, size_t slot, uint8_t* rgb);
     // Whether the capture numbered `capture` is likely to be read: the
     // firmware reads a frame a control cycle (the newest), and the reads
     // come at a steady number of captures apart.
@@ -93,6 +119,20 @@ private:
     uint32_t m_read_interval = 0;      // captures between the last two frames read (0: not known)
     uint32_t m_begun = 0;              // frames begun at their capture
     uint32_t m_begun_read = 0;         // ... and finished when read
+    // anticipate()'s: the capture times (the robot's clock) of the last
+    // frame read and the read before's distance from it (0: not known).
+    uint64_t m_last_read_at_us = 0;
+    uint64_t m_read_period_us = 0;
+    bool m_anticipation = true;
+    uint64_t m_anticipated_ticket = 0;  // the frame begun ahead of its capture, or 0
+    uint64_t m_anticipated_at_us = 0;   // its capture time
+    Pose m_anticipated_pose{};
+    std::vector<MoverPoint> m_anticipated_movers;  // its movers' places
+    // The buffer it is begun into: never written (the capture redirects it),
+    // nor touched (its pages' first touches would cost the run ~0.2 ms).
+    std::unique_ptr<uint8_t[]> m_anticipated_frame;
+    uint32_t m_anticipated = 0;
+    uint32_t m_anticipated_kept = 0;
 };
 
 //! Puts the renderer's movers where the robot's simulation has them now.

@@ -861,6 +861,35 @@ TEST(CameraRender, AFrameBegunIsLeftUnwrittenWhenTheNextIsBegun) {
     MEMCMP_EQUAL(b.image.pixels, next.image.pixels, sizeof next.image.pixels);
 }
 
+TEST(CameraRender, AFrameBegunAndRedirectedIsFinishedIntoTheNewBufferAndLeavesTheOldUnwritten) {
+    if (!second_cpu_or_say_so()) {
+        return;
+    }
+    const sim::World lab_file = lab_file_world();
+    sim::Rng rng(23);
+    sim::CameraRenderer early;
+    sim::CameraRenderer reference;
+    start_early_and_reference(lab_file, &rng, &early, &reference);
+    static Frame first_buffer;
+    static Frame second_buffer;
+    static Frame b;
+    std::memset(first_buffer.image.pixels, 0xA5, sizeof first_buffer.image.pixels);
+    std::memset(second_buffer.image.pixels, 0xA5, sizeof second_buffer.image.pixels);
+    const uint64_t ticket = early.begin_frame(2.5, 1.5, -0.4, first_buffer.image.view());
+    CHECK_TRUE(ticket != 0);
+    CHECK_FALSE(early.redirect_frame(ticket + 1, second_buffer.image.view()));  // not the open frame
+    CHECK_TRUE(early.redirect_frame(ticket, second_buffer.image.view()));
+    CHECK_TRUE(early.finish_frame(ticket));
+    CHECK_FALSE(early.redirect_frame(ticket, first_buffer.image.view()));  // finished: no longer open
+    for (const Rgb& pixel : first_buffer.image.pixels) {
+        if (pixel.r != 0xA5 || pixel.g != 0xA5 || pixel.b != 0xA5) {
+            FAIL("a pixel of the buffer redirected from was written");
+        }
+    }
+    reference.render_reference(2.5, 1.5, -0.4, b.image.view());
+    MEMCMP_EQUAL(b.image.pixels, second_buffer.image.pixels, sizeof second_buffer.image.pixels);
+}
+
 TEST(CameraRender, AFrameBegunIsLeftWhenAMoverMoves) {
     if (!second_cpu_or_say_so()) {
         return;

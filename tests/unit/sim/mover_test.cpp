@@ -1,11 +1,12 @@
 // Obstacles that move (tools/sim/mover.hpp, robot_sim.hpp): the motion along
 // the path on the virtual clock, the sonar and the camera seeing a mover
 // where it is now, a mover held up by the robot, and who is blamed for a
-// contact.
+// contact; the motion predicted ahead.
 #include <CppUTest/TestHarness.h>
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <string>
 
 #include "sim/camera_render.hpp"
@@ -229,4 +230,67 @@ TEST(MoverInTheSimulator, RefusesAStartInsideAMoverOnItsFirstWaypoint) {
     CHECK_FALSE(robot.init(simtest::world_from("mover circle 0.2 path 3.1 3 5 3 speed=1\n"), simtest::quiet_config(),
                            error, sizeof error));
     STRCMP_CONTAINS("start (3, 3)", error);
+}
+
+// RobotSim::predict_motion(): the physics of the steps ahead on copies,
+// which the simulated camera uses to draw a frame before its capture.
+namespace {
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+}  // namespace
+
+TEST_GROUP(MotionPrediction){};
+
+TEST(MotionPrediction, PredictsThePoseAndTheMoversBitForBitWhenNothingMoreComesOverTheLink) {
+    sim::SimConfig config = simtest::quiet_config();
+    config.drive.slip_trans_m_per_sqrt_m = 0.01;  // the drive's own noise stream, copied with it
+    config.drive.slip_rot_rad_per_sqrt_rad = 0.01;
+    simtest::Harness h(simtest::world_from("mover circle 0.2 path 5 5 9 5 speed=0.5 delay=0.2\n", 1, 1, 0, 20), config);
+    h.send(simtest::brake_release());
+    h.send(simtest::set_dir(0, 20600, 103000));        // 0.2 m/s at 1 m/s^2
+    h.send(simtest::set_dir(1, 10000, 100000, 35000));  // and turning
+    h.run_us(150000);                                   // decoded; still speeding up
+    const sim::Pose before = h.robot.true_pose();
+    const uint64_t at_us = h.robot.sim_time_us() + 130000;  // past the speed's top and the mover's start
+    sim::Pose predicted{};
+    sim::MoverPoint mover{};
+    CHECK_TRUE(h.robot.predict_motion(at_us, &predicted, &mover));
+    h.run_us(130000);
+    CHECK_EQUAL(at_us, h.robot.sim_time_us());
+    const sim::Pose pose = h.robot.true_pose();
+    CHECK(pose.x_m > before.x_m + 0.01 && pose.theta_rad != before.theta_rad);
+    CHECK(h.robot.mover_position(0).x_m > 5.0);
+    CHECK_TRUE(same_bits(pose.x_m, predicted.x_m));
+    CHECK_TRUE(same_bits(pose.y_m, predicted.y_m));
+    CHECK_TRUE(same_bits(pose.theta_rad, predicted.theta_rad));
+    CHECK_TRUE(same_bits(h.robot.mover_position(0).x_m, mover.x_m));
+    CHECK_TRUE(same_bits(h.robot.mover_position(0).y_m, mover.y_m));
+}
+
+TEST(MotionPrediction, PredictsTheWatchdogsHalt) {
+    sim::SimConfig config = simtest::quiet_config();
+    config.watchdog_s = 0.25;
+    simtest::Harness h(simtest::world_from(""), config);
+    h.send(simtest::brake_release());
+    h.send(simtest::set_dir(0, 20600, 103000));
+    h.run_us(100000);
+    sim::Pose predicted{};
+    CHECK_TRUE(h.robot.predict_motion(h.robot.sim_time_us() + 400000, &predicted, nullptr));
+    h.run_us(400000);  // halted at 0.25 s, stopped before 0.5 s
+    LONGS_EQUAL(1, h.robot.counters().watchdog_halts);
+    DOUBLES_EQUAL(0.0, h.robot.drive().speed_mps(), 0.0);
+    CHECK_TRUE(same_bits(h.robot.true_pose().x_m, predicted.x_m));
+}
+
+TEST(MotionPrediction, PredictsNothingWhileBytesFromTheHostWaitOrForATimeNotAhead) {
+    simtest::Harness h(simtest::world_from(""));
+    sim::Pose predicted{1.0, 2.0, 3.0};
+    h.send(simtest::brake_release());
+    CHECK_FALSE(h.robot.predict_motion(h.robot.sim_time_us() + 50000, &predicted, nullptr));
+    h.run_us(1000);  // decoded (the quiet config's link has no byte rate)
+    CHECK_FALSE(h.robot.predict_motion(h.robot.sim_time_us(), &predicted, nullptr));
+    DOUBLES_EQUAL(1.0, predicted.x_m, 0.0);  // nothing written
+    CHECK_TRUE(h.robot.predict_motion(h.robot.sim_time_us() + 50000, &predicted, nullptr));
+    DOUBLES_EQUAL(3.0, predicted.x_m, 0.0);
 }

@@ -1,6 +1,6 @@
 // The simulated camera's frame source (tools/sim/sim_camera_source.hpp): the
 // frame of the robot's true pose, through the renderer; capture failures and
-// a random light from the seed.
+// a random light from the seed; frames begun at their capture, and before it.
 #include <CppUTest/TestHarness.h>
 
 #include <cmath>
@@ -12,6 +12,7 @@
 #include "sim/robot_sim.hpp"
 #include "sim/sim_camera_source.hpp"
 #include "sim/world.hpp"
+#include "sim_harness.hpp"
 #include "vision/image.hpp"
 
 namespace {
@@ -45,6 +46,9 @@ sim::World mover_world() {
 
 uint8_t g_frame[hal::sim::kSimCameraFrameBytes];
 app::vision::FrameImage g_expected;
+uint8_t g_slots[3][hal::sim::kSimCameraFrameBytes];  // drive_and_read()'s buffers
+
+void send(sim::RobotSim* robot, const simtest::Bytes& bytes) { robot->host_to_robot(bytes.data(), bytes.size()); }
 
 }  // namespace
 
@@ -99,6 +103,58 @@ TEST_GROUP(SimCameraSource) {
         reference.set_mover_position(0, at.x_m, at.y_m);
         reference.render(pose.x_m, pose.y_m, pose.theta_rad, g_expected.view());
         return std::memcmp(g_expected.pixels, g_frame, sizeof g_frame) == 0;
+    }
+    // The firmware's rhythm on the robot's clock: a tick every 10 ms (the
+    // robot advanced to it, then anticipate()), a frame due every 1/30 s
+    // captured at the first tick at or after it, into the next of three
+    // buffers, and every tenth tick a control cycle that reads the newest
+    // frame and sends the drive a new turn rate (the motion changes every
+    // cycle, as the firmware's steering does). In cycle `meddle_cycle`, 30
+    // ms after its read, a command the prediction could not know of.
+    // Checks every frame read against the scene at its capture (the robot's
+    // pose and the mover's place then); returns how many were read.
+    int drive_and_read(sim::SimCameraSource* source, const sim::SimCameraSourceConfig& config, int cycles,
+                       int meddle_cycle) {
+        sim::CameraRenderer reference;
+        CHECK_TRUE(reference.init(world, config.render, error, sizeof error));
+        sim::Pose taken_pose[3] = {};
+        sim::MoverPoint taken_place[3] = {};
+        send(&robot(), simtest::brake_release());
+        uint64_t frames_due = 0;
+        int newest = -1, captures = 0, reads = 0, right = 0;
+        for (uint64_t tick = 0; tick < static_cast<uint64_t>(cycles) * 10u; ++tick) {
+            const uint64_t now_us = tick * 10000u;
+            robot().advance_to(now_us);
+            source->anticipate();
+            const int cycle = static_cast<int>(tick / 10u);
+            if (tick % 10u == 0 && newest >= 0) {
+                CHECK_TRUE(source->develop(newest, g_slots[newest], sizeof g_slots[newest]));
+                ++reads;
+                reference.set_mover_position(0, taken_place[newest].x_m, taken_place[newest].y_m);
+                reference.render(taken_pose[newest].x_m, taken_pose[newest].y_m, taken_pose[newest].theta_rad,
+                                 g_expected.view());
+                right += std::memcmp(g_expected.pixels, g_slots[newest], sizeof g_slots[newest]) == 0 ? 1 : 0;
+                newest = -1;
+            }
+            if (tick % 10u == 0) {
+                send(&robot(), simtest::set_dir(0, 10300, 103000));  // 0.1 m/s
+                send(&robot(), simtest::set_dir(1, 4000u * static_cast<uint32_t>(cycle % 3), 100000, 35000));
+            }
+            if (cycle == meddle_cycle && tick % 10u == 3) {
+                send(&robot(), simtest::set_dir(1, 30000, 100000, 35000));
+            }
+            const uint64_t due = now_us * 30u / 1000000u;
+            if (due > frames_due) {
+                frames_due = due;
+                const int slot = captures++ % 3;
+                CHECK_TRUE(source->capture(now_us, slot, g_slots[slot], sizeof g_slots[slot]));
+                taken_pose[slot] = robot().true_pose();
+                taken_place[slot] = robot().mover_position(0);
+                newest = slot;
+            }
+        }
+        LONGS_EQUAL(reads, right);
+        return reads;
     }
     // g_frame is the first frame a renderer of `config` draws of the robot's true pose.
     bool frame_is_a_fresh_renderers(const sim::SimCameraSourceConfig& config) {
@@ -298,4 +354,47 @@ TEST(SimCameraSource, DrawsAtItsReadWithItsOwnMoverPlacesAFrameBegunThatAnotherF
     CHECK_TRUE(source.develop(0, g_frame, sizeof g_frame));
     CHECK_EQUAL(0u, source.frames_begun_and_read());
     CHECK_TRUE(frame_shows_the_mover_at(config, taken));
+}
+
+TEST(SimCameraSource, BeginsTheNextFrameReadBeforeItsCaptureAndTheCaptureKeepsItWhenThePredictionHolds) {
+    use_mover_world();
+    sim::SimCameraSource source;
+    sim::SimCameraSourceConfig config;
+    if (!noiseless_source_with_helper(&source, &config)) {
+        return;
+    }
+    const int reads = drive_and_read(&source, config, 12, -1);
+    CHECK_EQUAL(12u - 1u, static_cast<uint32_t>(reads));
+    // The first two reads tell the rhythm; every read after them was begun
+    // ahead and kept at its capture, and so was the frame a 13th cycle
+    // would read.
+    CHECK_EQUAL(static_cast<uint32_t>(reads - 1), source.frames_anticipated());
+    CHECK_EQUAL(static_cast<uint32_t>(reads - 1), source.frames_anticipated_and_kept());
+    CHECK_EQUAL(static_cast<uint32_t>(reads - 2), source.frames_begun_and_read());
+}
+
+TEST(SimCameraSource, BeginsAtItsCaptureAFrameBegunAheadWhosePredictedPoseWasWrong) {
+    use_mover_world();
+    sim::SimCameraSource source;
+    sim::SimCameraSourceConfig config;
+    if (!noiseless_source_with_helper(&source, &config)) {
+        return;
+    }
+    const int reads = drive_and_read(&source, config, 12, 6);  // (the frames checked there)
+    CHECK_EQUAL(static_cast<uint32_t>(reads - 1), source.frames_anticipated());
+    CHECK_EQUAL(static_cast<uint32_t>(reads - 2), source.frames_anticipated_and_kept());
+    CHECK_EQUAL(static_cast<uint32_t>(reads - 2), source.frames_begun_and_read());  // that one begun at its capture
+}
+
+TEST(SimCameraSource, AnticipatesNothingWhenTurnedOff) {
+    use_mover_world();
+    sim::SimCameraSource source;
+    sim::SimCameraSourceConfig config;
+    if (!noiseless_source_with_helper(&source, &config)) {
+        return;
+    }
+    source.set_anticipation(false);
+    const int reads = drive_and_read(&source, config, 6, -1);
+    CHECK_EQUAL(0u, source.frames_anticipated());
+    CHECK_EQUAL(static_cast<uint32_t>(reads - 2), source.frames_begun_and_read());  // begun at their captures
 }
