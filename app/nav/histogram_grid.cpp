@@ -527,9 +527,24 @@ int VisionGridUpdater::add_frame(HistogramGrid& grid, const VisionGridConfig& co
     last_low_iy_ = counts.low_iy() + offset;
     const int min_spread = BlueCellCounts::spread_places(config.min_spread_m);
     FW_ASSERT(min_spread == 0 || counts.has_places());
+    // Only the box of the cells holding a point can hold a blue cell (a
+    // count of 0 is no more than min_points_exclusive, when that is >= 0):
+    // the rest of the window is marked not blue at once.
+    int x0 = 0, x1 = size - 1, y0 = 0, y1 = size - 1;
+    if (counts.has_point_cells() && config.min_points_exclusive >= 0) {
+        std::memset(blue_, 0, static_cast<size_t>(size) * static_cast<size_t>(size));
+        x0 = std::max(0, counts.box_x0() - offset);
+        x1 = std::min(size - 1, counts.box_x1() - offset);
+        y0 = std::max(0, counts.box_y0() - offset);
+        y1 = std::min(size - 1, counts.box_y1() - offset);
+    }
+    box_x0_ = x0;
+    box_x1_ = x1;
+    box_y0_ = y0;
+    box_y1_ = y1;
     int incremented = 0;
-    for (int dy = 0; dy < size; ++dy) {
-        for (int dx = 0; dx < size; ++dx) {
+    for (int dy = y0; dy <= y1; ++dy) {
+        for (int dx = x0; dx <= x1; ++dx) {
             const int cell = counts.index(dx + offset, dy + offset);
             // (Without the rule the count alone: the same answer, one array read.)
             const bool blue = min_spread > 0 ? counts.is_blue(cell, config.min_points_exclusive, min_spread)
@@ -599,10 +614,22 @@ int VisionGridUpdater::clear_floor(HistogramGrid& grid, HistogramGrid& floor, co
     // an edge along it is tested cell by cell.)
     const double margin_m = 0.5 * kCellSize_m;
     constexpr double kUnsure_m = PlacedFootprint::kUnsureRun_m;
+    // A centre inside the view lies within its corners' box: the rows of
+    // the square beyond that box by more than a cell (far beyond any
+    // rounding) are out of view whole.
+    double view_y0_m = view.y_m[0], view_y1_m = view.y_m[0];
+    for (int k = 1; k < 4; ++k) {
+        view_y0_m = std::min(view_y0_m, view.y_m[k]);
+        view_y1_m = std::max(view_y1_m, view.y_m[k]);
+    }
     int seen = 0;
     for (int dy = 0; dy < last_size_; ++dy) {
         const int iy = last_low_iy_ + dy;
         const double py = cell_centre_m(iy);
+        if (py < view_y0_m - kCellSize_m || py > view_y1_m + kCellSize_m) {
+            std::memset(&in_view_[dy * last_size_], 0, static_cast<size_t>(last_size_));
+            continue;
+        }
         double lo_m = 0.0, hi_m = 0.0;
         const bool run = view.run_along_x(py, margin_m, &lo_m, &hi_m);
         for (int dx = 0; dx < last_size_; ++dx) {
@@ -641,8 +668,8 @@ int VisionGridUpdater::mark_doubt_beside_blue(HistogramGrid& grid, const Histogr
     const double far_ahead_m = std::fmin(footprint.corners[2].x_m, footprint.corners[3].x_m);
     const double c = std::cos(heading_rad), s = std::sin(heading_rad);
     int raised = 0;
-    for (int dy = 0; dy < last_size_; ++dy) {
-        for (int dx = 0; dx < last_size_; ++dx) {
+    for (int dy = box_y0_; dy <= box_y1_; ++dy) {  // (add_frame(): no blue cell outside)
+        for (int dx = box_x0_; dx <= box_x1_; ++dx) {
             if (blue_[dy * last_size_ + dx] == 0) {
                 continue;
             }
@@ -747,8 +774,8 @@ int VisionGridUpdater::mark_doubt_behind_short_blue(HistogramGrid& grid, const H
         grid.set(ix, iy, level);
         ++raised;
     };
-    for (int dy = 0; dy < last_size_; ++dy) {
-        for (int dx = 0; dx < last_size_; ++dx) {
+    for (int dy = box_y0_; dy <= box_y1_; ++dy) {  // (add_frame(): no blue cell outside)
+        for (int dx = box_x0_; dx <= box_x1_; ++dx) {
             if (blue_[dy * last_size_ + dx] == 0) {
                 continue;
             }

@@ -329,6 +329,9 @@ private:
     int last_low_iy_ = 0;
     //! Per cell of the last square: 1 when add_frame() found it blue.
     uint8_t blue_[kMaxVisionWindowCells * kMaxVisionWindowCells] = {};
+    //! The part of the last square outside which no cell is blue (the whole
+    //! square, or the box of the cells holding a point; empty: x1 < x0).
+    int box_x0_ = 0, box_x1_ = -1, box_y0_ = 0, box_y1_ = -1;
     //! Per cell of the last square: 1 when clear_floor() found its centre
     //! inside the camera's view (seen this frame, blue or bare).
     uint8_t in_view_[kMaxVisionWindowCells * kMaxVisionWindowCells] = {};

@@ -1029,6 +1029,123 @@ int doubt_behind(app::nav::VisionGridUpdater& updater, const HistogramGrid& sona
 }
 }  // namespace
 
+namespace {
+
+// One frame through add_frame(), clear_floor(), mark_doubt_beside_blue()
+// and mark_doubt_behind_short_blue() into its own grids, from counts of
+// the points made the given way.
+struct FramePath {
+    app::nav::VisionGridUpdater updater;
+    HistogramGrid vision, floor;
+    app::nav::BlueCellCounts counts;
+    void start() {
+        vision.clear();
+        vision.recenter(5.05, 5.05);
+        floor.clear();
+        floor.recenter(5.05, 5.05);
+    }
+    int frame(const app::nav::VisionGridConfig& config, const app::nav::CameraFootprint& footprint,
+               const app::nav::BlueCellCounts::Wanted& wanted, double x_m, double y_m, double heading_rad,
+               const app::nav::FloorPoint* points, int count, const app::nav::SonarSample* beams, int beam_count,
+               const HistogramGrid& sonar) {
+        counts.count(x_m, y_m, points, count, wanted);
+        const int blue = updater.add_frame(vision, config, counts);
+        (void)updater.clear_floor(vision, floor, config, footprint, x_m, y_m, heading_rad);
+        (void)updater.mark_doubt_beside_blue(vision, floor, nullptr, config, footprint, 0.3, 2, x_m, y_m, heading_rad,
+                                             0.26);
+        (void)updater.mark_doubt_behind_short_blue(vision, floor, sonar, beams, beam_count, 0.25, 0.1, 2, x_m, y_m,
+                                                   0.26);
+        return blue;
+    }
+};
+
+}  // namespace
+
+TEST(NavCameraFloor, LooksForBlueCellsOnlyInThePointsBoxAndLeavesTheGridsAsTheWholeWindowsLookDoes) {
+    // The same frames counted with the points' box (the navigator's way
+    // with the tracker: places and point cells) and without (the window
+    // alone: every cell looked at); the spread rule off, as it must be for
+    // a count without places.
+    static FramePath with_box, whole_window;
+    with_box.start();
+    whole_window.start();
+    config.min_spread_m = 0.0;
+    const app::nav::BlueCellCounts::Wanted box_wanted{};
+    const app::nav::BlueCellCounts::Wanted window_wanted{config.window_cells, false, false};
+    support::Xorshift64 random{2026};
+    static app::nav::FloorPoint points[400];
+    int blue_cells = 0;
+    for (int frame = 0; frame < 300; ++frame) {
+        const double x = 5.05 + 0.4 * (random.uniform() - 0.5), y = 5.05 + 0.4 * (random.uniform() - 0.5);
+        const double heading = 6.283 * random.uniform();
+        // Clusters of 4-15 points a few centimetres across, anywhere in the
+        // window (3.3 m) and a little beyond: the box's edges are theirs.
+        int count = 0;
+        const int clusters = 1 + random.below(8);
+        for (int c = 0; c < clusters; ++c) {
+            const double cx = x + 3.6 * (random.uniform() - 0.5), cy = y + 3.6 * (random.uniform() - 0.5);
+            const int n = 4 + random.below(12);
+            for (int k = 0; k < n && count < 400; ++k) {
+                points[count++] =
+                    app::nav::FloorPoint{cx + 0.06 * random.uniform(), cy + 0.06 * random.uniform()};
+            }
+        }
+        app::nav::SonarSample beams[3];
+        for (app::nav::SonarSample& beam : beams) {
+            beam = app::nav::SonarSample{0.5 + 3.0 * random.uniform(), x, y, 6.283 * random.uniform(), true};
+        }
+        blue_cells += with_box.frame(config, footprint, box_wanted, x, y, heading, points, count, beams, 3, empty_sonar());
+        whole_window.frame(config, footprint, window_wanted, x, y, heading, points, count, beams, 3, empty_sonar());
+        for (int iy = 20; iy < 80; ++iy) {
+            for (int ix = 20; ix < 80; ++ix) {
+                if (with_box.vision.at(ix, iy) != whole_window.vision.at(ix, iy) ||
+                    with_box.floor.at(ix, iy) != whole_window.floor.at(ix, iy)) {
+                    FAIL("the grids differ");
+                }
+            }
+        }
+    }
+    CHECK(blue_cells > 300);  // (the frames hold blue cells to look for)
+}
+
+TEST(NavCameraFloor, CountsAsSeenBareExactlyTheCellsWhoseCentresLieHalfACellInsideTheView) {
+    // At 200 poses round the grid's centre, every heading: the floor grid
+    // counts a cell of the window when its centre lies half a cell inside
+    // the view placed at the pose, and no other.
+    support::Xorshift64 random{77};
+    static HistogramGrid floor;
+    for (int k = 0; k < 200; ++k) {
+        const double x = 5.05 + 0.5 * (random.uniform() - 0.5), y = 5.05 + 0.5 * (random.uniform() - 0.5);
+        const double heading = 6.283 * random.uniform();
+        floor.clear();
+        floor.recenter(5.05, 5.05);
+        (void)nav_test::add_frame_counted(updater, g_vision, config, x, y, nullptr, 0);
+        (void)updater.clear_floor(g_vision, floor, config, footprint, x, y, heading);
+        app::nav::PlacedFootprint view;
+        view.place(footprint, x, y, heading);
+        const int half = config.window_cells / 2;
+        const int cx = app::nav::cell_index(x), cy = app::nav::cell_index(y);
+        for (int iy = cy - half; iy <= cy + half; ++iy) {
+            for (int ix = cx - half; ix <= cx + half; ++ix) {
+                const bool inside =
+                    view.inside(app::nav::cell_centre_m(ix), app::nav::cell_centre_m(iy), 0.5 * app::nav::kCellSize_m);
+                if ((floor.at(ix, iy) == 1) != inside) {
+                    FAIL("a cell counted as seen bare is not inside the view, or one inside is not counted");
+                }
+            }
+        }
+    }
+}
+
+TEST(NavCameraFloor, CountsEveryCellOfTheWindowBlueWhenNoPointIsNeeded) {
+    // min_points_exclusive -1: a cell with no point is blue too, so the
+    // points' box does not bound the blue cells.
+    config.min_points_exclusive = -1;
+    const app::nav::FloorPoint one{5.05, 5.05};
+    const int window = config.window_cells * config.window_cells;
+    LONGS_EQUAL(window, nav_test::add_frame_counted(updater, g_vision, config, 5.05, 5.05, &one, 1));
+}
+
 TEST(NavCameraFloor, RaisesTheUnseenCellsBehindAShortBlueCellOnTheCamerasRay) {
     see_blue_at(updater, config, footprint, 6.45, 5.05);
     CHECK_TRUE(doubt_behind(updater, empty_sonar(), 3.0, 0.0) > 0);
