@@ -3,8 +3,10 @@
 // the calling thread draw frames of a world with movers, while the movers
 // move, against a renderer without the helper; then again with the helper
 // slowed (the caller takes its bands back). Half the frames are begun and
-// then finished (CameraRenderer::begin_frame()), and a third of the steps
-// also begin a frame that is left unfinished (by the frame after it).
+// then finished (CameraRenderer::begin_frame()), half of those begun into
+// another buffer and redirected before they are finished (as a frame begun
+// ahead of its capture is), and a third of the steps also begin a frame that
+// is left unfinished (by the frame after it).
 // ThreadSanitizer reports any data race between the two threads; the frames
 // must be the same bytes.
 // Exit status: 0 when every frame matched, 1 otherwise (a race report makes
@@ -70,9 +72,13 @@ int main(int argc, char** argv) {
             (void)shared.begin_frame(x + 0.5, 1.0, heading + 0.4, g_left.view());
         }
         if (i % 2 == 0) {
-            // Begun (leaving any frame begun before), then finished.
-            const uint64_t ticket = shared.begin_frame(x, 1.5, heading, g_shared.view());
-            if (!shared.finish_frame(ticket)) {
+            // Begun (leaving any frame begun before), then finished; every
+            // other one begun into g_left and redirected to g_shared first.
+            const bool redirected = i % 4 == 0;
+            const uint64_t ticket = shared.begin_frame(x, 1.5, heading, redirected ? g_left.view() : g_shared.view());
+            const bool finished =
+                (!redirected || shared.redirect_frame(ticket, g_shared.view())) && shared.finish_frame(ticket);
+            if (!finished) {
                 shared.render(x, 1.5, heading, g_shared.view());  // no helper after all
             }
         } else {
