@@ -723,14 +723,20 @@ int VisionGridUpdater::mark_doubt_behind_short_blue(HistogramGrid& grid, const H
     FW_ASSERT(sample_count == 0 || samples != nullptr);
     FW_ASSERT(depth_m >= 0.0 && depth_m <= 1.0);
     FW_ASSERT(round_m >= 0.0 && round_m <= 0.5);
-    // Each reading's axis once (not once a blue cell).
+    // Each reading's axis once (not once a blue cell), and only when a blue
+    // cell with no echo near it asks (most frames have none: no blue, or
+    // tall bases the ring echoes from).
     double axis_c[kMaxSonarSamples], axis_s[kMaxSonarSamples];
-    for (int i = 0; i < sample_count; ++i) {
-        axis_c[i] = std::cos(samples[i].axis_rad);
-        axis_s[i] = std::sin(samples[i].axis_rad);
-    }
+    bool axes_known = false;
     const double cos_axis = std::cos(kPassedOverAxis_rad);
     auto passed_over = [&](double x_m, double y_m) {
+        if (!axes_known) {
+            for (int i = 0; i < sample_count; ++i) {
+                axis_c[i] = std::cos(samples[i].axis_rad);
+                axis_s[i] = std::sin(samples[i].axis_rad);
+            }
+            axes_known = true;
+        }
         for (int i = 0; i < sample_count; ++i) {
             const SonarSample& sample = samples[i];
             if (!sample.valid) {
