@@ -32,12 +32,13 @@ double mover_cycle_m(const Mover& mover) {
     return 2.0 * path_length(mover, false);
 }
 
-MoverPoint mover_position(const Mover& mover, double travelled_m) {
+namespace {
+
+// mover_position()'s walk along the path, given the cycle and a segment's
+// length (k-th of the path's segments).
+template <typename SegmentLength>
+MoverPoint position_along(const Mover& mover, double cycle, SegmentLength length_of, double travelled_m) {
     const size_t n = mover.path.size();
-    if (n == 0) {
-        return MoverPoint{0.0, 0.0};
-    }
-    const double cycle = mover_cycle_m(mover);
     if (n == 1 || !(cycle > 0.0) || !(travelled_m > 0.0)) {
         return MoverPoint{mover.path[0].x_m, mover.path[0].y_m};
     }
@@ -53,7 +54,7 @@ MoverPoint mover_position(const Mover& mover, double travelled_m) {
     for (size_t k = 0; k < segments; ++k) {
         const Waypoint& a = mover.path[k];
         const Waypoint& b = mover.path[(k + 1) % n];
-        const double length = segment_length(a, b);
+        const double length = length_of(k);
         if (s <= length || k + 1 == segments) {
             const double t = length > 0.0 ? std::fmin(1.0, s / length) : 0.0;
             return MoverPoint{a.x_m + t * (b.x_m - a.x_m), a.y_m + t * (b.y_m - a.y_m)};
@@ -61,6 +62,40 @@ MoverPoint mover_position(const Mover& mover, double travelled_m) {
         s -= length;
     }
     return MoverPoint{mover.path[0].x_m, mover.path[0].y_m};  // not reached: the last segment returns
+}
+
+}  // namespace
+
+MoverPoint mover_position(const Mover& mover, double travelled_m) {
+    const size_t n = mover.path.size();
+    if (n == 0) {
+        return MoverPoint{0.0, 0.0};
+    }
+    return position_along(
+        mover, mover_cycle_m(mover),
+        [&](size_t k) { return segment_length(mover.path[k], mover.path[(k + 1) % n]); }, travelled_m);
+}
+
+MoverLengths mover_lengths(const Mover& mover) {
+    MoverLengths lengths;
+    const size_t n = mover.path.size();
+    if (n == 0) {
+        return lengths;
+    }
+    lengths.cycle_m = mover_cycle_m(mover);
+    const size_t segments = mover.mode == MoverMode::loop ? n : n - 1;
+    for (size_t k = 0; k < segments; ++k) {
+        lengths.segment_m.push_back(segment_length(mover.path[k], mover.path[(k + 1) % n]));
+    }
+    return lengths;
+}
+
+MoverPoint mover_position(const Mover& mover, const MoverLengths& lengths, double travelled_m) {
+    if (mover.path.empty()) {
+        return MoverPoint{0.0, 0.0};
+    }
+    return position_along(
+        mover, lengths.cycle_m, [&](size_t k) { return lengths.segment_m[k]; }, travelled_m);
 }
 
 }  // namespace sim

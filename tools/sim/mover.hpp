@@ -16,6 +16,8 @@
 //! its way from where it stopped.
 #pragma once
 
+#include <vector>
+
 #include "world.hpp"
 
 namespace sim {
@@ -33,5 +35,18 @@ double mover_cycle_m(const Mover& mover);
 //! waypoint (negative counts as 0; any length wraps round the cycle, or
 //! stays at the end for `once`).
 MoverPoint mover_position(const Mover& mover, double travelled_m);
+
+//! A mover's lengths worked out once: its cycle (mover_cycle_m()) and each
+//! segment's, the closing one last for loop. mover_position() above works
+//! them out at every call; the simulator asks every 1 ms step.
+struct MoverLengths {
+    double cycle_m = 0.0;
+    std::vector<double> segment_m;
+};
+//! Allocates (the segments).
+MoverLengths mover_lengths(const Mover& mover);
+//! mover_position() with mover_lengths(mover): the same point, bit for bit
+//! (the same numbers, in the same order).
+MoverPoint mover_position(const Mover& mover, const MoverLengths& lengths, double travelled_m);
 
 }  // namespace sim

@@ -87,8 +87,10 @@ bool RobotSim::init(const World& world, const SimConfig& config, char* error, si
     m_movers = world.movers;
     m_mover_travelled_m.assign(m_movers.size(), 0.0);
     m_mover_at.clear();
+    m_mover_lengths.clear();
     for (const Mover& mover : m_movers) {
-        m_mover_at.push_back(sim::mover_position(mover, 0.0));
+        m_mover_lengths.push_back(sim::mover_lengths(mover));
+        m_mover_at.push_back(sim::mover_position(mover, m_mover_lengths.back(), 0.0));
     }
     const WorldPose& start = world.start;
     const Clearance at_start = m_geometry.nearest(start.x_m, start.y_m, 1e9);
@@ -219,7 +221,7 @@ bool RobotSim::predict_motion(uint64_t at_us, Pose* pose, MoverPoint* movers) co
                 moved = true;
             }
         }
-        movers[k] = moved ? sim::mover_position(mover, travelled) : m_mover_at[k];
+        movers[k] = moved ? sim::mover_position(mover, m_mover_lengths[k], travelled) : m_mover_at[k];
     }
     *pose = Pose{drive.x_m(), drive.y_m(), drive.heading_rad()};
     return true;
@@ -702,7 +704,7 @@ bool RobotSim::move_movers(Clearance* contact) {
             continue;  // still waiting on its first waypoint
         }
         const double travelled = m_mover_travelled_m[k] + mover.speed_mps * kStep_s;
-        const MoverPoint next = sim::mover_position(mover, travelled);
+        const MoverPoint next = sim::mover_position(mover, m_mover_lengths[k], travelled);
         m_geometry.set_mover_position(k, next.x_m, next.y_m);
         // (Measured only when it may be within the robot's radius.)
         if (!m_geometry.mover_surely_beyond(k, x, y, m_config.robot_radius_m) &&

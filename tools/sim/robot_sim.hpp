@@ -301,6 +301,7 @@ class RobotSim {
     std::vector<Mover> m_movers;
     std::vector<double> m_mover_travelled_m;
     std::vector<MoverPoint> m_mover_at;
+    std::vector<MoverLengths> m_mover_lengths;  // mover_lengths() of each, worked out at init
     double m_clearance = 0.0;  // body's clearance now
     double m_min_clearance = 0.0;
     NearestMemo m_nearest;  // the robot's clearance query: the world's without movers, its standing part's with them

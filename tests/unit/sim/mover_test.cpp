@@ -28,6 +28,8 @@ sim::Mover mover_of(const std::string& line) {
 // Runs the robot standing still (brake on) for `seconds` of virtual time.
 void stand(simtest::Harness* h, double seconds) { h->run_s(seconds); }
 
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
 }  // namespace
 
 TEST_GROUP(MoverPath){};
@@ -72,6 +74,35 @@ TEST(MoverPath, GoesOnceToTheLastWaypointAndStaysThere) {
     const sim::MoverPoint end = sim::mover_position(m, 30.0);
     DOUBLES_EQUAL(6.0, end.x_m, kTol);
     DOUBLES_EQUAL(6.0, end.y_m, kTol);
+}
+
+TEST(MoverPath, ItsLengthsWorkedOutOnceGiveTheSamePointsBitForBit) {
+    // Irregular paths in every mode (legs whose hypot() is not exact, a
+    // leg of a micrometre, a loop of two waypoints), at distances round
+    // many cycles.
+    const char* lines[] = {
+        "mover circle 0.2 path 2.1 3.3 6.7 3.05 6.2 6.9 1.4 5.55 speed=1\n",
+        "mover circle 0.2 path 2.1 3.3 6.7 3.05 6.2 6.9 1.4 5.55 speed=1 mode=loop\n",
+        "mover circle 0.2 path 2.1 3.3 6.7 3.05 6.2 6.9 1.4 5.55 speed=1 mode=once\n",
+        "mover circle 0.2 path 2 3 2.000001 3 5.3 4.1 speed=1 mode=loop\n",
+        "mover circle 0.2 path 4.4 4.4 1.3 2.9 speed=1 mode=loop\n",
+    };
+    int compared = 0;
+    for (const char* line : lines) {
+        const sim::Mover m = mover_of(line);
+        const sim::MoverLengths lengths = sim::mover_lengths(m);
+        CHECK_TRUE(same_bits(sim::mover_cycle_m(m), lengths.cycle_m));
+        for (int step = -3; step < 4000; ++step) {
+            const double travelled = 0.0137 * step;
+            const sim::MoverPoint once = sim::mover_position(m, lengths, travelled);
+            const sim::MoverPoint each = sim::mover_position(m, travelled);
+            if (!same_bits(once.x_m, each.x_m) || !same_bits(once.y_m, each.y_m)) {
+                FAIL(line);
+            }
+            ++compared;
+        }
+    }
+    LONGS_EQUAL(5 * 4003, compared);
 }
 
 TEST(MoverPath, ANegativeDistanceStaysOnTheFirstWaypoint) {
@@ -234,11 +265,6 @@ TEST(MoverInTheSimulator, RefusesAStartInsideAMoverOnItsFirstWaypoint) {
 
 // RobotSim::predict_motion(): the physics of the steps ahead on copies,
 // which the simulated camera uses to draw a frame before its capture.
-namespace {
-
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-
-}  // namespace
 
 TEST_GROUP(MotionPrediction){};
 
