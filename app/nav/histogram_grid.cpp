@@ -126,8 +126,12 @@ void HistogramGrid::decrement_column_run(int ix, int iy0, int iy1, uint8_t amoun
     const int lo = std::max(iy0, origin_iy_), hi = std::min(iy1, origin_iy_ + kGridCells - 1);
     uint8_t* column = cells_ + (static_cast<unsigned>(ix) & kGridMask);
     for (int iy = lo; iy <= hi; ++iy) {
+        // (A cell at 0 stays 0 and is not stored: most of a cone's are, and
+        // each sits on a line of its own.)
         uint8_t& value = column[(static_cast<unsigned>(iy) & kGridMask) * kGridCells];
-        value = static_cast<uint8_t>(value > amount ? value - amount : 0);
+        if (value != 0) {
+            value = static_cast<uint8_t>(value > amount ? value - amount : 0);
+        }
     }
 }
 
