@@ -191,6 +191,27 @@ void RobotSim::advance_to(uint64_t now_us) {
 
 Pose RobotSim::true_pose() const { return Pose{m_drive.x_m(), m_drive.y_m(), m_drive.heading_rad()}; }
 
+namespace {
+
+// The watchdog at a step's time: no MOT_AXIS_SET_DIR for watchdog_s halts
+// a drive still moving or told to, once per silence. True when it halted.
+bool watchdog_step(const SimConfig& config, uint64_t time_us, uint64_t last_set_dir_us, bool* armed,
+                   SynchroDrive* drive) {
+    const uint64_t watchdog_us = static_cast<uint64_t>(config.watchdog_s * kMicrosecondsPerSecond);
+    if (!(config.watchdog_s > 0.0 && *armed && time_us - last_set_dir_us >= watchdog_us)) {
+        return false;
+    }
+    *armed = false;  // once per silence
+    if (drive->target_speed_mps() != 0.0 || drive->target_omega_radps() != 0.0 || drive->speed_mps() != 0.0 ||
+        drive->omega_radps() != 0.0) {
+        drive->halt();
+        return true;
+    }
+    return false;
+}
+
+}  // namespace
+
 // step()'s motion alone, on copies: the watchdog, the movers' travel and
 // the drive's plan and commit, in step()'s order and arithmetic (a mover's
 // travel is summed a step at a time, as step() sums it).
@@ -198,17 +219,10 @@ bool RobotSim::predict_motion(uint64_t at_us, Pose* pose, MoverPoint* movers) co
     if (!m_started || at_us <= m_time_us || m_rx_read != m_rx_written) {
         return false;
     }
-    const uint64_t watchdog_us = static_cast<uint64_t>(m_config.watchdog_s * kMicrosecondsPerSecond);
     SynchroDrive drive = m_drive;
     bool watchdog_armed = m_watchdog_armed;
     for (uint64_t time_us = m_time_us + kStep_us; time_us <= at_us; time_us += kStep_us) {
-        if (m_config.watchdog_s > 0.0 && watchdog_armed && time_us - m_last_set_dir_us >= watchdog_us) {
-            watchdog_armed = false;
-            if (drive.target_speed_mps() != 0.0 || drive.target_omega_radps() != 0.0 || drive.speed_mps() != 0.0 ||
-                drive.omega_radps() != 0.0) {
-                drive.halt();
-            }
-        }
+        (void)watchdog_step(m_config, time_us, m_last_set_dir_us, &watchdog_armed, &drive);
         drive.commit(drive.plan(kStep_s), false);
     }
     for (size_t k = 0; k < m_movers.size(); ++k) {
@@ -242,14 +256,8 @@ void RobotSim::step() {
     m_time_us += kStep_us;
     decode_input();
 
-    const uint64_t watchdog_us = static_cast<uint64_t>(m_config.watchdog_s * kMicrosecondsPerSecond);
-    if (m_config.watchdog_s > 0.0 && m_watchdog_armed && m_time_us - m_last_set_dir_us >= watchdog_us) {
-        m_watchdog_armed = false;  // once per silence
-        if (m_drive.target_speed_mps() != 0.0 || m_drive.target_omega_radps() != 0.0 || m_drive.speed_mps() != 0.0 ||
-            m_drive.omega_radps() != 0.0) {
-            m_drive.halt();
-            ++m_counters.watchdog_halts;
-        }
+    if (watchdog_step(m_config, m_time_us, m_last_set_dir_us, &m_watchdog_armed, &m_drive)) {
+        ++m_counters.watchdog_halts;
     }
 
     // The movers first, against the robot where it is; then the robot's
