@@ -19,9 +19,11 @@
 //! Without noise, the band helper draws a frame before it is read: from its
 //! capture, when the reads' rhythm says it is the next one read, and from
 //! earlier still when anticipate() can predict the robot's pose at that
-//! capture (the firmware reads at its control cycle, 30 ms after the
-//! capture, and the capture comes 60 ms after the cycle before; at the
-//! simulator's speed, the ticks between are some 20 us of its time).
+//! capture (the firmware reads the newest frame at its control cycle, up
+//! to a frame period after its capture; the velocity commands of the cycle
+//! before are on the link for two ticks, and from then on the pose is
+//! predictable: in the corridor some 60 ms of virtual time before the
+//! capture, about 20 us of the simulator's).
 //!
 //! Memory: init() allocates (the renderer's tables, the movers' places per
 //! slot); capture() and develop() never do.
