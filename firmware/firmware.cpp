@@ -468,9 +468,7 @@ void Firmware::step_navigation(uint64_t now_us) {
     const app::vision::FrameImage* frame = fresh_frame();
     const bool new_frame = frame != nullptr;
     if (new_frame) {
-        app::vision::ClassifyOutputs outputs;
-        outputs.blue_mask = g_blue_mask.view();
-        (void)app::vision::classify(frame->view(), outputs);
+        (void)app::vision::classify_blue(frame->view(), g_blue_mask.view());
         const int cells = app::vision::project_to_points(
             g_blue_mask.view(), app::vision::view_of(g_tape_finder.topview_table()), g_blue_cells, kMaxBluePoints);
         // The pose the frame was taken at (best): the odometry's is older or

@@ -455,6 +455,55 @@ __attribute__((target("avx2"))) int split_classes_avx2(const uint8_t* classes, i
     counts->blue += sum_of_lanes_avx2(blue_sums);
     return col;
 }
+
+// classify_row_avx2()'s blue rule alone (eq. 5.12: B above its level and
+// over both ratios), as 0/1 mask bytes: the same loads, picks, forms and
+// compares for it, without the tapes' six. Returns the row's blue pixels.
+__attribute__((target("avx2"))) int blue_row_avx2(const Rgb* in, int width, uint8_t* blue_mask) {
+    const uint8_t* bytes = reinterpret_cast<const uint8_t*>(in);
+    __m256i pick[3][3];
+    for (int channel = 0; channel < 3; ++channel) {
+        for (int load = 0; load < 3; ++load) {
+            const __m128i picks = _mm_loadu_si128(reinterpret_cast<const __m128i*>(kGather.pick[channel][load]));
+            pick[channel][load] = _mm256_broadcastsi128_si256(picks);
+        }
+    }
+    const __m256i blue_over_red = pair_coefficients_avx2(kBlueOverRed);
+    const __m256i blue_over_green = pair_coefficients_avx2(kBlueOverGreen);
+    const __m256i one = _mm256_set1_epi8(1);
+    __m256i sums = _mm256_setzero_si256();
+    int col = 0;
+    for (; col + 32 <= width; col += 32) {
+        const __m128i* src = reinterpret_cast<const __m128i*>(bytes + 3 * col);
+        const __m256i load[3] = {load_halves(src, src + 3), load_halves(src + 1, src + 4),
+                                 load_halves(src + 2, src + 5)};
+        __m256i channel[3];
+        for (int c = 0; c < 3; ++c) {
+            channel[c] = _mm256_or_si256(_mm256_or_si256(_mm256_shuffle_epi8(load[0], pick[c][0]),
+                                                         _mm256_shuffle_epi8(load[1], pick[c][1])),
+                                         _mm256_shuffle_epi8(load[2], pick[c][2]));
+        }
+        const __m256i r = channel[0], g = channel[1], b = channel[2];
+        const __m256i rb_low = _mm256_unpacklo_epi8(r, b), rb_high = _mm256_unpackhi_epi8(r, b);
+        const __m256i gb_low = _mm256_unpacklo_epi8(g, b), gb_high = _mm256_unpackhi_epi8(g, b);
+        const __m256i blue = _mm256_and_si256(_mm256_and_si256(above_avx2(b, kMinBlueLevel),
+                                                               form_positive_avx2(rb_low, rb_high, blue_over_red)),
+                                              form_positive_avx2(gb_low, gb_high, blue_over_green));
+        const __m256i bits = _mm256_and_si256(blue, one);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(blue_mask + col), bits);
+        sums = _mm256_add_epi64(sums, _mm256_sad_epu8(bits, _mm256_setzero_si256()));
+    }
+    int count = sum_of_lanes_avx2(sums);
+    // The last 0-31 pixels (none in a 160- or 640-pixel row): the exact
+    // rule, which every kernel keeps (the tests take every colour through each).
+    for (; col < width; ++col) {
+        const uint8_t bit = static_cast<uint8_t>(classify_pixel(in[col]) == kClassBlue ? 1 : 0);
+        blue_mask[col] = bit;
+        count += bit;
+    }
+    return count;
+}
+
 #endif
 
 // The pass, specialised on which outputs are wanted so the inner loops have
@@ -565,6 +614,30 @@ ClassCounts classify(ConstRgbView frame, const ClassifyOutputs& outputs) {
         case 6: return classify_pass<false, true, true>(frame, outputs);
         default: return classify_pass<true, true, true>(frame, outputs);
     }
+}
+
+int classify_blue(ConstRgbView frame, GrayView blue_mask) {
+    FW_ASSERT(frame.width <= kMaxWidth);
+    FW_ASSERT(blue_mask.pixels != nullptr && blue_mask.same_size(frame.width, frame.height));
+    const int width = frame.width;
+    int count = 0;
+    for (int row = 0; row < frame.height; ++row) {
+        uint8_t* const blue = blue_mask.row_pointer(row);
+#if B21R_CLASSIFY_X86
+        if (g_kernel == ClassifyKernel::avx2) {
+            count += blue_row_avx2(frame.row_pointer(row), width, blue);
+            continue;
+        }
+#endif
+        // The other kernels: the row's classes, then their blue bit (classify_pass()'s way).
+        uint8_t classes[kMaxWidth];
+        classify_row(frame.row_pointer(row), width, classes);
+        for (int col = 0; col < width; ++col) {
+            blue[col] = static_cast<uint8_t>(classes[col] >> 2);
+            count += blue[col];
+        }
+    }
+    return count;
 }
 
 bool tapes_in_view(const ClassCounts& counts, const TapeViewThresholds& t) {

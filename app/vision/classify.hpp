@@ -113,6 +113,13 @@ struct ClassifyOutputs {
 //! classes (counted whether or not a mask is requested).
 ClassCounts classify(ConstRgbView frame, const ClassifyOutputs& outputs);
 
+//! The blue mask alone (eq. 5.12: 1 where blue), the same bytes classify()
+//! writes into outputs.blue_mask, and the blue pixels' count: for the
+//! navigation, which wants neither the tapes nor their counts. With the
+//! AVX2 kernel only the blue rule's three tests are made (of the nine).
+//! `blue_mask` must have the frame's size.
+int classify_blue(ConstRgbView frame, GrayView blue_mask);
+
 //! The thesis' counting conditions for "both tapes in view" (eqs. 4.3-4.4).
 struct TapeViewThresholds {
     int min_red_pixels = 200;     //!< R_th

@@ -320,9 +320,7 @@ SizeTimes bench_size(int width, int height, const char* label, double scale) {
     StageTimes blue_t{};
     const GrayView blue{g_blue, width, height, width};
     blue_t.ours_us = bench::median_ns_per_call(kRepeats, 200, [&] {
-        ClassifyOutputs out;
-        out.blue_mask = blue;
-        classify(frame, out);
+        (void)classify_blue(frame, blue);  // the navigation's pass: the blue mask alone
         g_sink = project_to_points(as_const(blue), table, g_points, kMaxWidth * kMaxHeight);
     }) / 1000.0;
     blue_t.opencv_us = bench::median_ns_per_call(kRepeats, 50, [&] {

@@ -207,6 +207,55 @@ TEST(Classify, GivesEveryOutputTheExactRuleOnEveryColourWithTheAvx2Kernel) {
     check_every_colour_through_every_output(251);  // and the tails
 }
 
+namespace {
+
+// All 2^24 colours through classify_blue() with the kernel selected, as
+// check_every_colour_through_every_output() takes them through classify():
+// the mask is the exact rule's blue, and the count its pixels.
+void check_every_colour_through_the_blue_mask(int width) {
+    CHECK(width >= 251 && width <= 256);
+    constexpr int kStride = 256;
+    const int rows = (256 * 256 + width - 1) / width;
+    static Rgb pixels[kStride * 262];
+    static uint8_t blue[kStride * 262];
+    long mismatches = 0;
+    long count_mismatches = 0;
+    for (int r = 0; r < 256; ++r) {
+        int expected = 0;
+        for (int k = 0; k < width * rows; ++k) {
+            const int gb = k % (256 * 256);
+            const Rgb p{static_cast<uint8_t>(r), static_cast<uint8_t>(gb / 256), static_cast<uint8_t>(gb % 256)};
+            pixels[(k / width) * kStride + k % width] = p;
+            expected += classify_pixel(p) == kClassBlue ? 1 : 0;
+        }
+        const int count = classify_blue(ConstRgbView{pixels, width, rows, kStride}, GrayView{blue, width, rows, kStride});
+        count_mismatches += count != expected ? 1 : 0;
+        for (int row = 0; row < rows; ++row) {
+            for (int col = 0; col < width; ++col) {
+                const int at = row * kStride + col;
+                mismatches += blue[at] != (classify_pixel(pixels[at]) == kClassBlue ? 1 : 0) ? 1 : 0;
+            }
+        }
+    }
+    LONGS_EQUAL(0, mismatches);
+    LONGS_EQUAL(0, count_mismatches);
+}
+
+}  // namespace
+
+TEST(Classify, GivesTheBlueMaskAloneTheExactRuleOnEveryColourWithEachKernel) {
+    CHECK_TRUE(select_classify_kernel(ClassifyKernel::table));
+    check_every_colour_through_the_blue_mask(251);
+    for (ClassifyKernel kernel : {ClassifyKernel::ssse3, ClassifyKernel::avx2}) {
+        if (!select_classify_kernel(kernel)) {
+            UT_PRINT("a vector kernel this CPU lacks: the blue mask not tested with it");
+            continue;
+        }
+        check_every_colour_through_the_blue_mask(256);  // every colour in the vector steps
+        check_every_colour_through_the_blue_mask(251);  // and the tails
+    }
+}
+
 TEST(Classify, UsesTheVectorKernelWhereTheCpuHasIt) {
     // The kernel chosen before main() (the teardown puts it back after each
     // test): the fastest the CPU has, AVX2, else SSSE3, else the table.
