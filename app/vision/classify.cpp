@@ -329,15 +329,37 @@ __attribute__((target("avx2"), always_inline)) inline __m256i above_avx2(__m256i
     return _mm256_cmpgt_epi8(_mm256_xor_si256(channel, flip), _mm256_set1_epi8(static_cast<char>(level ^ 0x80)));
 }
 
-__attribute__((target("avx2"))) void classify_row_avx2(const Rgb* in, int width, uint8_t* classes) {
-    const uint8_t* bytes = reinterpret_cast<const uint8_t*>(in);
-    __m256i pick[3][3];  // kGather's picks in both halves
+// kGather's picks in both halves of a register, for channels_avx2().
+struct Avx2Picks {
+    __m256i pick[3][3];
+};
+__attribute__((target("avx2"), always_inline)) inline Avx2Picks avx2_picks() {
+    Avx2Picks picks;
     for (int channel = 0; channel < 3; ++channel) {
         for (int load = 0; load < 3; ++load) {
-            const __m128i picks = _mm_loadu_si128(reinterpret_cast<const __m128i*>(kGather.pick[channel][load]));
-            pick[channel][load] = _mm256_broadcastsi128_si256(picks);
+            const __m128i p = _mm_loadu_si128(reinterpret_cast<const __m128i*>(kGather.pick[channel][load]));
+            picks.pick[channel][load] = _mm256_broadcastsi128_si256(p);
         }
     }
+    return picks;
+}
+
+// The R, G and B bytes of the 32 pixels at `pixels` (96 bytes), each
+// channel in pixel order (see load_halves()).
+__attribute__((target("avx2"), always_inline)) inline void channels_avx2(const uint8_t* pixels,
+                                                                        const Avx2Picks& picks, __m256i* channel) {
+    const __m128i* src = reinterpret_cast<const __m128i*>(pixels);
+    const __m256i load[3] = {load_halves(src, src + 3), load_halves(src + 1, src + 4), load_halves(src + 2, src + 5)};
+    for (int c = 0; c < 3; ++c) {
+        channel[c] = _mm256_or_si256(_mm256_or_si256(_mm256_shuffle_epi8(load[0], picks.pick[c][0]),
+                                                     _mm256_shuffle_epi8(load[1], picks.pick[c][1])),
+                                     _mm256_shuffle_epi8(load[2], picks.pick[c][2]));
+    }
+}
+
+__attribute__((target("avx2"))) void classify_row_avx2(const Rgb* in, int width, uint8_t* classes) {
+    const uint8_t* bytes = reinterpret_cast<const uint8_t*>(in);
+    const Avx2Picks picks = avx2_picks();
     // The forms (kForms: eqs. 4.1, 4.2, 5.12), each > 0 where its rule holds.
     const __m256i red_over_green = pair_coefficients_avx2(kRedOverGreen);
     const __m256i red_over_blue = pair_coefficients_avx2(kRedOverBlue);
@@ -347,15 +369,8 @@ __attribute__((target("avx2"))) void classify_row_avx2(const Rgb* in, int width,
     const __m256i blue_over_green = pair_coefficients_avx2(kBlueOverGreen);
     int col = 0;
     for (; col + 32 <= width; col += 32) {
-        const __m128i* src = reinterpret_cast<const __m128i*>(bytes + 3 * col);
-        const __m256i load[3] = {load_halves(src, src + 3), load_halves(src + 1, src + 4),
-                                 load_halves(src + 2, src + 5)};
         __m256i channel[3];
-        for (int c = 0; c < 3; ++c) {
-            channel[c] = _mm256_or_si256(_mm256_or_si256(_mm256_shuffle_epi8(load[0], pick[c][0]),
-                                                         _mm256_shuffle_epi8(load[1], pick[c][1])),
-                                         _mm256_shuffle_epi8(load[2], pick[c][2]));
-        }
+        channels_avx2(bytes + 3 * col, picks, channel);
         const __m256i r = channel[0], g = channel[1], b = channel[2];
         const __m256i rg_low = _mm256_unpacklo_epi8(r, g), rg_high = _mm256_unpackhi_epi8(r, g);
         const __m256i rb_low = _mm256_unpacklo_epi8(r, b), rb_high = _mm256_unpackhi_epi8(r, b);
@@ -461,28 +476,15 @@ __attribute__((target("avx2"))) int split_classes_avx2(const uint8_t* classes, i
 // compares for it, without the tapes' six. Returns the row's blue pixels.
 __attribute__((target("avx2"))) int blue_row_avx2(const Rgb* in, int width, uint8_t* blue_mask) {
     const uint8_t* bytes = reinterpret_cast<const uint8_t*>(in);
-    __m256i pick[3][3];
-    for (int channel = 0; channel < 3; ++channel) {
-        for (int load = 0; load < 3; ++load) {
-            const __m128i picks = _mm_loadu_si128(reinterpret_cast<const __m128i*>(kGather.pick[channel][load]));
-            pick[channel][load] = _mm256_broadcastsi128_si256(picks);
-        }
-    }
+    const Avx2Picks picks = avx2_picks();
     const __m256i blue_over_red = pair_coefficients_avx2(kBlueOverRed);
     const __m256i blue_over_green = pair_coefficients_avx2(kBlueOverGreen);
     const __m256i one = _mm256_set1_epi8(1);
     __m256i sums = _mm256_setzero_si256();
     int col = 0;
     for (; col + 32 <= width; col += 32) {
-        const __m128i* src = reinterpret_cast<const __m128i*>(bytes + 3 * col);
-        const __m256i load[3] = {load_halves(src, src + 3), load_halves(src + 1, src + 4),
-                                 load_halves(src + 2, src + 5)};
         __m256i channel[3];
-        for (int c = 0; c < 3; ++c) {
-            channel[c] = _mm256_or_si256(_mm256_or_si256(_mm256_shuffle_epi8(load[0], pick[c][0]),
-                                                         _mm256_shuffle_epi8(load[1], pick[c][1])),
-                                         _mm256_shuffle_epi8(load[2], pick[c][2]));
-        }
+        channels_avx2(bytes + 3 * col, picks, channel);
         const __m256i r = channel[0], g = channel[1], b = channel[2];
         const __m256i rb_low = _mm256_unpacklo_epi8(r, b), rb_high = _mm256_unpackhi_epi8(r, b);
         const __m256i gb_low = _mm256_unpacklo_epi8(g, b), gb_high = _mm256_unpackhi_epi8(g, b);
