@@ -357,6 +357,16 @@ __attribute__((target("avx2"), always_inline)) inline void channels_avx2(const u
     }
 }
 
+// Eq. 5.12 for 32 pixels: 0xFF where B is above its level and over both
+// ratios (the (r, b) and (g, b) pairs' unpacks as form_positive_avx2() takes them).
+__attribute__((target("avx2"), always_inline)) inline __m256i blue_rule_avx2(__m256i b, __m256i rb_low, __m256i rb_high,
+                                                                           __m256i gb_low, __m256i gb_high) {
+    return _mm256_and_si256(
+        _mm256_and_si256(above_avx2(b, kMinBlueLevel),
+                         form_positive_avx2(rb_low, rb_high, pair_coefficients_avx2(kBlueOverRed))),
+        form_positive_avx2(gb_low, gb_high, pair_coefficients_avx2(kBlueOverGreen)));
+}
+
 __attribute__((target("avx2"))) void classify_row_avx2(const Rgb* in, int width, uint8_t* classes) {
     const uint8_t* bytes = reinterpret_cast<const uint8_t*>(in);
     const Avx2Picks picks = avx2_picks();
@@ -365,8 +375,6 @@ __attribute__((target("avx2"))) void classify_row_avx2(const Rgb* in, int width,
     const __m256i red_over_blue = pair_coefficients_avx2(kRedOverBlue);
     const __m256i green_over_red = pair_coefficients_avx2(kGreenOverRed);
     const __m256i green_over_blue = pair_coefficients_avx2(kGreenOverBlue);
-    const __m256i blue_over_red = pair_coefficients_avx2(kBlueOverRed);
-    const __m256i blue_over_green = pair_coefficients_avx2(kBlueOverGreen);
     int col = 0;
     for (; col + 32 <= width; col += 32) {
         __m256i channel[3];
@@ -381,9 +389,7 @@ __attribute__((target("avx2"))) void classify_row_avx2(const Rgb* in, int width,
         const __m256i green = _mm256_and_si256(_mm256_and_si256(above_avx2(g, kMinTapeLevel),
                                                                 form_positive_avx2(rg_low, rg_high, green_over_red)),
                                                form_positive_avx2(gb_low, gb_high, green_over_blue));
-        const __m256i blue = _mm256_and_si256(_mm256_and_si256(above_avx2(b, kMinBlueLevel),
-                                                               form_positive_avx2(rb_low, rb_high, blue_over_red)),
-                                              form_positive_avx2(gb_low, gb_high, blue_over_green));
+        const __m256i blue = blue_rule_avx2(b, rb_low, rb_high, gb_low, gb_high);
         const __m256i class_bits =
             _mm256_or_si256(_mm256_or_si256(_mm256_and_si256(red, _mm256_set1_epi8(kClassRed)),
                                             _mm256_and_si256(green, _mm256_set1_epi8(kClassGreen))),
@@ -477,8 +483,6 @@ __attribute__((target("avx2"))) int split_classes_avx2(const uint8_t* classes, i
 __attribute__((target("avx2"))) int blue_row_avx2(const Rgb* in, int width, uint8_t* blue_mask) {
     const uint8_t* bytes = reinterpret_cast<const uint8_t*>(in);
     const Avx2Picks picks = avx2_picks();
-    const __m256i blue_over_red = pair_coefficients_avx2(kBlueOverRed);
-    const __m256i blue_over_green = pair_coefficients_avx2(kBlueOverGreen);
     const __m256i one = _mm256_set1_epi8(1);
     __m256i sums = _mm256_setzero_si256();
     int col = 0;
@@ -488,9 +492,7 @@ __attribute__((target("avx2"))) int blue_row_avx2(const Rgb* in, int width, uint
         const __m256i r = channel[0], g = channel[1], b = channel[2];
         const __m256i rb_low = _mm256_unpacklo_epi8(r, b), rb_high = _mm256_unpackhi_epi8(r, b);
         const __m256i gb_low = _mm256_unpacklo_epi8(g, b), gb_high = _mm256_unpackhi_epi8(g, b);
-        const __m256i blue = _mm256_and_si256(_mm256_and_si256(above_avx2(b, kMinBlueLevel),
-                                                               form_positive_avx2(rb_low, rb_high, blue_over_red)),
-                                              form_positive_avx2(gb_low, gb_high, blue_over_green));
+        const __m256i blue = blue_rule_avx2(b, rb_low, rb_high, gb_low, gb_high);
         const __m256i bits = _mm256_and_si256(blue, one);
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(blue_mask + col), bits);
         sums = _mm256_add_epi64(sums, _mm256_sad_epu8(bits, _mm256_setzero_si256()));

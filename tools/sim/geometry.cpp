@@ -597,9 +597,9 @@ Clearance NearestMemo::answer(const Geometry& geometry, double x_m, double y_m, 
     if (m_valid) {
         // (How far the robot moved since the search bounds the others' change:
         // the square root's last-bit rounding, some 1e-16 m, is far inside
-        // kRounding_m, so hypot()'s care against overflow buys nothing here,
-        // at a step of some 20 ns every 1 ms step; the answer is the same
-        // either way, memo or search.)
+        // kRounding_m, so hypot()'s care against overflow, some 20 ns at
+        // every 1 ms step, buys nothing here; and memo or search, the answer
+        // is the same.)
         const double others_m = m_others_m - hypot2(x_m - m_x_m, y_m - m_y_m);
         if (m_has_nearest) {
             const Clearance c = geometry.primitive_clearance(m_nearest, x_m, y_m);

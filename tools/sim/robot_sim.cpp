@@ -210,11 +210,22 @@ bool watchdog_step(const SimConfig& config, uint64_t time_us, uint64_t last_set_
     return false;
 }
 
+// A mover's travel after the physics step that ends at time_us, into
+// *next_m; false while it still waits on its first waypoint (its delay).
+bool travel_after_step(const Mover& mover, uint64_t time_us, double travelled_m, double* next_m) {
+    if (static_cast<double>(time_us) / kMicrosecondsPerSecond <= mover.delay_s) {
+        return false;
+    }
+    *next_m = travelled_m + mover.speed_mps * kStep_s;
+    return true;
+}
+
 }  // namespace
 
 // step()'s motion alone, on copies: the watchdog, the movers' travel and
-// the drive's plan and commit, in step()'s order and arithmetic (a mover's
-// travel is summed a step at a time, as step() sums it).
+// the drive's plan and commit, in step()'s order and by its rules
+// (watchdog_step(), travel_after_step(): a mover's travel summed a step at
+// a time).
 bool RobotSim::predict_motion(uint64_t at_us, Pose* pose, MoverPoint* movers) const {
     if (!m_started || at_us <= m_time_us || m_rx_read != m_rx_written) {
         return false;
@@ -230,10 +241,7 @@ bool RobotSim::predict_motion(uint64_t at_us, Pose* pose, MoverPoint* movers) co
         double travelled = m_mover_travelled_m[k];
         bool moved = false;
         for (uint64_t time_us = m_time_us + kStep_us; time_us <= at_us; time_us += kStep_us) {
-            if (static_cast<double>(time_us) / kMicrosecondsPerSecond > mover.delay_s) {
-                travelled = travelled + mover.speed_mps * kStep_s;
-                moved = true;
-            }
+            moved = travel_after_step(mover, time_us, travelled, &travelled) || moved;
         }
         movers[k] = moved ? sim::mover_position(mover, m_mover_lengths[k], travelled) : m_mover_at[k];
     }
@@ -702,16 +710,15 @@ void RobotSim::send_ir_report() {
 // ---- movers --------------------------------------------------------------------------
 
 bool RobotSim::move_movers(Clearance* contact) {
-    const double now_s = static_cast<double>(m_time_us) / kMicrosecondsPerSecond;
     const double x = m_drive.x_m();
     const double y = m_drive.y_m();
     bool held_up = false;
     for (size_t k = 0; k < m_movers.size(); ++k) {
         const Mover& mover = m_movers[k];
-        if (now_s <= mover.delay_s) {
+        double travelled = 0.0;
+        if (!travel_after_step(mover, m_time_us, m_mover_travelled_m[k], &travelled)) {
             continue;  // still waiting on its first waypoint
         }
-        const double travelled = m_mover_travelled_m[k] + mover.speed_mps * kStep_s;
         const MoverPoint next = sim::mover_position(mover, m_mover_lengths[k], travelled);
         m_geometry.set_mover_position(k, next.x_m, next.y_m);
         // (Measured only when it may be within the robot's radius.)

@@ -127,10 +127,7 @@ bool SimCameraSource::capture(uint64_t, int slot, uint8_t* rgb, size_t bytes) {
     // placing one leaves an open frame, so another frame rendered before
     // this one is read leaves this one to be rendered at its read too).
     if (bytes >= kFrameBytes && likely_read(m_captures)) {
-        for (size_t k = 0; k < movers; ++k) {
-            const MoverPoint at = m_mover_places[static_cast<size_t>(slot) * movers + k];
-            m_renderer.set_mover_position(k, at.x_m, at.y_m);
-        }
+        place_movers(m_mover_places.data() + static_cast<size_t>(slot) * movers);
         exposure.ticket = m_renderer.begin_frame(exposure.pose.x_m, exposure.pose.y_m, exposure.pose.theta_rad,
                                                  frame_view(rgb));
         exposure.begun_into = rgb;
@@ -146,7 +143,7 @@ bool SimCameraSource::keep_anticipated(Exposure* exposure, size_t slot, uint8_t*
     const uint64_t ticket = m_anticipated_ticket;
     m_anticipated_ticket = 0;
     const size_t movers = m_robot->mover_count();
-    const MoverPoint* places = &m_mover_places[slot * movers];
+    const MoverPoint* places = m_mover_places.data() + slot * movers;
     const Pose& pose = exposure->pose;
     if (!same_bits(pose.x_m, m_anticipated_pose.x_m) || !same_bits(pose.y_m, m_anticipated_pose.y_m) ||
         !same_bits(pose.theta_rad, m_anticipated_pose.theta_rad)) {
@@ -181,14 +178,18 @@ void SimCameraSource::anticipate() {
     if (!m_robot->predict_motion(at_us, &pose, m_anticipated_movers.data())) {
         return;  // bytes on their way: the next advance tries again
     }
-    for (size_t k = 0; k < m_anticipated_movers.size(); ++k) {
-        m_renderer.set_mover_position(k, m_anticipated_movers[k].x_m, m_anticipated_movers[k].y_m);
-    }
+    place_movers(m_anticipated_movers.data());
     m_anticipated_ticket =
         m_renderer.begin_frame(pose.x_m, pose.y_m, pose.theta_rad, frame_view(m_anticipated_frame.get()));
     m_anticipated_at_us = at_us;
     m_anticipated_pose = pose;
     m_anticipated += m_anticipated_ticket != 0 ? 1u : 0u;
+}
+
+void SimCameraSource::place_movers(const MoverPoint* places) {
+    for (size_t k = 0; k < m_robot->mover_count(); ++k) {
+        m_renderer.set_mover_position(k, places[k].x_m, places[k].y_m);
+    }
 }
 
 bool SimCameraSource::likely_read(uint32_t capture) const {
@@ -226,11 +227,7 @@ bool SimCameraSource::render(uint64_t now_us, uint8_t* rgb, size_t bytes) {
 
 bool SimCameraSource::render_exposure(int slot, uint8_t* rgb, size_t bytes) {
     Exposure& exposure = m_exposures[slot];
-    const size_t movers = m_robot->mover_count();
-    for (size_t k = 0; k < movers; ++k) {
-        const MoverPoint at = m_mover_places[static_cast<size_t>(slot) * movers + k];
-        m_renderer.set_mover_position(k, at.x_m, at.y_m);
-    }
+    place_movers(m_mover_places.data() + static_cast<size_t>(slot) * m_robot->mover_count());
     if (!render_robot_view(&m_renderer, exposure.pose, rgb, bytes)) {
         return false;
     }

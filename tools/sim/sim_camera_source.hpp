@@ -26,7 +26,8 @@
 //! capture, about 20 us of the simulator's).
 //!
 //! Memory: init() allocates (the renderer's tables, the movers' places per
-//! slot); capture() and develop() never do.
+//! slot, the buffer a frame is begun ahead into); capture(), develop() and
+//! anticipate() never do.
 #pragma once
 
 #include <cstddef>
@@ -108,6 +109,8 @@ private:
     // come at a steady number of captures apart.
     bool likely_read(uint32_t capture) const;
     bool render_exposure(int slot, uint8_t* rgb, size_t bytes);
+    // The renderer's movers at `places` (mover_count() of them).
+    void place_movers(const MoverPoint* places);
 
     const RobotSim* m_robot = nullptr;
     CameraRenderer m_renderer;
