@@ -658,6 +658,24 @@ int VisionGridUpdater::clear_floor(HistogramGrid& grid, HistogramGrid& floor, co
     return seen;
 }
 
+namespace {
+
+// Whether the sonar grid holds an echo (any certainty) in the cell or one
+// of its eight neighbours: a blue cell the ring also hears is a tall base,
+// which neither doubt below applies to.
+bool echo_near(const HistogramGrid& sonar, int ix, int iy) {
+    for (int ey = -1; ey <= 1; ++ey) {
+        for (int ex = -1; ex <= 1; ++ex) {
+            if (sonar.at(ix + ex, iy + ey) > 0) {
+                return true;
+            }
+        }
+    }
+    return false;
+}
+
+}  // namespace
+
 int VisionGridUpdater::mark_doubt_beside_blue(HistogramGrid& grid, const HistogramGrid& floor,
                                               const HistogramGrid* sonar, const VisionGridConfig& config,
                                               const CameraFootprint& footprint, double radius_m, uint8_t level,
@@ -677,16 +695,8 @@ int VisionGridUpdater::mark_doubt_beside_blue(HistogramGrid& grid, const Histogr
             if (blue_[dy * last_size_ + dx] == 0) {
                 continue;
             }
-            if (sonar != nullptr) {
-                bool echoed = false;
-                for (int ey = -1; ey <= 1 && !echoed; ++ey) {
-                    for (int ex = -1; ex <= 1 && !echoed; ++ex) {
-                        echoed = sonar->at(last_low_ix_ + dx + ex, last_low_iy_ + dy + ey) > 0;
-                    }
-                }
-                if (echoed) {
-                    continue;
-                }
+            if (sonar != nullptr && echo_near(*sonar, last_low_ix_ + dx, last_low_iy_ + dy)) {
+                continue;
             }
             // A blue cell: its neighbours within the radius (a disc of cells).
             for (int ny = dy - reach; ny <= dy + reach; ++ny) {
@@ -790,14 +800,8 @@ int VisionGridUpdater::mark_doubt_behind_short_blue(HistogramGrid& grid, const H
                 continue;
             }
             const int bx = last_low_ix_ + dx, by = last_low_iy_ + dy;
-            bool echoed = false;
-            for (int ey = -1; ey <= 1 && !echoed; ++ey) {
-                for (int ex = -1; ex <= 1 && !echoed; ++ex) {
-                    echoed = sonar.at(bx + ex, by + ey) > 0;
-                }
-            }
             const double blue_x_m = cell_centre_m(bx), blue_y_m = cell_centre_m(by);
-            if (echoed || !passed_over(blue_x_m, blue_y_m)) {
+            if (echo_near(sonar, bx, by) || !passed_over(blue_x_m, blue_y_m)) {
                 continue;
             }
             const double ray_x = blue_x_m - camera_x_m, ray_y = blue_y_m - camera_y_m;
