@@ -269,6 +269,20 @@ void Firmware::shut_down() {
 
 app::nav::Navigator& Firmware::navigator() { return g_navigator; }
 
+// What every command that moves the robot (drive, localize, go) asks of the
+// link first: healthy, and no emergency stop latched; else why not.
+bool Firmware::link_allows_motion(char* why, size_t why_capacity) const {
+    if (m_link.health() != Health::ok) {
+        (void)std::snprintf(why, why_capacity, "link is %s", drv::rflex::health_name(m_link.health()));
+        return false;
+    }
+    if (m_link.estopped()) {
+        set_text(why, why_capacity, "emergency stop is latched (clear it with 'release')");
+        return false;
+    }
+    return true;
+}
+
 bool Firmware::drive(double v_mps, double omega_radps, char* why, size_t why_capacity) {
     if (!std::isfinite(v_mps) || std::fabs(v_mps) > kMaxDriveV_mps) {
         (void)std::snprintf(why, why_capacity, "v %g m/s is outside -%g..%g", v_mps, kMaxDriveV_mps, kMaxDriveV_mps);
@@ -279,12 +293,7 @@ bool Firmware::drive(double v_mps, double omega_radps, char* why, size_t why_cap
                             kMaxDriveOmega_radps, kMaxDriveOmega_radps);
         return false;
     }
-    if (m_link.health() != Health::ok) {
-        (void)std::snprintf(why, why_capacity, "link is %s", drv::rflex::health_name(m_link.health()));
-        return false;
-    }
-    if (m_link.estopped()) {
-        set_text(why, why_capacity, "emergency stop is latched (clear it with 'release')");
+    if (!link_allows_motion(why, why_capacity)) {
         return false;
     }
     if (m_link.bumped() && v_mps > 0.0) {
@@ -312,12 +321,7 @@ void Firmware::stop(const char* reason) {
 }
 
 bool Firmware::localize(char* why, size_t why_capacity) {
-    if (m_link.health() != Health::ok) {
-        (void)std::snprintf(why, why_capacity, "link is %s", drv::rflex::health_name(m_link.health()));
-        return false;
-    }
-    if (m_link.estopped()) {
-        set_text(why, why_capacity, "emergency stop is latched (clear it with 'release')");
+    if (!link_allows_motion(why, why_capacity)) {
         return false;
     }
     if (m_camera.state() != drv::camera::CameraState::ok) {
@@ -422,12 +426,7 @@ bool Firmware::go(char* why, size_t why_capacity) {
         set_text(why, why_capacity, "the pose is not known: 'localize' or 'pose X Y THETA' first");
         return false;
     }
-    if (m_link.health() != Health::ok) {
-        (void)std::snprintf(why, why_capacity, "link is %s", drv::rflex::health_name(m_link.health()));
-        return false;
-    }
-    if (m_link.estopped()) {
-        set_text(why, why_capacity, "emergency stop is latched (clear it with 'release')");
+    if (!link_allows_motion(why, why_capacity)) {
         return false;
     }
     m_state = MissionState::navigating;

@@ -158,6 +158,9 @@ public:
     app::nav::Navigator& navigator();
 
 private:
+    //! Whether the link lets a command move the robot (healthy, no emergency
+    //! stop latched); when not, why not into `why`.
+    bool link_allows_motion(char* why, size_t why_capacity) const;
     static constexpr size_t kControlTask = 1;  //!< its row in the task table (start())
     static void task_link(void* self);
     static void task_camera(void* self);

@@ -91,6 +91,41 @@ TEST(Firmware, EstopLatchesUntilReleased) {
     CHECK_TRUE_TEXT(firmware->drive(0.2, 0.0, why, sizeof why), why);
 }
 
+// Every command that moves the robot asks the link first: drive (above),
+// localize (it revolves the robot) and go.
+TEST(Firmware, RefusesToLocalizeBeforeTheLinkIsUp) {
+    CHECK_FALSE(firmware->localize(why, sizeof why));
+    STRCMP_EQUAL("link is initializing", why);
+    STRCMP_EQUAL("idle", fw::mission_state_name(firmware->state()));
+}
+
+TEST(Firmware, RefusesToLocalizeWhileAnEmergencyStopIsLatched) {
+    run_ticks(30);
+    firmware->estop("estop command");
+    CHECK_FALSE(firmware->localize(why, sizeof why));
+    STRCMP_CONTAINS("emergency stop is latched", why);
+}
+
+TEST(Firmware, RefusesToGoBeforeTheLinkIsUp) {
+    firmware->set_pose(app::localization::Pose2{1.0, 2.0, 0.0});
+    firmware->set_goal(3.0, 2.0);
+    CHECK_FALSE(firmware->go(why, sizeof why));
+    STRCMP_EQUAL("link is initializing", why);
+    CHECK_FALSE(firmware->state() == fw::MissionState::navigating);
+}
+
+TEST(Firmware, RefusesToGoWhileAnEmergencyStopIsLatchedAndGoesOnceReleased) {
+    run_ticks(30);
+    firmware->set_pose(app::localization::Pose2{1.0, 2.0, 0.0});
+    firmware->set_goal(3.0, 2.0);
+    firmware->estop("estop command");
+    CHECK_FALSE(firmware->go(why, sizeof why));
+    STRCMP_CONTAINS("emergency stop is latched", why);
+    firmware->release();
+    CHECK_TRUE_TEXT(firmware->go(why, sizeof why), why);
+    STRCMP_EQUAL("navigating", fw::mission_state_name(firmware->state()));
+}
+
 TEST(Firmware, PanicStopWritesTheZeroPairAndTheBrakeAtOnce) {
     run_ticks(30);
     fake::serial::clear_written();
