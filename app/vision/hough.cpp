@@ -118,9 +118,8 @@ int HoughAccumulator::vote(const HoughPoint* points, int count) {
     }
     const int bins = m_theta_bins;
     int best = m_best_votes;
-    int best_theta = m_best_theta;
-    int best_index = -1;
     int32_t index[kHoughMaxThetaBins + 4];
+    uint16_t counted[kHoughMaxThetaBins];  // each angle's cell's count after this point's vote
     const Float4 bias = {kRhoBias, kRhoBias, kRhoBias, kRhoBias};
     for (int k = 0; k < count; ++k) {
         const HoughPoint p = points[k];
@@ -135,22 +134,34 @@ int HoughAccumulator::vote(const HoughPoint* points, int count) {
             const Float4 rho = x4 * load4(m_cos + t) + y4 * load4(m_sin + t) + bias;
             store4(index + t, load4(m_row_base + t) + __builtin_convertvector(rho, Int4));
         }
+        // The counts (a point's angles reach distinct cells, one per row:
+        // the increments do not wait on each other) ...
         for (int t = 0; t < bins; ++t) {
-            const int v = ++m_votes[index[t]];
-            // Branch-free arg-max (conditional moves): early on the maximum
-            // changes too often for a branch to be predicted.
-            const bool better = v > best;
-            best = better ? v : best;
-            best_theta = better ? t : best_theta;
-            best_index = better ? index[t] : best_index;
+            counted[t] = ++m_votes[index[t]];
         }
-        if (best_index >= 0) {
-            m_best_rho = best_index - m_row_base[best_theta] - kRhoBiasBins;
-            best_index = -1;
+        // ... then the strongest cell, the first to reach the maximum count.
+        // Within the point, the running maximum would end on the first angle
+        // whose count is the point's largest, and only if that beats the
+        // best so far: so the largest is taken first (a reduction without a
+        // chain from one angle to the next; a running arg-max a vote was a
+        // chain of compares and conditional moves, the vote's latency), and
+        // the angle looked for only when the best rises (at most once per
+        // count the best reaches).
+        uint16_t largest = 0;
+        for (int t = 0; t < bins; ++t) {
+            largest = counted[t] > largest ? counted[t] : largest;
+        }
+        if (largest > best) {
+            int t = 0;
+            while (counted[t] != largest) {
+                ++t;  // bounded: some angle holds the largest
+            }
+            best = largest;
+            m_best_theta = t;
+            m_best_rho = index[t] - m_row_base[t] - kRhoBiasBins;
         }
     }
     m_best_votes = best;
-    m_best_theta = best_theta;
     m_points += count;
     return count;
 }

@@ -96,6 +96,80 @@ TEST(Hough, CountsEveryPointOnceInEveryAngleRow) {
     }
 }
 
+// The strongest cell is the first in the votes' order (point by point,
+// each point's angles in turn) to reach the largest count, however the
+// points are split across vote() calls. The reference votes the points one
+// at a time into a second accumulator and, after each, looks at every cell
+// for the largest count: the first point that brings a cell to it decides,
+// and of that point's cells (one per angle row) the lowest angle's.
+HoughAccumulator g_reference;
+
+TEST(Hough, TheStrongestCellIsTheFirstToReachTheLargestCountOnRandomPoints) {
+    const HoughConfig config = image_hough_config(kFrameWidth, kFrameHeight);
+    CHECK_TRUE(g_hough.configure(config));
+    CHECK_TRUE(g_reference.configure(config));
+    uint32_t state = 12345u;
+    auto next = [&state](uint32_t n) {
+        state = state * 1664525u + 1013904223u;
+        return (state >> 8) % n;
+    };
+    constexpr int kMaxPoints = 90;
+    HoughPoint points[kMaxPoints];
+    for (int trial = 0; trial < 40; ++trial) {
+        // A few lines' points among scattered ones: counts that tie often.
+        const int count = 10 + static_cast<int>(next(kMaxPoints - 10));
+        int n = 0;
+        while (n < count) {
+            if (next(3) == 0) {
+                points[n++] = HoughPoint{static_cast<int16_t>(next(kFrameWidth)), static_cast<int16_t>(next(kFrameHeight))};
+                continue;
+            }
+            n += line_points(static_cast<double>(next(180)), static_cast<double>(next(100)), config, points + n,
+                             count - n, 3 + static_cast<int>(next(8)));
+        }
+        g_hough.clear();
+        for (int first = 0; first < n;) {  // in calls of 1 to 16 points
+            const int wanted = 1 + static_cast<int>(next(16));
+            const int take = wanted < n - first ? wanted : n - first;
+            g_hough.vote(points + first, take);
+            first += take;
+        }
+        const HoughPeak got = g_hough.strongest();
+        g_reference.clear();
+        int want_theta = -1, want_rho = 0;
+        for (int k = 0; k < n && want_theta < 0; ++k) {
+            g_reference.vote(points + k, 1);
+            for (int t = 0; t < g_reference.theta_bins() && want_theta < 0; ++t) {
+                for (int r = g_reference.rho_min_bin(t); r <= g_reference.rho_max_bin(t); ++r) {
+                    if (g_reference.votes(t, r) == got.votes) {
+                        want_theta = t;
+                        want_rho = r;
+                        break;
+                    }
+                }
+            }
+        }
+        LONGS_EQUAL(want_theta, got.theta_bin);
+        LONGS_EQUAL(want_rho, got.rho_bin);
+        LONGS_EQUAL(got.votes, g_hough.votes(got.theta_bin, got.rho_bin));
+    }
+}
+
+// A point on two lines of four points each brings both lines' cells to five
+// votes at once: the lower angle's cell reached the count first.
+TEST(Hough, OfTwoCellsOnePointBringsToTheLargestCountTheLowerAnglesIsTheStrongest) {
+    CHECK_TRUE(g_hough.configure(image_hough_config(kFrameWidth, kFrameHeight)));
+    const HoughPoint points[9] = {{40, 10}, {40, 30}, {40, 50}, {40, 70},  // x = 40: theta 0, rho 40
+                                  {10, 60}, {70, 60}, {100, 60}, {130, 60},  // y = 60: theta 90 deg, rho 60
+                                  {40, 60}};                                 // on both, voted last
+    g_hough.vote(points, 9);
+    const HoughPeak p = g_hough.strongest();
+    LONGS_EQUAL(5, p.votes);
+    LONGS_EQUAL(0, p.theta_bin);
+    LONGS_EQUAL(40, p.rho_bin);
+    LONGS_EQUAL(5, g_hough.votes(90, 60));
+}
+
 TEST(Hough, FullCircleViewShowsNegativeRhoHalfATurnLater) {
     CHECK_TRUE(g_hough.configure(topview_hough_config()));
     HoughPoint points[600];
