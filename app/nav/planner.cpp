@@ -482,58 +482,66 @@ void Planner::run_search(int goal_local, int stop_local) {
             }
         }
     }
-    const uint16_t* const octile = octile_to_robot_;
+    const auto& octile = octile_to_robot_;
     // Indices are unsigned (size_t) in the loop: a window cell's x and y
     // are then a mask and a shift.
     static_assert(kBuckets > 2 * kDiagonalStep + kImpassable - 1, "the waiting cells' priorities fit the ring");
     static_assert((kBuckets & (kBuckets - 1)) == 0 && kBuckets % 64 == 0, "a ring of whole 64-bit words");
     constexpr size_t kRingMask = kBuckets - 1;
-    int16_t* const next_in = bucket_next_;
-    int16_t* const prev_in = bucket_prev_;
-    int16_t* const head = bucket_head_;
-    int16_t* const tail = bucket_tail_;
-    uint64_t* const filled = bucket_filled_;  // bit b: bucket b holds a cell
+    // The arrays are named by references to the members, not by pointers
+    // copied into locals: every one is then an offset from `this`, one
+    // register for all, where eight pointers and the loop's counters had
+    // spilled to the stack. (The 179 searches of a dead_end run, dumped and
+    // replayed alone: an empty bucket's tail at -1 1.03x, a cell's two links
+    // in one word 1.03x, these references 1.07x, no count of the waiting
+    // cells 1.09x; 1.22x together, the corridor's 1.15x.)
+    auto& links = bucket_links_;
+    auto& head = bucket_head_;
+    auto& tail = bucket_tail_;
+    auto& filled = bucket_filled_;  // bit b: bucket b holds a cell
     std::memset(filled, 0, sizeof bucket_filled_);
-    uint32_t* const cost = cost_to_goal_;
-    const uint8_t* const cell_cost = cell_cost_;
-    size_t waiting = 0;  // cells in the buckets
-    // (A cell's bucket is its priority's low bits; the head and tail of an
-    // empty bucket are stale, its bit in `filled` says so.)
+    std::memset(tail, 0xFF, sizeof bucket_tail_);  // every bucket empty: tail -1
+    auto& cost = cost_to_goal_;
+    const auto& cell_cost = cell_cost_;
+    // (A cell's bucket is its priority's low bits; the head of an empty
+    // bucket is stale, its bit in `filled` says so, and its tail is -1, so
+    // a cell is put in without a look at the bit first.)
     auto put = [&](size_t cell, uint32_t priority) __attribute__((always_inline)) {
         const size_t b = priority & kRingMask;
         const uint64_t bit = uint64_t{1} << (b % 64);
-        const int16_t last = (filled[b / 64] & bit) != 0 ? tail[b] : int16_t{-1};
-        prev_in[cell] = last;
-        next_in[cell] = -1;
+        const int16_t last = tail[b];
+        links[cell] = BucketLink{-1, last};  // next, prev: one store
         if (last >= 0) {
-            next_in[last] = static_cast<int16_t>(cell);
+            links[last].next = static_cast<int16_t>(cell);
         } else {
             head[b] = static_cast<int16_t>(cell);
         }
         tail[b] = static_cast<int16_t>(cell);
         filled[b / 64] |= bit;
-        ++waiting;
     };
     auto take_out = [&](size_t cell, uint32_t priority) __attribute__((always_inline)) {
         const size_t b = priority & kRingMask;
-        const int16_t before = prev_in[cell], after = next_in[cell];
+        const BucketLink link = links[cell];
+        const int16_t before = link.prev, after = link.next;
         if (before >= 0) {
-            next_in[before] = after;
+            links[before].next = after;
         } else {
             head[b] = after;
         }
         if (after >= 0) {
-            prev_in[after] = before;
+            links[after].prev = before;
         } else {
-            tail[b] = before;
+            tail[b] = before;  // -1 when the bucket empties
         }
         if (before < 0 && after < 0) {
             filled[b / 64] &= ~(uint64_t{1} << (b % 64));
         }
-        --waiting;
     };
     // The lowest priority waiting: the first filled bucket from the last
-    // one taken, round the ring (the lowest is at most kBuckets - 1 past it).
+    // one taken, round the ring (the lowest is at most kBuckets - 1 past it);
+    // kNoCell when every bucket is empty (no count of the waiting cells is
+    // kept: the bits are it).
+    constexpr size_t kNoCell = ~size_t{0};
     size_t at_bucket = 0;
     auto take_lowest = [&]() -> size_t {
         size_t word = at_bucket / 64;
@@ -542,18 +550,20 @@ void Planner::run_search(int goal_local, int stop_local) {
             word = (word + 1) % (kBuckets / 64);
             bits = filled[word];
         }
-        FW_ASSERT(bits != 0);
+        if (bits == 0) {
+            return kNoCell;
+        }
         const size_t b = word * 64 + static_cast<size_t>(__builtin_ctzll(bits));
         at_bucket = b;
         const size_t cell = static_cast<size_t>(head[b]);
-        const int16_t after = next_in[cell];
+        const int16_t after = links[cell].next;
         if (after >= 0) {
             head[b] = after;
-            prev_in[after] = -1;
+            links[after].prev = -1;
         } else {
             filled[b / 64] &= ~(uint64_t{1} << (b % 64));
+            tail[b] = -1;
         }
-        --waiting;
         return cell;
     };
     // A step onto `next` at the cost `candidate` (the current cell's, the
@@ -582,8 +592,11 @@ void Planner::run_search(int goal_local, int stop_local) {
     const size_t inner_height = static_cast<size_t>(clamp_int(region_y1_ - region_y0_ - 1, 0, kGridCells));
     const size_t stop = static_cast<size_t>(stop_local);
     int settled = 0;
-    while (waiting > 0) {
+    for (;;) {
         const size_t current = take_lowest();
+        if (current == kNoCell) {
+            break;  // every cell the goal reaches in the region settled
+        }
         ++settled;
         if (current == stop) {
             // Every cell of the robot's way down to the goal has a lower cost
@@ -1001,11 +1014,12 @@ bool Planner::connected_by_floods(int goal_local, int stop_local) {
     }
     uint8_t* side = distance_scratch_;  // 0 not reached, 1 from the goal, 2 from the robot
     std::memset(side, 0, kPlannerCells);
-    // The goal's queue in bucket_next_, the robot's in bucket_prev_: both
-    // scratch between searches (a search reads a link only after writing it).
+    // The goal's queue in the bucket links' `next` fields, the robot's in
+    // their `prev` fields: both scratch between searches (a search reads a
+    // link only after writing it).
     int head[2] = {0, 0}, tail[2] = {1, 1};
-    bucket_next_[0] = static_cast<int16_t>(goal_local);
-    bucket_prev_[0] = static_cast<int16_t>(stop_local);
+    bucket_links_[0].next = static_cast<int16_t>(goal_local);
+    bucket_links_[0].prev = static_cast<int16_t>(stop_local);
     side[goal_local] = 1;
     side[stop_local] = 2;
     settled_cells_ = 0;
@@ -1021,9 +1035,9 @@ bool Planner::connected_by_floods(int goal_local, int stop_local) {
         }
         int current = 0;
         if constexpr (k == 0) {
-            current = bucket_next_[head[0]];
+            current = bucket_links_[head[0]].next;
         } else {
-            current = bucket_prev_[head[1]];
+            current = bucket_links_[head[1]].prev;
         }
         ++head[k];
         ++settled_cells_;
@@ -1040,9 +1054,9 @@ bool Planner::connected_by_floods(int goal_local, int stop_local) {
             }
             side[next] = mine;
             if constexpr (k == 0) {
-                bucket_next_[tail[0]++] = static_cast<int16_t>(next);
+                bucket_links_[tail[0]++].next = static_cast<int16_t>(next);
             } else {
-                bucket_prev_[tail[1]++] = static_cast<int16_t>(next);
+                bucket_links_[tail[1]++].prev = static_cast<int16_t>(next);
             }
         };
         if (cx > region_x0_ && cx < region_x1_ && cy > region_y0_ && cy < region_y1_) {

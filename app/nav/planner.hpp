@@ -284,13 +284,16 @@ private:
     unsigned __int128 reached_rows_[kGridCells];
     // run_search()'s queue: a ring of buckets, one priority each (cost to
     // the goal plus the octile distance to the robot, modulo kBuckets), each
-    // a line of the cells waiting at it, linked through the cells (-1 none).
+    // a line of the cells waiting at it, linked through the cells (-1 none;
+    // a cell's two links in one word: put and taken out with one store and one load).
     // Between searches the links are the connectivity floods' two queues.
     static constexpr int kBuckets = 512;  // a power of two over the 282 a step can raise a priority
-    int16_t bucket_next_[kPlannerCells];
-    int16_t bucket_prev_[kPlannerCells];
+    struct BucketLink {
+        int16_t next, prev;
+    };
+    BucketLink bucket_links_[kPlannerCells];
     int16_t bucket_head_[kBuckets];               // stale where the bucket's bit is clear
-    int16_t bucket_tail_[kBuckets];               // (the same)
+    int16_t bucket_tail_[kBuckets];               // -1 where the bucket is empty (run_search())
     uint64_t bucket_filled_[kBuckets / 64] = {};  // bit b: bucket b holds a cell
 };
 

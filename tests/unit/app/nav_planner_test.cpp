@@ -1790,9 +1790,11 @@ void for_each_step(const Planner& planner, int current, int x0, int y0, int x1, 
 struct ReferenceSearch {
     uint32_t cost[128 * 128];
     uint64_t put_at[128 * 128];  // when each waiting cell was put in
+    int settled = 0;             // the cells taken out, the robot's included
 
     void run(const Planner& planner, int x0, int y0, int x1, int y1, int goal, int stop) {
         for (uint32_t& c : cost) c = kUnreached;
+        settled = 0;
         auto priority = [&](int cell) {
             const int dx = std::abs(cell % 128 - stop % 128), dy = std::abs(cell / 128 - stop / 128);
             return cost[cell] + 10u * static_cast<uint32_t>(std::max(dx, dy)) + 4u * static_cast<uint32_t>(std::min(dx, dy));
@@ -1808,6 +1810,7 @@ struct ReferenceSearch {
         while (!waiting.empty()) {
             const int current = std::get<2>(*waiting.begin());
             waiting.erase(waiting.begin());
+            ++settled;
             if (current == stop) break;
             for_each_step(planner, current, x0, y0, x1, y1, [&](int next, uint32_t step) {
                 const uint32_t candidate = cost[current] + step;
@@ -1889,6 +1892,8 @@ TEST(NavPlanner, ItsSearchLeavesEveryCellTheCostAPlainlyWrittenSearchGivesOnRand
                 }
             }
         }
+        // ... having taken out the same cells, each once.
+        LONGS_EQUAL(reference.settled, g_planner.settled_cells());
     }
     CHECK_TRUE(searched >= 20);
     CHECK_TRUE(found >= 15);
