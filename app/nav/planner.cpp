@@ -506,6 +506,8 @@ void Planner::run_search(int goal_local, int stop_local) {
     // (A cell's bucket is its priority's low bits; the head of an empty
     // bucket is stale, its bit in `filled` says so, and its tail is -1, so
     // a cell is put in without a look at the bit first.)
+    constexpr size_t kNoCell = ~size_t{0};
+    size_t following = kNoCell;  // the cell after the last one taken, in its bucket (take_lowest())
     auto put = [&](size_t cell, uint32_t priority) __attribute__((always_inline)) {
         const size_t b = priority & kRingMask;
         const uint64_t bit = uint64_t{1} << (b % 64);
@@ -520,6 +522,7 @@ void Planner::run_search(int goal_local, int stop_local) {
         filled[b / 64] |= bit;
     };
     auto take_out = [&](size_t cell, uint32_t priority) __attribute__((always_inline)) {
+        FW_ASSERT(cell != following);  // take_lowest()'s shortcut: see there
         const size_t b = priority & kRingMask;
         const BucketLink link = links[cell];
         const int16_t before = link.prev, after = link.next;
@@ -547,9 +550,7 @@ void Planner::run_search(int goal_local, int stop_local) {
     // would fall below the lowest priority: consistency), so the bitmap and
     // the head are not read again (their loads, one on the other, were the
     // search's longest chain; replayed alone 1.24x in dead_end, 1.22x in the corridor).
-    constexpr size_t kNoCell = ~size_t{0};
     size_t at_bucket = 0;
-    size_t following = kNoCell;  // the cell after the last one taken, in its bucket
     auto take_lowest = [&]() -> size_t {
         size_t b = at_bucket;
         size_t cell = following;
