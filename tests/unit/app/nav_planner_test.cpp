@@ -960,6 +960,16 @@ TEST(NavCameraFloor, MarksUnseenCellsBesideABlueCellAtTheViewsEdgeAsObstacles) {
     LONGS_EQUAL(0, g_vision.at(55, 50));            // 0.4 m: beyond the doubt
 }
 
+TEST(NavCameraFloor, DoubtsTheUnseenCellsWithinTheRadiusADiscOfCells) {
+    see_blue_at(updater, config, footprint, 5.95, 5.05);  // cell (59, 50); the view begins at cell 59
+    (void)updater.mark_doubt_beside_blue(g_vision, g_sonar, nullptr, config, footprint, kDoubt_m, kDoubtLevel, 5.05, 5.05, 0.0,
+                                         kRobotRadius_m);
+    LONGS_EQUAL(kDoubtLevel, g_vision.at(57, 52));  // 2 and 2 cells off: 8 <= 9 (0.3 m is 3 cells)
+    LONGS_EQUAL(kDoubtLevel, g_vision.at(56, 50));  // 3 and 0: 9
+    LONGS_EQUAL(0, g_vision.at(56, 51));            // 3 and 1: 10, outside the disc
+    LONGS_EQUAL(0, g_vision.at(57, 53));            // 2 and 3: 13
+}
+
 TEST(NavCameraFloor, DoesNotDoubtACellTheCameraHasSeenBare) {
     g_sonar.set(58, 50, 1);  // the floor grid: seen bare once
     see_blue_at(updater, config, footprint, 5.95, 5.05);
