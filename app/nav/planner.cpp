@@ -667,7 +667,8 @@ void Planner::run_search(int goal_local, int stop_local) {
     }
     settled_cells_ = settled;
     // What still waits needs no clearing: the next search starts with no
-    // bucket filled and every cell kUnreached, so no stale link is read.
+    // bucket filled, every bucket's tail -1 and every cell kUnreached, so no
+    // stale link is read.
 }
 
 bool Planner::crossable_sonar_cell(const uint8_t* sonar_row, const uint8_t* floor_row, unsigned column,

@@ -133,6 +133,15 @@ TEST(Hough, TheStrongestCellIsTheFirstToReachTheLargestCountOnRandomPoints) {
             const int take = wanted < n - first ? wanted : n - first;
             g_hough.vote(points + first, take);
             first += take;
+            // After every call the strongest holds the accumulator's largest
+            // count (no point's votes left out of the tracking).
+            int largest = 0;
+            for (int t = 0; t < g_hough.theta_bins(); ++t) {
+                for (int r = g_hough.rho_min_bin(t); r <= g_hough.rho_max_bin(t); ++r) {
+                    largest = g_hough.votes(t, r) > largest ? g_hough.votes(t, r) : largest;
+                }
+            }
+            LONGS_EQUAL(largest, g_hough.strongest().votes);
         }
         const HoughPeak got = g_hough.strongest();
         g_reference.clear();
@@ -149,9 +158,9 @@ TEST(Hough, TheStrongestCellIsTheFirstToReachTheLargestCountOnRandomPoints) {
                 }
             }
         }
+        // ... and the strongest is the first cell to have reached it.
         LONGS_EQUAL(want_theta, got.theta_bin);
         LONGS_EQUAL(want_rho, got.rho_bin);
-        LONGS_EQUAL(got.votes, g_hough.votes(got.theta_bin, got.rho_bin));
     }
 }
 

@@ -1902,7 +1902,8 @@ TEST(NavPlanner, ItsSearchLeavesEveryCellTheCostAPlainlyWrittenSearchGivesOnRand
                 }
             }
         }
-        // ... having taken out the same cells, each once.
+        // ... having taken out as many cells (a cell taken twice, or one
+        // left out, changes the count).
         LONGS_EQUAL(reference.settled, g_planner.settled_cells());
     }
     CHECK_TRUE(searched >= 20);
