@@ -39,7 +39,7 @@
 //! cells in the outer quarter of lookahead_m (0.6-0.8 m) that the robot can
 //! reach in a straight line without crossing an impassable cell.
 //!
-//! Memory: eight arrays of one entry per window cell, 224 KiB; the
+//! Memory: seven arrays of one entry per window cell, 224 KiB; the
 //! firmware keeps the navigator (and this inside it) static. Bounded: each
 //! cell is settled once.
 #pragma once
