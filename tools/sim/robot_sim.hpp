@@ -197,6 +197,10 @@ class RobotSim {
     //! next before its capture, and checks there that it was right
     //! (SimCameraSource::anticipate()).
     bool predict_motion(uint64_t at_us, Pose* pose, MoverPoint* movers) const;
+    //! Bytes taken from the host since init() (host_to_robot(), those that
+    //! fitted the link's ring): a prediction made before the count last
+    //! changed may have missed a command.
+    uint64_t host_bytes_taken() const { return m_rx_written; }
     double base_heading_rad() const { return m_base_heading; }
     uint32_t collisions() const { return m_collisions; }
     //! Contacts a mover began with the robot standing still (not collisions()).

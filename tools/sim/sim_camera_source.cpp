@@ -27,6 +27,15 @@ app::vision::RgbView frame_view(uint8_t* rgb) {
 // and a 0.0 compare equal, and their sines differ in sign).
 bool same_bits(const double& a, const double& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
+bool same_places(const MoverPoint* a, const MoverPoint* b, size_t count) {
+    for (size_t k = 0; k < count; ++k) {
+        if (!same_bits(a[k].x_m, b[k].x_m) || !same_bits(a[k].y_m, b[k].y_m)) {
+            return false;
+        }
+    }
+    return true;
+}
+
 }  // namespace
 
 void sync_movers(CameraRenderer* renderer, const RobotSim& robot) {
@@ -72,6 +81,7 @@ bool SimCameraSource::init(const World& world, const RobotSim* robot, const SimC
         exposure = Exposure{Pose{}, false, 0, 0, nullptr, 0};
     }
     m_anticipated_movers.assign(robot->mover_count(), MoverPoint{0.0, 0.0});
+    m_predicted_movers.assign(robot->mover_count(), MoverPoint{0.0, 0.0});
     if (m_anticipated_frame == nullptr) {
         m_anticipated_frame.reset(new uint8_t[kFrameBytes]);  // (not value-initialised: see the header)
     }
@@ -79,6 +89,7 @@ bool SimCameraSource::init(const World& world, const RobotSim* robot, const SimC
     m_read_period_us = 0;
     m_anticipated_ticket = 0;
     m_anticipated_at_us = 0;
+    m_anticipated_host_bytes = 0;
     m_anticipated = 0;
     m_anticipated_kept = 0;
     m_captures = 0;
@@ -149,11 +160,8 @@ bool SimCameraSource::keep_anticipated(Exposure* exposure, size_t slot, uint8_t*
         !same_bits(pose.theta_rad, m_anticipated_pose.theta_rad)) {
         return false;
     }
-    for (size_t k = 0; k < movers; ++k) {
-        if (!same_bits(places[k].x_m, m_anticipated_movers[k].x_m) ||
-            !same_bits(places[k].y_m, m_anticipated_movers[k].y_m)) {
-            return false;
-        }
+    if (!same_places(places, m_anticipated_movers.data(), movers)) {
+        return false;
     }
     if (!m_renderer.redirect_frame(ticket, frame_view(rgb))) {
         return false;  // left since (another frame drawn, a mover moved in the renderer)
@@ -171,13 +179,25 @@ void SimCameraSource::anticipate() {
         return;
     }
     const uint64_t at_us = m_last_read_at_us + m_read_period_us;
-    if (at_us == m_anticipated_at_us || at_us <= m_robot->sim_time_us()) {
-        return;  // begun already, or due
+    if (at_us <= m_robot->sim_time_us()) {
+        return;  // due
+    }
+    const uint64_t host_bytes = m_robot->host_bytes_taken();
+    const bool begun = at_us == m_anticipated_at_us;
+    if (begun && host_bytes == m_anticipated_host_bytes) {
+        return;  // begun, and nothing has come over the link since
     }
     Pose pose{};
-    if (!m_robot->predict_motion(at_us, &pose, m_anticipated_movers.data())) {
+    if (!m_robot->predict_motion(at_us, &pose, m_predicted_movers.data())) {
         return;  // bytes on their way: the next advance tries again
     }
+    m_anticipated_host_bytes = host_bytes;
+    if (begun && m_anticipated_ticket != 0 && same_bits(pose.x_m, m_anticipated_pose.x_m) &&
+        same_bits(pose.y_m, m_anticipated_pose.y_m) && same_bits(pose.theta_rad, m_anticipated_pose.theta_rad) &&
+        same_places(m_predicted_movers.data(), m_anticipated_movers.data(), m_predicted_movers.size())) {
+        return;  // the bytes did not change the motion (a status request): the frame begun stands
+    }
+    m_anticipated_movers.swap(m_predicted_movers);
     place_movers(m_anticipated_movers.data());
     m_anticipated_ticket =
         m_renderer.begin_frame(pose.x_m, pose.y_m, pose.theta_rad, frame_view(m_anticipated_frame.get()));
@@ -210,15 +230,21 @@ bool SimCameraSource::develop(int slot, uint8_t* rgb, size_t bytes) {
         m_last_read_capture = exposure.capture;
         m_last_read_at_us = exposure.captured_at_us;
     }
+    bool drawn = false;
     if (exposure.ticket != 0 && exposure.begun_into == rgb && m_renderer.finish_frame(exposure.ticket)) {
-        exposure.ticket = 0;
         exposure.pending = false;
         ++m_begun_read;
         ++m_frames;
-        return true;
+        drawn = true;
     }
     exposure.ticket = 0;
-    return render_exposure(slot, rgb, bytes);
+    drawn = drawn || render_exposure(slot, rgb, bytes);
+    // The next frame read begun now, not at the next advance: the helper
+    // draws it through the rest of the firmware's control cycle as well.
+    if (drawn) {
+        anticipate();
+    }
+    return drawn;
 }
 
 bool SimCameraSource::render(uint64_t now_us, uint8_t* rgb, size_t bytes) {

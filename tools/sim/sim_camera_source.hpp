@@ -19,11 +19,15 @@
 //! Without noise, the band helper draws a frame before it is read: from its
 //! capture, when the reads' rhythm says it is the next one read, and from
 //! earlier still when anticipate() can predict the robot's pose at that
-//! capture (the firmware reads the newest frame at its control cycle, up
-//! to a frame period after its capture; the velocity commands of the cycle
-//! before are on the link for two ticks, and from then on the pose is
-//! predictable: in the corridor some 60 ms of virtual time before the
-//! capture, about 20 us of the simulator's).
+//! capture: from the read of the frame before, when nothing is on its way
+//! over the link then. The firmware reads the newest frame at its control
+//! cycle, up to a frame period after its capture, and its link streams the
+//! velocity commands on a schedule of their own: in the suite's worlds they
+//! go out at the tick of the capture, so the frame is begun 100 ms of
+//! virtual time before its read (the rest of that control cycle, its vision
+//! and plan, and nine light ticks: some 90 us of the simulator's, where a
+//! frame takes the helper about 40 us), and the firmware's thread copies
+//! the frame at its read instead of drawing a third of it.
 //!
 //! Memory: init() allocates (the renderer's tables, the movers' places per
 //! slot, the buffer a frame is begun ahead into); capture(), develop() and
@@ -67,14 +71,16 @@ public:
     bool develop(int slot, uint8_t* rgb, size_t bytes) override;
     //! A capture and its develop at once: the frame at the robot's true pose now.
     bool render(uint64_t now_us, uint8_t* rgb, size_t bytes);
-    //! Called after each advance of the robot's clock (b21r-sim's device):
-    //! once the firmware's reads have shown their rhythm, the frame it will
-    //! read next is begun, at the robot's predicted pose, as soon as
-    //! nothing is on its way over the link (RobotSim::predict_motion()),
-    //! tens of milliseconds of virtual time before its capture; the capture
-    //! keeps it when the pose and the movers' places are bit for bit the
-    //! predicted ones, and otherwise begins it at once as before. The same
-    //! frames either way: a frame is a function of those alone.
+    //! Called after each advance of the robot's clock (b21r-sim's device),
+    //! and by develop() after each read: once the firmware's reads have
+    //! shown their rhythm, the frame it will read next is begun, at the
+    //! robot's predicted pose, as soon as nothing is on its way over the
+    //! link (RobotSim::predict_motion()), up to a control cycle of virtual
+    //! time before its capture; predicted again when the host has sent
+    //! bytes since (begun again if the motion changed). The capture keeps
+    //! it when the pose and the movers' places are bit for bit the predicted
+    //! ones, and otherwise begins it at once as before. The same frames
+    //! either way: a frame is a function of those alone.
     void anticipate();
     //! Whether anticipate() does anything (the default; for the tests and
     //! the benchmarks).
@@ -87,7 +93,8 @@ public:
     //! start), and of those the ones read, so finished then (tests).
     uint32_t frames_begun() const { return m_begun; }
     uint32_t frames_begun_and_read() const { return m_begun_read; }
-    //! Frames anticipate() began, and of those the ones their capture kept (tests).
+    //! Frames anticipate() began (a frame begun again counts again), and of
+    //! those the ones their capture kept (tests).
     uint32_t frames_anticipated() const { return m_anticipated; }
     uint32_t frames_anticipated_and_kept() const { return m_anticipated_kept; }
 
@@ -133,6 +140,8 @@ private:
     uint64_t m_anticipated_at_us = 0;   // its capture time
     Pose m_anticipated_pose{};
     std::vector<MoverPoint> m_anticipated_movers;  // its movers' places
+    uint64_t m_anticipated_host_bytes = 0;  // RobotSim::host_bytes_taken() at its prediction
+    std::vector<MoverPoint> m_predicted_movers;    // scratch: a prediction's movers
     // The buffer it is begun into: never written (the capture redirects it),
     // nor touched (its pages' first touches would cost the run ~0.2 ms).
     std::unique_ptr<uint8_t[]> m_anticipated_frame;

@@ -106,41 +106,62 @@ TEST_GROUP(SimCameraSource) {
     }
     // The firmware's rhythm on the robot's clock: a tick every 10 ms (the
     // robot advanced to it, then anticipate()), a frame due every 1/30 s
-    // captured at the first tick at or after it, into the next of three
-    // buffers, and every tenth tick a control cycle that reads the newest
-    // frame and sends the drive a new turn rate (the motion changes every
-    // cycle, as the firmware's steering does). In cycle `meddle_cycle`, 30
-    // ms after its read, a command the prediction could not know of.
-    // Checks every frame read against the scene at its capture (the robot's
-    // pose and the mover's place then); returns how many were read.
-    int drive_and_read(sim::SimCameraSource* source, const sim::SimCameraSourceConfig& config, int cycles,
-                       int meddle_cycle) {
+    // captured at the first tick at or after it (ticks 0, 4 and 7 of a
+    // cycle of ten), into the next of three buffers, and every tenth tick a
+    // control cycle that reads the newest frame (the one taken at tick 7 of
+    // the cycle before). Its commands go on the link at `rhythm.command_tick`
+    // of every cycle, before that tick's capture, as the firmware's link
+    // task runs before its camera task: at tick 7 as in the suite's worlds,
+    // or at tick 0 right after the read. The drive a new turn rate every
+    // cycle, as the firmware's steering does, unless `rhythm.steady_turn`.
+    // In cycle `rhythm.meddle_cycle`, at `rhythm.meddle_tick`, a command the
+    // prediction at the read could not know of. Checks every frame read
+    // against the scene at its capture (the robot's pose and the mover's
+    // place then).
+    struct Rhythm {
+        int cycles;
+        int command_tick;
+        bool steady_turn;
+        int meddle_cycle;  // -1: none
+        int meddle_tick;
+    };
+    struct Reads {
+        int reads;
+        uint32_t anticipated_at_reads;  // frames anticipate() began inside develop()
+    };
+    Reads drive_and_read(sim::SimCameraSource* source, const sim::SimCameraSourceConfig& config,
+                         const Rhythm& rhythm) {
         sim::CameraRenderer reference;
         CHECK_TRUE(reference.init(world, config.render, error, sizeof error));
         sim::Pose taken_pose[3] = {};
         sim::MoverPoint taken_place[3] = {};
         send(&robot(), simtest::brake_release());
         uint64_t frames_due = 0;
-        int newest = -1, captures = 0, reads = 0, right = 0;
-        for (uint64_t tick = 0; tick < static_cast<uint64_t>(cycles) * 10u; ++tick) {
+        int newest = -1, captures = 0, right = 0;
+        Reads result{0, 0};
+        for (uint64_t tick = 0; tick < static_cast<uint64_t>(rhythm.cycles) * 10u; ++tick) {
             const uint64_t now_us = tick * 10000u;
             robot().advance_to(now_us);
             source->anticipate();
             const int cycle = static_cast<int>(tick / 10u);
-            if (tick % 10u == 0 && newest >= 0) {
+            const int tick_in_cycle = static_cast<int>(tick % 10u);
+            if (tick_in_cycle == 0 && newest >= 0) {
+                const uint32_t anticipated_before = source->frames_anticipated();
                 CHECK_TRUE(source->develop(newest, g_slots[newest], sizeof g_slots[newest]));
-                ++reads;
+                result.anticipated_at_reads += source->frames_anticipated() - anticipated_before;
+                ++result.reads;
                 reference.set_mover_position(0, taken_place[newest].x_m, taken_place[newest].y_m);
                 reference.render(taken_pose[newest].x_m, taken_pose[newest].y_m, taken_pose[newest].theta_rad,
                                  g_expected.view());
                 right += std::memcmp(g_expected.pixels, g_slots[newest], sizeof g_slots[newest]) == 0 ? 1 : 0;
                 newest = -1;
             }
-            if (tick % 10u == 0) {
+            if (tick_in_cycle == rhythm.command_tick) {
+                const uint32_t turn = rhythm.steady_turn ? 1u : static_cast<uint32_t>(cycle % 3);
                 send(&robot(), simtest::set_dir(0, 10300, 103000));  // 0.1 m/s
-                send(&robot(), simtest::set_dir(1, 4000u * static_cast<uint32_t>(cycle % 3), 100000, 35000));
+                send(&robot(), simtest::set_dir(1, 4000u * turn, 100000, 35000));
             }
-            if (cycle == meddle_cycle && tick % 10u == 3) {
+            if (cycle == rhythm.meddle_cycle && tick_in_cycle == rhythm.meddle_tick) {
                 send(&robot(), simtest::set_dir(1, 30000, 100000, 35000));
             }
             const uint64_t due = now_us * 30u / 1000000u;
@@ -153,8 +174,8 @@ TEST_GROUP(SimCameraSource) {
                 newest = slot;
             }
         }
-        LONGS_EQUAL(reads, right);
-        return reads;
+        LONGS_EQUAL(result.reads, right);
+        return result;
     }
     // g_frame is the first frame a renderer of `config` draws of the robot's true pose.
     bool frame_is_a_fresh_renderers(const sim::SimCameraSourceConfig& config) {
@@ -356,21 +377,62 @@ TEST(SimCameraSource, DrawsAtItsReadWithItsOwnMoverPlacesAFrameBegunThatAnotherF
     CHECK_TRUE(frame_shows_the_mover_at(config, taken));
 }
 
-TEST(SimCameraSource, BeginsTheNextFrameReadBeforeItsCaptureAndTheCaptureKeepsItWhenThePredictionHolds) {
+TEST(SimCameraSource, BeginsTheNextFrameReadAtTheReadBeforeAndTheCaptureKeepsItWhenThePredictionHolds) {
     use_mover_world();
     sim::SimCameraSource source;
     sim::SimCameraSourceConfig config;
     if (!noiseless_source_with_helper(&source, &config)) {
         return;
     }
-    const int reads = drive_and_read(&source, config, 12, -1);
-    CHECK_EQUAL(12u - 1u, static_cast<uint32_t>(reads));
+    const Reads got = drive_and_read(&source, config, Rhythm{12, 7, false, -1, 0});
+    CHECK_EQUAL(12 - 1, got.reads);
     // The first two reads tell the rhythm; every read after them was begun
-    // ahead and kept at its capture, and so was the frame a 13th cycle
-    // would read.
-    CHECK_EQUAL(static_cast<uint32_t>(reads - 1), source.frames_anticipated());
-    CHECK_EQUAL(static_cast<uint32_t>(reads - 1), source.frames_anticipated_and_kept());
-    CHECK_EQUAL(static_cast<uint32_t>(reads - 2), source.frames_begun_and_read());
+    // ahead, at the read before (nothing on the link then), and kept at its
+    // capture, and so was the frame a 13th cycle would read.
+    CHECK_EQUAL(static_cast<uint32_t>(got.reads - 1), source.frames_anticipated());
+    CHECK_EQUAL(static_cast<uint32_t>(got.reads - 1), got.anticipated_at_reads);
+    CHECK_EQUAL(static_cast<uint32_t>(got.reads - 1), source.frames_anticipated_and_kept());
+    CHECK_EQUAL(static_cast<uint32_t>(got.reads - 2), source.frames_begun_and_read());
+}
+
+TEST(SimCameraSource, BeginsTheNextFrameAgainWhenTheCommandsAfterTheReadChangeTheMotion) {
+    use_mover_world();
+    sim::SimCameraSource source;
+    sim::SimCameraSourceConfig config;
+    if (!noiseless_source_with_helper(&source, &config)) {
+        return;
+    }
+    const Reads got = drive_and_read(&source, config, Rhythm{12, 0, false, -1, 0});
+    // Begun at each read, then again once the cycle's new turn rate has
+    // come over the link; the second one is kept.
+    CHECK_EQUAL(static_cast<uint32_t>(got.reads - 1), got.anticipated_at_reads);
+    CHECK_EQUAL(static_cast<uint32_t>(2 * (got.reads - 1)), source.frames_anticipated());
+    CHECK_EQUAL(static_cast<uint32_t>(got.reads - 1), source.frames_anticipated_and_kept());
+}
+
+TEST(SimCameraSource, KeepsTheFrameBegunAtTheReadWhenTheCommandsAfterItLeaveTheMotionAsItWas) {
+    use_mover_world();
+    sim::SimCameraSource source;
+    sim::SimCameraSourceConfig config;
+    if (!noiseless_source_with_helper(&source, &config)) {
+        return;
+    }
+    const Reads got = drive_and_read(&source, config, Rhythm{12, 0, true, -1, 0});
+    // Predicted again after the bytes, the same pose: not begun again.
+    CHECK_EQUAL(static_cast<uint32_t>(got.reads - 1), source.frames_anticipated());
+    CHECK_EQUAL(static_cast<uint32_t>(got.reads - 1), source.frames_anticipated_and_kept());
+}
+
+TEST(SimCameraSource, BeginsAgainAFrameBegunAheadWhenACommandComesBeforeItsCapture) {
+    use_mover_world();
+    sim::SimCameraSource source;
+    sim::SimCameraSourceConfig config;
+    if (!noiseless_source_with_helper(&source, &config)) {
+        return;
+    }
+    const Reads got = drive_and_read(&source, config, Rhythm{12, 7, false, 6, 3});  // (the frames checked there)
+    CHECK_EQUAL(static_cast<uint32_t>(got.reads), source.frames_anticipated());  // one begun twice
+    CHECK_EQUAL(static_cast<uint32_t>(got.reads - 1), source.frames_anticipated_and_kept());
 }
 
 TEST(SimCameraSource, BeginsAtItsCaptureAFrameBegunAheadWhosePredictedPoseWasWrong) {
@@ -380,10 +442,12 @@ TEST(SimCameraSource, BeginsAtItsCaptureAFrameBegunAheadWhosePredictedPoseWasWro
     if (!noiseless_source_with_helper(&source, &config)) {
         return;
     }
-    const int reads = drive_and_read(&source, config, 12, 6);  // (the frames checked there)
-    CHECK_EQUAL(static_cast<uint32_t>(reads - 1), source.frames_anticipated());
-    CHECK_EQUAL(static_cast<uint32_t>(reads - 2), source.frames_anticipated_and_kept());
-    CHECK_EQUAL(static_cast<uint32_t>(reads - 2), source.frames_begun_and_read());  // that one begun at its capture
+    // The command in the tick before the capture: taken in on the way to it,
+    // too late to predict again.
+    const Reads got = drive_and_read(&source, config, Rhythm{12, 7, false, 6, 6});  // (the frames checked there)
+    CHECK_EQUAL(static_cast<uint32_t>(got.reads - 1), source.frames_anticipated());
+    CHECK_EQUAL(static_cast<uint32_t>(got.reads - 2), source.frames_anticipated_and_kept());
+    CHECK_EQUAL(static_cast<uint32_t>(got.reads - 2), source.frames_begun_and_read());  // that one begun at its capture
 }
 
 TEST(SimCameraSource, AnticipatesNothingWhenTurnedOff) {
@@ -394,7 +458,7 @@ TEST(SimCameraSource, AnticipatesNothingWhenTurnedOff) {
         return;
     }
     source.set_anticipation(false);
-    const int reads = drive_and_read(&source, config, 6, -1);
+    const Reads got = drive_and_read(&source, config, Rhythm{6, 7, false, -1, 0});
     CHECK_EQUAL(0u, source.frames_anticipated());
-    CHECK_EQUAL(static_cast<uint32_t>(reads - 2), source.frames_begun_and_read());  // begun at their captures
+    CHECK_EQUAL(static_cast<uint32_t>(got.reads - 2), source.frames_begun_and_read());  // begun at their captures
 }
