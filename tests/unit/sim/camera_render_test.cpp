@@ -760,6 +760,44 @@ TEST(CameraRender, RendersTheLabFileByteForByteAsThePerPixelReferenceWithTheBand
     CHECK(edges > 10000);
 }
 
+TEST(CameraRender, CopiesTheHelpersBandsIntoADestinationWhoseRowsAreApartRowByRowAndLeavesTheGapsAlone) {
+    if (!second_cpu_or_say_so()) {
+        return;
+    }
+    sim::Rng rng(18);
+    const sim::World w = random_world(&rng);
+    const sim::CameraRenderConfig config = comparison_config(0, &rng);  // nominal light: frames are shared
+    char message[128] = {};
+    sim::CameraRenderer helped;
+    sim::CameraRenderer reference;
+    CHECK_TRUE(helped.init(w, config, message, sizeof message));
+    CHECK_TRUE(reference.init(w, config, message, sizeof message));
+    CHECK_TRUE(helped.start_band_helper());
+    helped.leave_bands_to_helper(true);  // every band copied from the helper's buffer
+    // Rows 7 pixels apart beyond the frame's width, the gaps marked.
+    constexpr int kStride = app::vision::kFrameWidth + 7;
+    static Rgb padded[app::vision::kFrameHeight * kStride];
+    static Frame expected;
+    for (int p = 0; p < 6; ++p) {
+        double x = 0.0;
+        double y = 0.0;
+        double h = 0.0;
+        random_pose(w, &rng, &x, &y, &h);
+        std::memset(padded, 0x5A, sizeof padded);
+        helped.render(x, y, h, app::vision::RgbView{padded, app::vision::kFrameWidth, app::vision::kFrameHeight, kStride});
+        reference.render_reference(x, y, h, expected.image.view());
+        for (int row = 0; row < app::vision::kFrameHeight; ++row) {
+            MEMCMP_EQUAL(&expected.image.pixels[row * app::vision::kFrameWidth], &padded[row * kStride],
+                         sizeof(Rgb) * app::vision::kFrameWidth);
+            for (int col = app::vision::kFrameWidth; col < kStride; ++col) {
+                const Rgb& gap = padded[row * kStride + col];
+                CHECK(gap.r == 0x5A && gap.g == 0x5A && gap.b == 0x5A);
+            }
+        }
+    }
+    CHECK_EQUAL(6u * sim::CameraRenderer::kBandCount, helped.helper_bands());
+}
+
 TEST(CameraRender, DrawsTheBandsItTakesBackFromASlowBandHelperAsThePerPixelReference) {
     if (!second_cpu_or_say_so()) {
         return;
