@@ -760,19 +760,29 @@ TEST(CameraRender, RendersTheLabFileByteForByteAsThePerPixelReferenceWithTheBand
     CHECK(edges > 10000);
 }
 
+namespace {
+
+// `helped`, with the band helper, and `reference` ready on `w` (in nominal
+// light, config's 0: no noise, so the frames are shared with the helper).
+void start_helped_and_reference(const sim::World& w, const sim::CameraRenderConfig& config,
+                                sim::CameraRenderer* helped, sim::CameraRenderer* reference) {
+    char message[128] = {};
+    CHECK_TRUE(helped->init(w, config, message, sizeof message));
+    CHECK_TRUE(reference->init(w, config, message, sizeof message));
+    CHECK_TRUE(helped->start_band_helper());
+}
+
+}  // namespace
+
 TEST(CameraRender, CopiesTheHelpersBandsIntoADestinationWhoseRowsAreApartRowByRowAndLeavesTheGapsAlone) {
     if (!second_cpu_or_say_so()) {
         return;
     }
     sim::Rng rng(18);
     const sim::World w = random_world(&rng);
-    const sim::CameraRenderConfig config = comparison_config(0, &rng);  // nominal light: frames are shared
-    char message[128] = {};
     sim::CameraRenderer helped;
     sim::CameraRenderer reference;
-    CHECK_TRUE(helped.init(w, config, message, sizeof message));
-    CHECK_TRUE(reference.init(w, config, message, sizeof message));
-    CHECK_TRUE(helped.start_band_helper());
+    start_helped_and_reference(w, comparison_config(0, &rng), &helped, &reference);
     helped.leave_bands_to_helper(true);  // every band copied from the helper's buffer
     // Rows 7 pixels apart beyond the frame's width, the gaps marked.
     constexpr int kStride = app::vision::kFrameWidth + 7;
@@ -804,13 +814,9 @@ TEST(CameraRender, DrawsTheBandsItTakesBackFromASlowBandHelperAsThePerPixelRefer
     }
     sim::Rng rng(17);
     const sim::World w = random_world(&rng);
-    sim::CameraRenderConfig config = comparison_config(0, &rng);  // nominal light: frames are shared
-    char message[128] = {};
     sim::CameraRenderer slow;
     sim::CameraRenderer reference;
-    CHECK_TRUE(slow.init(w, config, message, sizeof message));
-    CHECK_TRUE(reference.init(w, config, message, sizeof message));
-    CHECK_TRUE(slow.start_band_helper());
+    start_helped_and_reference(w, comparison_config(0, &rng), &slow, &reference);
     slow.delay_helper_bands(2000);  // 2 ms after each band: the caller is long done with the frame
     static Frame a;
     static Frame b;

@@ -112,7 +112,7 @@ TEST_GROUP(SimCameraSource) {
     // the cycle before). Its commands go on the link at `rhythm.command_tick`
     // of every cycle, before that tick's capture, as the firmware's link
     // task runs before its camera task: at tick 7 as in the suite's worlds,
-    // or at tick 0 right after the read. The drive a new turn rate every
+    // or at tick 0 right after the read. The drive gets a new turn rate every
     // cycle, as the firmware's steering does, unless `rhythm.steady_turn`.
     // In cycle `rhythm.meddle_cycle`, at `rhythm.meddle_tick`, a command the
     // prediction at the read could not know of. Checks every frame read
