@@ -1576,11 +1576,14 @@ private:
                 m_drawing.store(false, std::memory_order_release);
                 break;  // the caller has come down to here
             }
+            if (m_band_delay_us > 0) {
+                // Tests: a slow helper, off the CPU between its claim and its
+                // drawing, so that a band taken back holds an older frame's
+                // rows in its buffer (copying one would show).
+                std::this_thread::sleep_for(std::chrono::microseconds(m_band_delay_us));
+            }
             Rng unused_noise;  // frames with noise are never shared
             m_edge_pixels[band] = m_renderer.render_band(&job, band, &m_scratch, &unused_noise);
-            if (m_band_delay_us > 0) {
-                std::this_thread::sleep_for(std::chrono::microseconds(m_band_delay_us));  // tests: a slow helper
-            }
             uint8_t expected = kHelper;
             const bool kept = slot.band[band].compare_exchange_strong(expected, kReady, std::memory_order_acq_rel);
             m_drawing.store(false, std::memory_order_release);
@@ -1648,8 +1651,8 @@ private:
     // Set once (at the start, or by the tests between frames), read by both.
     alignas(64) pthread_t m_native_thread{};  // m_thread's
     int m_kept_off_cpu = -1;                  // place_apart()'s
-    int m_band_delay_us = 0;                  // tests: the helper sleeps after each band, the caller
-                                              // waits for its first claim of each frame
+    int m_band_delay_us = 0;                  // tests: the helper sleeps before drawing each band it
+                                              // claims, the caller waits for its first claim of each frame
     std::mutex m_mutex;
     std::condition_variable m_wake;
     std::thread m_thread;

@@ -212,9 +212,10 @@ public:
     bool helper_may_run_on(int cpu) const;
     //! Tests' back doors: the calling thread draws no band itself and waits
     //! for the helper's (so it draws every band of a frame without noise);
-    //! the helper sleeps `delay_us` after each band (a helper off the CPU),
-    //! and the caller waits for its claim of each frame's bottom band first
-    //! (so that one is taken back every frame, however the threads run).
+    //! the helper sleeps `delay_us` between claiming each band and drawing
+    //! it (a helper off the CPU), and the caller waits for its claim of each
+    //! frame's bottom band first (so that one is taken back every frame,
+    //! however the threads run).
     void leave_bands_to_helper(bool on);
     void delay_helper_bands(int delay_us);
 

@@ -92,6 +92,7 @@ bool SimCameraSource::init(const World& world, const RobotSim* robot, const SimC
     m_anticipated_host_bytes = 0;
     m_anticipated = 0;
     m_anticipated_kept = 0;
+    m_predictions = 0;
     m_captures = 0;
     m_last_read_capture = 0;
     m_read_interval = 0;
@@ -192,6 +193,7 @@ void SimCameraSource::anticipate() {
         return;  // bytes on their way: the next advance tries again
     }
     m_anticipated_host_bytes = host_bytes;
+    ++m_predictions;
     if (begun && m_anticipated_ticket != 0 && same_bits(pose.x_m, m_anticipated_pose.x_m) &&
         same_bits(pose.y_m, m_anticipated_pose.y_m) && same_bits(pose.theta_rad, m_anticipated_pose.theta_rad) &&
         same_places(m_predicted_movers.data(), m_anticipated_movers.data(), m_predicted_movers.size())) {

@@ -97,6 +97,9 @@ public:
     //! those the ones their capture kept (tests).
     uint32_t frames_anticipated() const { return m_anticipated; }
     uint32_t frames_anticipated_and_kept() const { return m_anticipated_kept; }
+    //! Poses anticipate() predicted (tests: a prediction again after bytes
+    //! that left the motion as it was begins nothing).
+    uint32_t poses_predicted() const { return m_predictions; }
 
 private:
     // What a capture took: enough to render its frame later.
@@ -147,6 +150,7 @@ private:
     std::unique_ptr<uint8_t[]> m_anticipated_frame;
     uint32_t m_anticipated = 0;
     uint32_t m_anticipated_kept = 0;
+    uint32_t m_predictions = 0;
 };
 
 //! Puts the renderer's movers where the robot's simulation has them now.

@@ -817,7 +817,10 @@ TEST(CameraRender, DrawsTheBandsItTakesBackFromASlowBandHelperAsThePerPixelRefer
     sim::CameraRenderer slow;
     sim::CameraRenderer reference;
     start_helped_and_reference(w, comparison_config(0, &rng), &slow, &reference);
-    slow.delay_helper_bands(2000);  // 2 ms after each band: the caller is long done with the frame
+    // 2 ms between the helper's claim of a band and its drawing: the caller
+    // is long done with the frame, and a band it takes back holds an older
+    // frame's rows in the helper's buffer (a copy of it would show here).
+    slow.delay_helper_bands(2000);
     static Frame a;
     static Frame b;
     for (int p = 0; p < 20; ++p) {

@@ -418,7 +418,9 @@ TEST(SimCameraSource, KeepsTheFrameBegunAtTheReadWhenTheCommandsAfterItLeaveTheM
         return;
     }
     const Reads got = drive_and_read(&source, config, Rhythm{12, 0, true, -1, 0});
-    // Predicted again after the bytes, the same pose: not begun again.
+    // Predicted at each read and again after the bytes, the same pose: not
+    // begun again.
+    CHECK_EQUAL(static_cast<uint32_t>(2 * (got.reads - 1)), source.poses_predicted());
     CHECK_EQUAL(static_cast<uint32_t>(got.reads - 1), source.frames_anticipated());
     CHECK_EQUAL(static_cast<uint32_t>(got.reads - 1), source.frames_anticipated_and_kept());
 }
