@@ -27,6 +27,10 @@ app::vision::RgbView frame_view(uint8_t* rgb) {
 // and a 0.0 compare equal, and their sines differ in sign).
 bool same_bits(const double& a, const double& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
+bool same_pose(const Pose& a, const Pose& b) {
+    return same_bits(a.x_m, b.x_m) && same_bits(a.y_m, b.y_m) && same_bits(a.theta_rad, b.theta_rad);
+}
+
 bool same_places(const MoverPoint* a, const MoverPoint* b, size_t count) {
     for (size_t k = 0; k < count; ++k) {
         if (!same_bits(a[k].x_m, b[k].x_m) || !same_bits(a[k].y_m, b[k].y_m)) {
@@ -157,11 +161,7 @@ bool SimCameraSource::keep_anticipated(Exposure* exposure, size_t slot, uint8_t*
     const size_t movers = m_robot->mover_count();
     const MoverPoint* places = m_mover_places.data() + slot * movers;
     const Pose& pose = exposure->pose;
-    if (!same_bits(pose.x_m, m_anticipated_pose.x_m) || !same_bits(pose.y_m, m_anticipated_pose.y_m) ||
-        !same_bits(pose.theta_rad, m_anticipated_pose.theta_rad)) {
-        return false;
-    }
-    if (!same_places(places, m_anticipated_movers.data(), movers)) {
+    if (!same_pose(pose, m_anticipated_pose) || !same_places(places, m_anticipated_movers.data(), movers)) {
         return false;
     }
     if (!m_renderer.redirect_frame(ticket, frame_view(rgb))) {
@@ -194,8 +194,7 @@ void SimCameraSource::anticipate() {
     }
     m_anticipated_host_bytes = host_bytes;
     ++m_predictions;
-    if (begun && m_anticipated_ticket != 0 && same_bits(pose.x_m, m_anticipated_pose.x_m) &&
-        same_bits(pose.y_m, m_anticipated_pose.y_m) && same_bits(pose.theta_rad, m_anticipated_pose.theta_rad) &&
+    if (begun && m_anticipated_ticket != 0 && same_pose(pose, m_anticipated_pose) &&
         same_places(m_predicted_movers.data(), m_anticipated_movers.data(), m_predicted_movers.size())) {
         return;  // the bytes did not change the motion (a status request): the frame begun stands
     }

@@ -25,9 +25,11 @@
 //! velocity commands on a schedule of their own: in the suite's worlds they
 //! go out at the tick of the capture, so the frame is begun 100 ms of
 //! virtual time before its read (the rest of that control cycle, its vision
-//! and plan, and nine light ticks: some 90 us of the simulator's, where a
-//! frame takes the helper about 40 us), and the firmware's thread copies
-//! the frame at its read instead of drawing a third of it.
+//! and plan, and nine light ticks: 55-110 us of the simulator's in the
+//! corridor, where a frame takes the helper 60-75 us beside the firmware):
+//! after a cycle with a plan the firmware's thread copies the whole frame at
+//! its read, after one without it still draws one to three of the top bands
+//! (111 of the corridor's 334 frames), where it drew a third of every frame.
 //!
 //! Memory: init() allocates (the renderer's tables, the movers' places per
 //! slot, the buffer a frame is begun ahead into); capture(), develop() and
